@@ -1,0 +1,310 @@
+//! Soft Actor-Critic — Haarnoja et al., "Soft Actor-Critic Algorithms and
+//! Applications" (2018): twin Q critics with target networks, a tanh-squashed
+//! Gaussian policy, and automatic entropy tuning toward `H = −|A|`.
+//!
+//! The smoothness regulariser is added to the actor loss on the policy's
+//! deterministic action `tanh(μ(s))` (scaled to the environment's bounds).
+use serde::{Deserialize, Serialize};
+use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+
+use super::{Agent, UpdateStats};
+use crate::nn::{Mlp, RunRng, first_row, obs_tensor, soft_update, standard_normal};
+use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use crate::replay::ReplayBuffer;
+
+const LOG_STD_MIN: f64 = -5.0;
+const LOG_STD_MAX: f64 = 2.0;
+
+/// SAC hyperparameters; the defaults are the paper's (Haarnoja et al. 2018, Table 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SacConfig {
+    /// Hidden layer widths of actor and critics.
+    pub hidden: Vec<i64>,
+    /// Adam learning rate of the actor.
+    pub actor_lr: f64,
+    /// Adam learning rate of the critics.
+    pub critic_lr: f64,
+    /// Adam learning rate of the entropy temperature.
+    pub alpha_lr: f64,
+    /// Discount `γ`.
+    pub gamma: f64,
+    /// Target smoothing coefficient `τ`.
+    pub tau: f64,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// Tune the temperature `α` toward the target entropy.
+    pub autotune: bool,
+    /// Initial (or, without autotune, fixed) temperature `α`.
+    pub alpha: f64,
+    /// Target entropy; `None` means `−|A|`.
+    pub target_entropy: Option<f64>,
+}
+
+impl Default for SacConfig {
+    fn default() -> Self {
+        Self {
+            hidden: vec![256, 256],
+            actor_lr: 3e-4,
+            critic_lr: 3e-4,
+            alpha_lr: 3e-4,
+            gamma: 0.99,
+            tau: 0.005,
+            batch_size: 256,
+            autotune: true,
+            alpha: 1.0,
+            target_entropy: None,
+        }
+    }
+}
+
+struct Actor {
+    net: Mlp,
+    act_dim: i64,
+    scale: Tensor,
+    bias: Tensor,
+}
+
+impl Actor {
+    /// `(μ, log σ)` of the pre-squash Gaussian.
+    fn gaussian(&self, obs: &Tensor) -> (Tensor, Tensor) {
+        let out = self.net.forward(obs);
+        let parts = out.split(self.act_dim, -1);
+        let log_std = parts[1].tanh();
+        let log_std = (log_std + 1.0) * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) + LOG_STD_MIN;
+        (parts[0].shallow_clone(), log_std)
+    }
+
+    /// The deterministic action `tanh(μ)` in environment units.
+    fn deterministic(&self, obs: &Tensor) -> Tensor {
+        let (mean, _) = self.gaussian(obs);
+        mean.tanh() * &self.scale + &self.bias
+    }
+
+    /// A reparameterised sample and its log-probability (with the tanh correction).
+    fn sample(&self, obs: &Tensor, rng: &mut RunRng) -> (Tensor, Tensor) {
+        let (mean, log_std) = self.gaussian(obs);
+        let std = log_std.exp();
+        let eps = standard_normal(&mean.size(), rng, mean.device());
+        let x = &mean + &std * &eps;
+        let y = x.tanh();
+        let action = &y * &self.scale + &self.bias;
+        let log_normal = eps.square() * -0.5 - &log_std - 0.5 * (2.0 * std::f64::consts::PI).ln();
+        let squash_jacobian: Tensor = (y.square() * -1.0 + 1.0) * &self.scale + 1e-6;
+        let log_prob = log_normal - squash_jacobian.log();
+        (action, log_prob.sum_dim_intlist(-1, true, Kind::Float))
+    }
+}
+
+struct TwinCritic {
+    q1: Mlp,
+    q2: Mlp,
+}
+
+impl TwinCritic {
+    fn new(vs: &nn::VarStore, input: i64, hidden: &[i64], rng: &mut RunRng) -> Self {
+        let root = vs.root();
+        Self { q1: Mlp::new(&(&root / "q1"), input, hidden, 1, rng), q2: Mlp::new(&(&root / "q2"), input, hidden, 1, rng) }
+    }
+
+    fn forward(&self, obs: &Tensor, action: &Tensor) -> (Tensor, Tensor) {
+        let x = Tensor::cat(&[obs, action], -1);
+        (self.q1.forward(&x), self.q2.forward(&x))
+    }
+}
+
+/// A SAC agent with a smoothness regulariser.
+pub struct Sac {
+    config: SacConfig,
+    regulariser: RegulariserConfig,
+    device: Device,
+    actor: Actor,
+    actor_vs: nn::VarStore,
+    actor_opt: nn::Optimizer,
+    critic: TwinCritic,
+    critic_vs: nn::VarStore,
+    critic_opt: nn::Optimizer,
+    critic_target: TwinCritic,
+    critic_target_vs: nn::VarStore,
+    log_alpha: Tensor,
+    alpha_opt: Option<nn::Optimizer>,
+    _alpha_vs: nn::VarStore,
+    target_entropy: f64,
+}
+
+impl Sac {
+    /// A new agent for observations of `obs_dim` and actions bounded by
+    /// `[low, high]` per dimension.
+    pub fn new(
+        config: SacConfig,
+        regulariser: RegulariserConfig,
+        obs_dim: usize,
+        low: &[f64],
+        high: &[f64],
+        device: Device,
+        rng: &mut RunRng,
+    ) -> Result<Self, tch::TchError> {
+        let act_dim = low.len() as i64;
+        let obs_dim = obs_dim as i64;
+        let per_dim = |f: &dyn Fn(f64, f64) -> f64| {
+            let v: Vec<f32> = low.iter().zip(high).map(|(l, h)| f(*l, *h) as f32).collect();
+            Tensor::from_slice(&v).reshape([1, act_dim]).to_device(device)
+        };
+        let actor_vs = nn::VarStore::new(device);
+        let actor = Actor {
+            net: Mlp::new(&actor_vs.root(), obs_dim, &config.hidden, 2 * act_dim, rng),
+            act_dim,
+            scale: per_dim(&|l, h| (h - l) / 2.0),
+            bias: per_dim(&|l, h| (h + l) / 2.0),
+        };
+        let critic_vs = nn::VarStore::new(device);
+        let critic = TwinCritic::new(&critic_vs, obs_dim + act_dim, &config.hidden, rng);
+        let mut critic_target_vs = nn::VarStore::new(device);
+        let critic_target = TwinCritic::new(&critic_target_vs, obs_dim + act_dim, &config.hidden, rng);
+        critic_target_vs.copy(&critic_vs)?;
+        critic_target_vs.freeze();
+
+        let alpha_vs = nn::VarStore::new(device);
+        let log_alpha = alpha_vs.root().var("log_alpha", &[1], nn::Init::Const(config.alpha.ln()));
+        let alpha_opt = if config.autotune { Some(nn::Adam::default().build(&alpha_vs, config.alpha_lr)?) } else { None };
+        Ok(Self {
+            actor_opt: nn::Adam::default().build(&actor_vs, config.actor_lr)?,
+            critic_opt: nn::Adam::default().build(&critic_vs, config.critic_lr)?,
+            target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)),
+            config,
+            regulariser,
+            device,
+            actor,
+            actor_vs,
+            critic,
+            critic_vs,
+            critic_target,
+            critic_target_vs,
+            log_alpha,
+            alpha_opt,
+            _alpha_vs: alpha_vs,
+        })
+    }
+
+    fn alpha(&self) -> Tensor {
+        self.log_alpha.exp().detach()
+    }
+
+    /// The actor's variables (for checkpoints and tests).
+    pub fn actor_vars(&self) -> &nn::VarStore {
+        &self.actor_vs
+    }
+}
+
+impl Agent for Sac {
+    fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
+        tch::no_grad(|| first_row(&self.actor.sample(&obs_tensor(obs, self.device), rng).0))
+    }
+
+    fn exploit(&self, obs: &[f64]) -> Vec<f64> {
+        tch::no_grad(|| first_row(&self.actor.deterministic(&obs_tensor(obs, self.device))))
+    }
+
+    fn update(&mut self, replay: &ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
+        let c = &self.config;
+        let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
+        let alpha = self.alpha();
+
+        // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
+        let next_q_value = tch::no_grad(|| {
+            let (next_action, next_log_prob) = self.actor.sample(&b.next_obs, rng);
+            let (q1_next_target, q2_next_target) = self.critic_target.forward(&b.next_obs, &next_action);
+            let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next_log_prob;
+            &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
+        });
+        let (q1, q2) = self.critic.forward(&b.obs, &b.actions);
+        let qf_loss = q1.mse_loss(&next_q_value, tch::Reduction::Mean) + q2.mse_loss(&next_q_value, tch::Reduction::Mean);
+        self.critic_opt.backward_step(&qf_loss);
+
+        // Policy step. The critics are frozen so that backward computes no
+        // weight gradients for them: the actor step does not update them.
+        self.critic_vs.freeze();
+        let (pi, log_pi) = self.actor.sample(&b.obs, rng);
+        let (q1_pi, q2_pi) = self.critic.forward(&b.obs, &pi);
+        let min_q_pi = q1_pi.minimum(&q2_pi);
+        let mut actor_loss = (&alpha * &log_pi - min_q_pi).mean(Kind::Float);
+        let actor = &self.actor;
+        let policy = |s: &Tensor| actor.deterministic(s);
+        let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+        let reg = regularisers::loss(&self.regulariser, &policy, &window, rng);
+        let regulariser_loss = reg.as_ref().map_or(0.0, |r| f64::try_from(r).unwrap_or(f64::NAN));
+        if let Some(r) = reg {
+            actor_loss = actor_loss + r;
+        }
+        self.actor_opt.backward_step(&actor_loss);
+        self.critic_vs.unfreeze();
+
+        if let Some(opt) = &mut self.alpha_opt {
+            let alpha_loss = (-self.log_alpha.exp() * (log_pi.detach() + self.target_entropy)).mean(Kind::Float);
+            opt.backward_step(&alpha_loss);
+        }
+
+        soft_update(&mut self.critic_target_vs, &self.critic_vs, c.tau);
+        UpdateStats {
+            critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN),
+            actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
+            regulariser_loss,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nn::run_rng;
+    use crate::replay::Transition;
+
+    fn agent(seed: u64) -> Sac {
+        let cfg = SacConfig { hidden: vec![16, 16], batch_size: 8, ..SacConfig::default() };
+        Sac::new(cfg, RegulariserConfig::Vanilla, 2, &[-1.5], &[1.5], Device::Cpu, &mut run_rng(seed, 1)).unwrap()
+    }
+
+    #[test]
+    fn actions_stay_inside_the_bounds() {
+        let mut a = agent(0);
+        let mut rng = run_rng(0, 2);
+        for i in 0..50 {
+            let x = a.explore(&[i as f64, -3.0 * i as f64], &mut rng)[0];
+            assert!((-1.5..=1.5).contains(&x), "{x}");
+        }
+        assert!(a.exploit(&[0.3, 0.2])[0].abs() <= 1.5);
+    }
+
+    #[test]
+    fn terminal_transitions_are_not_bootstrapped() {
+        // One transition, terminal, reward 1: the critic's target is exactly 1
+        // whatever the next state's value, so Q(s, a) converges to 1.
+        let mut a = agent(3);
+        let mut rb = ReplayBuffer::new(10, 2, 1);
+        rb.push(&Transition { obs: &[0.5, 0.5], action: &[0.2], reward: 1.0, next_obs: &[9.0, 9.0], terminated: true, first_in_episode: true });
+        let mut rng = run_rng(3, 4);
+        a.config.gamma = 0.99;
+        for _ in 0..800 {
+            a.update(&rb, &mut rng);
+        }
+        let (q1, q2) = tch::no_grad(|| a.critic.forward(&obs_tensor(&[0.5, 0.5], Device::Cpu), &obs_tensor(&[0.2], Device::Cpu)));
+        let (q1, q2) = (f64::try_from(q1).unwrap(), f64::try_from(q2).unwrap());
+        assert!((q1 - 1.0).abs() < 0.05 && (q2 - 1.0).abs() < 0.05, "{q1} {q2}");
+    }
+
+    #[test]
+    fn learning_rates_reach_the_optimisers() {
+        // With a zero critic learning rate the critics must not move at all.
+        let cfg = SacConfig { hidden: vec![8], batch_size: 4, critic_lr: 0.0, ..SacConfig::default() };
+        let mut a = Sac::new(cfg, RegulariserConfig::Vanilla, 2, &[-1.0], &[1.0], Device::Cpu, &mut run_rng(0, 1)).unwrap();
+        let mut rb = ReplayBuffer::new(10, 2, 1);
+        rb.push(&Transition { obs: &[0.1, 0.1], action: &[0.1], reward: 1.0, next_obs: &[0.2, 0.2], terminated: false, first_in_episode: true });
+        let before: Vec<f64> = a.critic_vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
+        let actor_before = f64::try_from(a.actor_vs.trainable_variables()[0].sum(Kind::Double)).unwrap();
+        a.update(&rb, &mut run_rng(0, 2));
+        let after: Vec<f64> = a.critic_vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
+        let actor_after = f64::try_from(a.actor_vs.trainable_variables()[0].sum(Kind::Double)).unwrap();
+        assert_eq!(before, after);
+        assert_ne!(actor_before, actor_after);
+    }
+}

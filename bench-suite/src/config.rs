@@ -1,0 +1,484 @@
+//! Experiment files (YAML) and their expansion into [`RunSpec`]s.
+//!
+//! An experiment file holds `defaults` (every setting of a run), `groups`
+//! (each a product of tasks × algorithms × regularisers × λ_T × seeds) and
+//! `profiles` (named overrides such as `smoke`, applied on top). Unknown keys
+//! are errors, as are wrong types, unknown tasks, algorithms, regularisers,
+//! profiles, and algorithms this suite does not implement yet. Every error
+//! names the file, the line and column, and the path of the field.
+//!
+//! YAML is read with `serde-saphyr` (maintained, panic-free, located errors)
+//! rather than the archived `serde_yaml`; `serde_path_to_error` adds the field
+//! path to its errors.
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use indexmap::IndexMap;
+use serde_saphyr::Spanned;
+
+use crate::agents::{AlgorithmConfig, AlgorithmKind, SacConfig};
+use crate::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
+use envs::{TaskId, TaskParams};
+
+/// An error in an experiment file.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read experiment file {file}: {source}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The YAML is malformed, or a field has the wrong name, type or value.
+    #[error("{file}:{line}:{column}: field `{path}`: {message}")]
+    Invalid {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line (0 when unknown).
+        line: u64,
+        /// 1-based column (0 when unknown).
+        column: u64,
+        /// Dotted path of the field, e.g. `groups.main.tasks[1]`.
+        path: String,
+        /// What is wrong, and how to fix it.
+        message: String,
+    },
+}
+
+/// The device a run's networks live on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DeviceKind {
+    /// The CPU, one libtorch thread per run.
+    #[default]
+    Cpu,
+    /// The first CUDA device.
+    Cuda,
+}
+
+impl DeviceKind {
+    /// The tch device.
+    pub fn tch(self) -> tch::Device {
+        match self {
+            DeviceKind::Cpu => tch::Device::Cpu,
+            DeviceKind::Cuda => tch::Device::Cuda(0),
+        }
+    }
+}
+
+/// Every setting of a run except the sweep axes; all fields have defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunSettings {
+    /// Environment steps of training.
+    pub steps: u64,
+    /// Steps of uniformly random actions before learning starts.
+    pub learning_starts: u64,
+    /// Replay capacity in transitions.
+    pub buffer_size: usize,
+    /// Evaluate every this many environment steps.
+    pub eval_every: u64,
+    /// Deterministic evaluation episodes per evaluation (the paper: 10).
+    pub eval_episodes: usize,
+    /// Evaluation episodes of the best evaluation whose trajectories are saved.
+    pub record_episodes: usize,
+    /// Device of the networks.
+    pub device: DeviceKind,
+    /// SAC hyperparameters.
+    pub sac: SacConfig,
+    /// CAPS parameters.
+    pub caps: CapsConfig,
+    /// Grad-CAPS parameters.
+    pub grad_caps: GradCapsConfig,
+    /// Task parameters.
+    pub tasks: TaskParams,
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        Self {
+            steps: 100_000,
+            learning_starts: 5_000,
+            buffer_size: 1_000_000,
+            eval_every: 5_000,
+            eval_episodes: 10,
+            record_episodes: 1,
+            device: DeviceKind::Cpu,
+            sac: SacConfig::default(),
+            caps: CapsConfig::default(),
+            grad_caps: GradCapsConfig::default(),
+            tasks: TaskParams::default(),
+        }
+    }
+}
+
+/// One sweep: the product of its axes.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Group {
+    /// Tasks.
+    pub tasks: Vec<TaskId>,
+    /// Algorithms.
+    pub algorithms: Vec<Spanned<AlgorithmKind>>,
+    /// Regularisers.
+    pub regularisers: Vec<RegulariserKind>,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+    /// λ_T values to sweep (for CAPS and Grad-CAPS); absent: the defaults'.
+    #[serde(default)]
+    pub lambda_t: Option<Vec<f64>>,
+    /// Settings of this group that differ from the file's defaults
+    /// (e.g. `steps`); the same keys as `defaults`, applied after them.
+    #[serde(default)]
+    pub settings: Option<Overrides>,
+}
+
+/// Overrides of a profile or group (any subset of the keys).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Overrides {
+    /// Training steps.
+    pub steps: Option<u64>,
+    /// Random-action warm-up steps.
+    pub learning_starts: Option<u64>,
+    /// Evaluation interval.
+    pub eval_every: Option<u64>,
+    /// Evaluation episodes.
+    pub eval_episodes: Option<usize>,
+    /// Replay capacity.
+    pub buffer_size: Option<usize>,
+    /// Device.
+    pub device: Option<DeviceKind>,
+}
+
+impl Overrides {
+    fn apply(&self, s: &mut RunSettings) {
+        if let Some(v) = self.steps {
+            s.steps = v;
+        }
+        if let Some(v) = self.learning_starts {
+            s.learning_starts = v;
+        }
+        if let Some(v) = self.eval_every {
+            s.eval_every = v;
+        }
+        if let Some(v) = self.eval_episodes {
+            s.eval_episodes = v;
+        }
+        if let Some(v) = self.buffer_size {
+            s.buffer_size = v;
+        }
+        if let Some(v) = self.device {
+            s.device = v;
+        }
+    }
+}
+
+/// A named profile: overrides of settings, seeds and λ_T for every group.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Profile {
+    /// Setting overrides.
+    #[serde(flatten)]
+    pub overrides: Overrides,
+    /// Seeds for every group.
+    pub seeds: Option<Vec<u64>>,
+    /// λ_T values for the groups that sweep λ_T.
+    pub lambda_t: Option<Vec<f64>>,
+}
+
+/// A whole experiment file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentFile {
+    /// Name; result folders and reports use it.
+    pub experiment: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Settings of every run.
+    #[serde(default)]
+    pub defaults: RunSettings,
+    /// Named sweeps, expanded in file order.
+    pub groups: IndexMap<String, Group>,
+    /// Named profiles.
+    #[serde(default)]
+    pub profiles: BTreeMap<String, Profile>,
+    /// Tables the report makes of this experiment.
+    #[serde(default)]
+    pub tables: Vec<TableSpec>,
+    /// Figures the report makes of this experiment.
+    #[serde(default)]
+    pub figures: Vec<FigureSpec>,
+}
+
+/// The kinds of figure the report can draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FigureKind {
+    /// Recorded trajectory against the reference, one panel per regulariser
+    /// (tasks whose info has a `target`, i.e. wave tracking).
+    Tracking,
+    /// The λ_T ablation: trajectories for each λ_T stacked as waves.
+    LambdaAblation,
+    /// Evaluation return against training steps, mean over seeds.
+    LearningCurves,
+}
+
+/// A report figure of one group.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FigureSpec {
+    /// File name stem under `reports/figures/` (`.png` and `.svg` are written).
+    pub name: String,
+    /// What to draw.
+    pub kind: FigureKind,
+    /// The group whose runs it shows.
+    pub group: String,
+}
+
+/// A metric a table shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// The best evaluation's average return.
+    Score,
+    /// Action fluctuation at the best evaluation.
+    Fluctuation,
+    /// The CAPS paper's `Sm` at the best evaluation.
+    Smoothness,
+}
+
+/// A report table: rows are the group's algorithms × regularisers, columns its tasks.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableSpec {
+    /// File name stem under `reports/tables/`.
+    pub name: String,
+    /// Caption (the paper's).
+    pub caption: String,
+    /// The group whose runs fill it.
+    pub group: String,
+    /// The metric.
+    pub metric: Metric,
+    /// Whether higher is better (bold marks the best per algorithm and column).
+    pub higher_is_better: bool,
+    /// Values are multiplied by this before printing (the paper prints
+    /// fluctuation "in units of 10^-2" on DMControl: scale 100).
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// Decimal places.
+    #[serde(default = "two")]
+    pub decimals: usize,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn two() -> usize {
+    2
+}
+
+/// Everything one run needs, fully resolved; saved in its result file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSpec {
+    /// Experiment name.
+    pub experiment: String,
+    /// Group name.
+    pub group: String,
+    /// Unique id within the experiment (also the result file's stem).
+    pub id: String,
+    /// Task.
+    pub task: TaskId,
+    /// Task parameters.
+    pub task_params: TaskParams,
+    /// Algorithm and its hyperparameters.
+    pub algorithm: AlgorithmConfig,
+    /// Regulariser and its parameters.
+    pub regulariser: RegulariserConfig,
+    /// Seed of everything random in the run.
+    pub seed: u64,
+    /// Training steps.
+    pub steps: u64,
+    /// Random-action warm-up steps.
+    pub learning_starts: u64,
+    /// Replay capacity.
+    pub buffer_size: usize,
+    /// Evaluation interval.
+    pub eval_every: u64,
+    /// Evaluation episodes.
+    pub eval_episodes: usize,
+    /// Saved trajectories of the best evaluation.
+    pub record_episodes: usize,
+    /// Device.
+    pub device: DeviceKind,
+}
+
+/// A loaded experiment: the parsed file and where it came from.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    /// The file.
+    pub path: PathBuf,
+    /// Its contents.
+    pub file: ExperimentFile,
+}
+
+impl Experiment {
+    /// Reads and validates `path`.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io { file: path.to_owned(), source })?;
+        Self::parse(path, &text)
+    }
+
+    /// Parses `text` as the contents of `path`.
+    pub fn parse(path: &Path, text: &str) -> Result<Self, ConfigError> {
+        let mut field_path = String::new();
+        let parsed = serde_saphyr::with_deserializer_from_str(text, |de| {
+            serde_path_to_error::deserialize::<_, ExperimentFile>(de).map_err(|e| {
+                field_path = e.path().to_string();
+                e.into_inner()
+            })
+        });
+        let file = parsed.map_err(|e| {
+            let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
+            ConfigError::Invalid {
+                file: path.to_owned(),
+                line,
+                column,
+                path: if field_path.is_empty() || field_path == "." { "(top level)".into() } else { field_path.clone() },
+                message: strip_location(&e.to_string()),
+            }
+        })?;
+        let exp = Self { path: path.to_owned(), file };
+        exp.validate()?;
+        Ok(exp)
+    }
+
+    fn invalid(&self, at: Option<&serde_saphyr::Location>, path: String, message: String) -> ConfigError {
+        let (line, column) = at.map_or((0, 0), |l| (l.line(), l.column()));
+        ConfigError::Invalid { file: self.path.clone(), line, column, path, message }
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        for (name, g) in self.file.groups.iter() {
+            for (i, a) in g.algorithms.iter().enumerate() {
+                if !a.value.is_implemented() {
+                    return Err(self.invalid(
+                        Some(&a.referenced),
+                        format!("groups.{name}.algorithms[{i}]"),
+                        format!(
+                            "algorithm `{}` is not implemented in this suite yet (implemented: sac); remove it from the group",
+                            a.value.name()
+                        ),
+                    ));
+                }
+            }
+            for (axis, empty) in [("tasks", g.tasks.is_empty()), ("algorithms", g.algorithms.is_empty()), ("regularisers", g.regularisers.is_empty()), ("seeds", g.seeds.is_empty())] {
+                if empty {
+                    return Err(self.invalid(None, format!("groups.{name}.{axis}"), format!("`{axis}` is empty: the group would expand to no runs")));
+                }
+            }
+        }
+        let refs = self.file.tables.iter().map(|t| ("tables", &t.name, &t.group));
+        let refs = refs.chain(self.file.figures.iter().map(|f| ("figures", &f.name, &f.group)));
+        for (section, name, group) in refs {
+            if self.file.groups.get(group).is_none() {
+                return Err(self.invalid(
+                    None,
+                    format!("{section}.{name}.group"),
+                    format!("no group named `{group}` (groups: {})", self.file.groups.keys().cloned().collect::<Vec<_>>().join(", ")),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The runs of this experiment under `profile` (none: the full experiment).
+    pub fn expand(&self, profile: Option<&str>) -> Result<Vec<RunSpec>, ConfigError> {
+        let prof = match profile {
+            None => Profile::default(),
+            Some(p) => self.file.profiles.get(p).cloned().ok_or_else(|| {
+                self.invalid(
+                    None,
+                    "profiles".into(),
+                    format!(
+                        "no profile named `{p}` (profiles in this file: {})",
+                        self.file.profiles.keys().cloned().collect::<Vec<_>>().join(", ")
+                    ),
+                )
+            })?,
+        };
+        let mut runs = Vec::new();
+        for (group_name, g) in self.file.groups.iter() {
+            let mut settings = self.file.defaults.clone();
+            if let Some(o) = &g.settings {
+                o.apply(&mut settings);
+            }
+            prof.overrides.apply(&mut settings);
+            let seeds = prof.seeds.as_ref().unwrap_or(&g.seeds);
+            let lambdas: Vec<Option<f64>> = match &g.lambda_t {
+                None => vec![None],
+                Some(v) => prof.lambda_t.as_ref().unwrap_or(v).iter().map(|&l| Some(l)).collect(),
+            };
+            for &task in &g.tasks {
+                for alg in &g.algorithms {
+                    for &reg in &g.regularisers {
+                        let lambda_axis: &[Option<f64>] = if reg == RegulariserKind::Vanilla { &[None] } else { &lambdas };
+                        for &lambda in lambda_axis {
+                            for &seed in seeds {
+                                runs.push(self.resolve(group_name, &settings, task, alg.value, reg, lambda, seed));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(runs)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn resolve(&self, group: &str, s: &RunSettings, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind, lambda: Option<f64>, seed: u64) -> RunSpec {
+        let regulariser = match reg {
+            RegulariserKind::Vanilla => RegulariserConfig::Vanilla,
+            RegulariserKind::Caps => RegulariserConfig::Caps(CapsConfig { lambda_t: lambda.unwrap_or(s.caps.lambda_t), ..s.caps.clone() }),
+            RegulariserKind::GradCaps => {
+                RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: lambda.unwrap_or(s.grad_caps.lambda_t), ..s.grad_caps.clone() })
+            }
+        };
+        let algorithm = match alg {
+            AlgorithmKind::Sac => AlgorithmConfig::Sac(s.sac.clone()),
+            other => unreachable!("validate() refuses {other:?}"),
+        };
+        let lambda_part = lambda.map(|l| format!("-lt{l}")).unwrap_or_default();
+        RunSpec {
+            experiment: self.file.experiment.clone(),
+            group: group.to_owned(),
+            id: format!("{group}-{task}-{}-{}{lambda_part}-s{seed}", alg.name(), reg.name()),
+            task,
+            task_params: s.tasks.clone(),
+            algorithm,
+            regulariser,
+            seed,
+            steps: s.steps,
+            learning_starts: s.learning_starts,
+            buffer_size: s.buffer_size,
+            eval_every: s.eval_every,
+            eval_episodes: s.eval_episodes,
+            record_episodes: s.record_episodes,
+            device: s.device,
+        }
+    }
+}
+
+/// serde-saphyr appends the position to its messages; the error prints it
+/// once, up front, instead.
+fn strip_location(message: &str) -> String {
+    let m = message.trim();
+    match m.rfind(" at line ") {
+        Some(i) => m[..i].trim_end_matches(',').to_owned(),
+        None => m.to_owned(),
+    }
+}

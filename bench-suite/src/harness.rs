@@ -1,0 +1,146 @@
+//! Sweeps: planning (what will run, at what cost) and running in parallel.
+//!
+//! Runs are independent: each draws only from its own RNG streams, so
+//! running them on rayon's threads in one process gives the same result files
+//! as running them one by one. libtorch is limited to one thread per run
+//! (`tch::set_num_threads(1)`, process-wide), the fastest layout on small
+//! CPUs (see `../shared/SETUP-FACTS.md`).
+use std::panic::AssertUnwindSafe;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::agents::AlgorithmConfig;
+use crate::config::RunSpec;
+use crate::results::{self, RunTiming};
+use crate::runner;
+
+/// Sustained FLOP rate of a SAC update on one core of this project's 2-core
+/// machine kind: 23 ms for the 0.60 GFLOP update of SETUP-FACTS.md
+/// (obs 24, act 6, 256×256, batch 256).
+pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
+/// Fixed libtorch overhead per update (op dispatch, allocation), measured on
+/// the wave task's 64×64 networks where the FLOPs are negligible.
+pub const UPDATE_OVERHEAD_SECONDS: f64 = 1.2e-3;
+
+/// Estimated seconds one run takes on one core.
+pub fn estimated_seconds(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
+    let AlgorithmConfig::Sac(c) = &spec.algorithm;
+    let layers = |input: usize, output: usize| {
+        let mut sizes = vec![input as f64];
+        sizes.extend(c.hidden.iter().map(|&h| h as f64));
+        sizes.push(output as f64);
+        sizes.windows(2).map(|w| 2.0 * w[0] * w[1]).sum::<f64>()
+    };
+    let actor = layers(obs_dim, 2 * act_dim);
+    let critic = layers(obs_dim + act_dim, 1);
+    // Forward + backward passes of one update (see agents/sac.rs): target
+    // (A + 2C), critic step (6C), actor step (3A + 4C), regulariser (3kA).
+    let k = match spec.regulariser.kind() {
+        crate::regularisers::RegulariserKind::Vanilla => 0.0,
+        crate::regularisers::RegulariserKind::Caps => 2.0,
+        crate::regularisers::RegulariserKind::GradCaps => 3.0,
+    };
+    let flops = c.batch_size as f64 * (4.0 * actor + 12.0 * critic + 3.0 * k * actor);
+    let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
+    updates * (flops / CPU_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS)
+}
+
+/// A planned run and its estimated cost.
+pub struct PlannedRun {
+    /// The run.
+    pub spec: RunSpec,
+    /// Estimated core-seconds.
+    pub seconds: f64,
+}
+
+/// Plans `specs`: their estimated cost on one core each.
+pub fn plan(specs: &[RunSpec]) -> Vec<PlannedRun> {
+    specs
+        .iter()
+        .map(|s| {
+            let env = envs::make(s.task, &s.task_params);
+            PlannedRun { seconds: estimated_seconds(s, env.observation_spec().dim(), env.action_spec().dim()), spec: s.clone() }
+        })
+        .collect()
+}
+
+/// What a sweep did.
+#[derive(Debug, Default)]
+pub struct SweepSummary {
+    /// Runs that finished now.
+    pub completed: Vec<PathBuf>,
+    /// Runs skipped because a matching result already existed.
+    pub skipped: usize,
+    /// Runs that failed, with the error.
+    pub failed: Vec<(String, String)>,
+}
+
+/// Runs every spec without a complete result, `jobs` at a time.
+pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progress: bool) -> anyhow::Result<SweepSummary> {
+    tch::set_num_threads(1);
+    let (done, pending): (Vec<_>, Vec<_>) = specs.iter().partition(|s| results::is_complete(results_dir, s));
+    let mut summary = SweepSummary { skipped: done.len(), ..Default::default() };
+    if done.len() > 0 {
+        tracing::info!("{} of {} runs already complete in {}; skipping them", done.len(), specs.len(), results_dir.display());
+    }
+    let total_steps: u64 = pending.iter().map(|s| s.steps).sum();
+    let bar = if show_progress { ProgressBar::new(total_steps) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps, ETA {eta} {msg}")
+            .expect("a valid template"),
+    );
+    let finished = AtomicU64::new(0);
+    let n_pending = pending.len();
+    bar.set_message(format!("0/{n_pending} runs"));
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build()?;
+    let outcomes: Vec<(String, Result<PathBuf, String>)> = pool.install(|| {
+        pending
+            .par_iter()
+            .map(|spec| {
+                let reported = AtomicU64::new(0);
+                let progress = |steps: u64| {
+                    let before = reported.swap(steps, Ordering::Relaxed);
+                    bar.inc(steps.saturating_sub(before));
+                };
+                let start = Instant::now();
+                let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| runner::train(spec, &progress)))
+                    .map_err(|p| panic_message(&p))
+                    .and_then(|r| r.map_err(|e| format!("{e:#}")))
+                    .and_then(|result| {
+                        let wall = start.elapsed().as_secs_f64();
+                        let timing = RunTiming { wall_seconds: wall, steps_per_second: spec.steps as f64 / wall.max(1e-9) };
+                        results::save(results_dir, &result, &timing).map_err(|e| format!("{e:#}"))
+                    });
+                let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                bar.set_message(format!("{n}/{n_pending} runs"));
+                match &outcome {
+                    Ok(p) => tracing::info!("{}: done in {:.1} s -> {}", spec.id, start.elapsed().as_secs_f64(), p.display()),
+                    Err(e) => tracing::error!("{}: failed: {e}", spec.id),
+                }
+                (spec.id.clone(), outcome)
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    for (id, o) in outcomes {
+        match o {
+            Ok(p) => summary.completed.push(p),
+            Err(e) => summary.failed.push((id, e)),
+        }
+    }
+    Ok(summary)
+}
+
+fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        format!("panicked: {s}")
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        format!("panicked: {s}")
+    } else {
+        "panicked".into()
+    }
+}

@@ -1,0 +1,112 @@
+//! Seeds aggregated with polars: one row per (experiment, group, task,
+//! algorithm, regulariser, λ_T) with the mean and standard deviation of each
+//! metric over seeds. The standard deviation is the population one (ddof 0,
+//! numpy's default, which RL papers' "mean ± std" usually is); the paper does
+//! not say which it used.
+use std::collections::HashMap;
+
+use polars::prelude::*;
+
+use crate::results::RunResult;
+
+/// A cell key: which runs were aggregated.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Key {
+    /// Experiment.
+    pub experiment: String,
+    /// Group.
+    pub group: String,
+    /// Task name.
+    pub task: String,
+    /// Algorithm name.
+    pub algorithm: String,
+    /// Regulariser name.
+    pub regulariser: String,
+    /// λ_T as text (`-` for none), so that the key is hashable.
+    pub lambda_t: String,
+}
+
+/// Mean and spread of one metric over seeds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stat {
+    /// Mean over seeds.
+    pub mean: f64,
+    /// Population standard deviation over seeds.
+    pub std: f64,
+    /// Number of seeds.
+    pub n: u32,
+}
+
+/// Aggregated metrics of one key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Aggregate {
+    /// Best-evaluation return.
+    pub score: Stat,
+    /// Action fluctuation.
+    pub fluctuation: Stat,
+    /// Frequency-weighted smoothness `Sm`.
+    pub smoothness: Stat,
+}
+
+/// Formats λ_T for [`Key::lambda_t`].
+pub fn lambda_key(l: Option<f64>) -> String {
+    l.map_or_else(|| "-".to_owned(), |v| format!("{v}"))
+}
+
+/// The per-run metrics as a polars frame.
+pub fn runs_frame(results: &[RunResult]) -> PolarsResult<DataFrame> {
+    let s = |f: &dyn Fn(&RunResult) -> String| results.iter().map(f).collect::<Vec<String>>();
+    let x = |f: &dyn Fn(&RunResult) -> f64| results.iter().map(f).collect::<Vec<f64>>();
+    df!(
+        "experiment" => s(&|r| r.spec.experiment.clone()),
+        "group" => s(&|r| r.spec.group.clone()),
+        "task" => s(&|r| r.spec.task.name().to_owned()),
+        "algorithm" => s(&|r| r.spec.algorithm.kind().name().to_owned()),
+        "regulariser" => s(&|r| r.spec.regulariser.kind().name().to_owned()),
+        "lambda_t" => s(&|r| lambda_key(r.spec.regulariser.lambda_t())),
+        "seed" => results.iter().map(|r| r.spec.seed).collect::<Vec<u64>>(),
+        "score" => x(&|r| r.best.return_mean),
+        "fluctuation" => x(&|r| r.best.fluctuation),
+        "smoothness" => x(&|r| r.best.smoothness),
+    )
+}
+
+/// Mean ± std over seeds of every key.
+pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>> {
+    let keys = ["experiment", "group", "task", "algorithm", "regulariser", "lambda_t"];
+    let metrics = ["score", "fluctuation", "smoothness"];
+    let mut aggs = Vec::new();
+    for m in metrics {
+        aggs.push(col(m).mean().alias(format!("{m}_mean")));
+        aggs.push(col(m).std(0).alias(format!("{m}_std")));
+    }
+    aggs.push(col("seed").count().alias("n"));
+    let out = runs_frame(results)?.lazy().group_by(keys.map(col)).agg(aggs).collect()?;
+
+    let text = |name: &str| -> PolarsResult<Vec<String>> {
+        Ok(out.column(name)?.str()?.iter().map(|v| v.unwrap_or_default().to_owned()).collect())
+    };
+    let num = |name: &str| -> PolarsResult<Vec<f64>> {
+        Ok(out.column(name)?.cast(&DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(0.0)).collect())
+    };
+    let cols: Vec<Vec<String>> = keys.iter().map(|k| text(k)).collect::<PolarsResult<_>>()?;
+    let n = num("n")?;
+    let stat = |m: &str| -> PolarsResult<Vec<Stat>> {
+        let (mean, std) = (num(&format!("{m}_mean"))?, num(&format!("{m}_std"))?);
+        Ok(mean.iter().zip(&std).zip(&n).map(|((&mean, &std), &n)| Stat { mean, std, n: n as u32 }).collect())
+    };
+    let (score, fluct, smooth) = (stat("score")?, stat("fluctuation")?, stat("smoothness")?);
+    let mut map = HashMap::new();
+    for i in 0..out.height() {
+        let key = Key {
+            experiment: cols[0][i].clone(),
+            group: cols[1][i].clone(),
+            task: cols[2][i].clone(),
+            algorithm: cols[3][i].clone(),
+            regulariser: cols[4][i].clone(),
+            lambda_t: cols[5][i].clone(),
+        };
+        map.insert(key, Aggregate { score: score[i], fluctuation: fluct[i], smoothness: smooth[i] });
+    }
+    Ok(map)
+}

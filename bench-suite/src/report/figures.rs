@@ -1,0 +1,237 @@
+//! Figures drawn with plotters from result files, each as PNG and SVG.
+//!
+//! Text in PNGs is rasterised with `ab_glyph` from DejaVu Sans, which
+//! `make setup` unpacks into `.deps/fonts/` (no system font libraries).
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, anyhow};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::config::{FigureKind, FigureSpec};
+use crate::regularisers::RegulariserKind;
+use crate::results::RunResult;
+
+/// The font file: `$GRADCAPS_FONT` at run time, else the path baked in at build time.
+pub fn font_path() -> Option<PathBuf> {
+    std::env::var_os("GRADCAPS_FONT").map(PathBuf::from).or_else(|| option_env!("GRADCAPS_FONT").map(PathBuf::from))
+}
+
+/// Registers the figure font once per process.
+pub fn register_font() -> anyhow::Result<()> {
+    static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    DONE.get_or_init(|| {
+        let path = font_path().ok_or("no font path: set GRADCAPS_FONT or run `make setup`")?;
+        let bytes = std::fs::read(&path).map_err(|e| format!("reading font {}: {e} (run `make setup`)", path.display()))?;
+        let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| format!("{} is not a usable font", path.display()))
+    })
+    .clone()
+    .map_err(|e| anyhow!(e))
+}
+
+fn colour(reg: RegulariserKind) -> RGBColor {
+    match reg {
+        RegulariserKind::Vanilla => RGBColor(31, 119, 180),
+        RegulariserKind::Caps => RGBColor(214, 39, 40),
+        RegulariserKind::GradCaps => RGBColor(44, 160, 44),
+    }
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Draws `spec` from `runs` (the runs of its group); returns the files written.
+pub fn draw(spec: &FigureSpec, runs: &[&RunResult], dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let png = dir.join(format!("{}.png", spec.name));
+    let svg = dir.join(format!("{}.svg", spec.name));
+    let (w, h) = size(spec, runs);
+    {
+        let root = BitMapBackend::new(&png, (w, h)).into_drawing_area();
+        render(spec, runs, &root).map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
+        root.present().map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+    }
+    {
+        let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
+        render(spec, runs, &root).map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
+        root.present().map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
+    }
+    std::fs::metadata(&png).with_context(|| format!("{} was not written", png.display()))?;
+    Ok(vec![png, svg])
+}
+
+fn tasks_of(runs: &[&RunResult]) -> Vec<envs::TaskId> {
+    let mut t: Vec<_> = runs.iter().map(|r| r.spec.task).collect();
+    t.sort();
+    t.dedup();
+    t
+}
+
+fn regs_of(runs: &[&RunResult]) -> Vec<RegulariserKind> {
+    let mut v: Vec<_> = runs.iter().map(|r| r.spec.regulariser.kind()).collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
+fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
+    let (t, r) = (tasks_of(runs).len() as u32, regs_of(runs).len() as u32);
+    match spec.kind {
+        FigureKind::Tracking => (560 * t.max(1), 220 * r.max(1)),
+        FigureKind::LambdaAblation => (520 * r.max(1), 520 * t.max(1)),
+        FigureKind::LearningCurves => (520 * t.max(1), 380),
+    }
+}
+
+fn render<DB: DrawingBackend>(spec: &FigureSpec, runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    match spec.kind {
+        FigureKind::Tracking => tracking(runs, root),
+        FigureKind::LambdaAblation => lambda_ablation(runs, root),
+        FigureKind::LearningCurves => learning_curves(runs, root),
+    }
+}
+
+/// The recorded episode of the lowest seed among `runs` matching `pick`.
+fn trace_of<'a>(runs: &[&'a RunResult], pick: impl Fn(&RunResult) -> bool) -> Option<(&'a RunResult, Vec<f64>, Vec<f64>)> {
+    let r = runs.iter().copied().filter(|r| pick(r)).min_by_key(|r| r.spec.seed)?;
+    let tr = r.trajectories.first()?;
+    let target = tr.info.get("target")?.clone();
+    let pred = tr.actions.iter().map(|a| a[0]).collect();
+    Some((r, target, pred))
+}
+
+fn tracking<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let tasks = tasks_of(runs);
+    let regs = regs_of(runs);
+    let panels = root.split_evenly((regs.len(), tasks.len()));
+    for (i, reg) in regs.iter().enumerate() {
+        for (j, task) in tasks.iter().enumerate() {
+            let area = &panels[i * tasks.len() + j];
+            let Some((r, target, pred)) = trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg) else { continue };
+            let n = target.len() as f64;
+            let lo = target.iter().chain(&pred).cloned().fold(f64::INFINITY, f64::min) - 0.1;
+            let hi = target.iter().chain(&pred).cloned().fold(f64::NEG_INFINITY, f64::max) + 0.1;
+            let title = format!("{} — {} (seed {}, return {:.1})", super::task_label(task.name()), reg.paper_label(), r.spec.seed, r.trajectories[0].rewards.iter().sum::<f64>());
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, ("sans-serif", 15))
+                .margin(6)
+                .x_label_area_size(24)
+                .y_label_area_size(36)
+                .build_cartesian_2d(0f64..n, lo..hi)?;
+            chart.configure_mesh().light_line_style(WHITE.mix(0.0)).x_desc("step").draw()?;
+            chart
+                .draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, *y)), BLACK.stroke_width(1)))?
+                .label("reference")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+            let c = colour(*reg);
+            chart
+                .draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, *y)), c.stroke_width(2)))?
+                .label("agent")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+            chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw()?;
+        }
+    }
+    Ok(())
+}
+
+fn lambda_ablation<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let tasks = tasks_of(runs);
+    // The paper's order: Grad-CAPS left, CAPS right.
+    let mut regs: Vec<_> = regs_of(runs).into_iter().filter(|r| *r != RegulariserKind::Vanilla).collect();
+    regs.reverse();
+    let panels = root.split_evenly((tasks.len(), regs.len()));
+    for (i, task) in tasks.iter().enumerate() {
+        for (j, reg) in regs.iter().enumerate() {
+            let area = &panels[i * regs.len() + j];
+            let mut lambdas: BTreeMap<String, f64> = BTreeMap::new();
+            for r in runs.iter().filter(|r| r.spec.task == *task && r.spec.regulariser.kind() == *reg) {
+                if let Some(l) = r.spec.regulariser.lambda_t() {
+                    lambdas.insert(format!("{l:08.3}"), l);
+                }
+            }
+            let lambdas: Vec<f64> = lambdas.into_values().collect();
+            let traces: Vec<_> = lambdas
+                .iter()
+                .filter_map(|&l| trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg && r.spec.regulariser.lambda_t() == Some(l)).map(|t| (l, t)))
+                .collect();
+            if traces.is_empty() {
+                continue;
+            }
+            let n = traces.iter().map(|(_, t)| t.1.len()).max().unwrap_or(1) as f64;
+            let spacing = 3.0;
+            let mut chart = ChartBuilder::on(area)
+                .caption(format!("{} — {}: λ_T ablation", super::task_label(task.name()), reg.paper_label()), ("sans-serif", 15))
+                .margin(6)
+                .x_label_area_size(24)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0f64..n, -2.0..spacing * traces.len() as f64)?;
+            let labels: Vec<(f64, String)> = traces.iter().enumerate().map(|(k, (l, _))| (spacing * k as f64, format!("λ={l}"))).collect();
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc("step")
+                .y_labels(traces.len() * 4)
+                .y_label_formatter(&|y| labels.iter().find(|(o, _)| (o - y).abs() < 0.2).map(|(_, s)| s.clone()).unwrap_or_default())
+                .draw()?;
+            let c = colour(*reg);
+            for (k, (_, (_, target, pred))) in traces.iter().enumerate() {
+                let off = spacing * k as f64;
+                chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, y + off)), RGBColor(150, 150, 150).stroke_width(1)))?;
+                chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, y + off)), c.stroke_width(2)))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn learning_curves<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let tasks = tasks_of(runs);
+    let regs = regs_of(runs);
+    let panels = root.split_evenly((1, tasks.len()));
+    for (j, task) in tasks.iter().enumerate() {
+        // (regulariser) -> step -> returns over seeds
+        let mut curves: BTreeMap<RegulariserKind, BTreeMap<u64, Vec<f64>>> = BTreeMap::new();
+        for r in runs.iter().filter(|r| r.spec.task == *task) {
+            for p in &r.curve {
+                curves.entry(r.spec.regulariser.kind()).or_default().entry(p.step).or_default().push(p.return_mean);
+            }
+        }
+        let means: Vec<(RegulariserKind, Vec<(f64, f64)>)> =
+            regs.iter().filter_map(|reg| curves.get(reg).map(|c| (*reg, c.iter().map(|(s, v)| (*s as f64, crate::metrics::mean(v))).collect()))).collect();
+        let all = means.iter().flat_map(|(_, v)| v.iter());
+        let (xmax, lo, hi) = all.fold((1.0f64, f64::INFINITY, f64::NEG_INFINITY), |(x, lo, hi), (s, y)| (x.max(*s), lo.min(*y), hi.max(*y)));
+        if !lo.is_finite() {
+            continue;
+        }
+        let pad = ((hi - lo) * 0.05).max(1e-3);
+        let mut chart = ChartBuilder::on(&panels[j])
+            .caption(format!("{}: evaluation return (mean over seeds)", super::task_label(task.name())), ("sans-serif", 15))
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(48)
+            .build_cartesian_2d(0f64..xmax, (lo - pad)..(hi + pad))?;
+        chart.configure_mesh().x_desc("environment steps").draw()?;
+        for (reg, pts) in &means {
+            let c = colour(*reg);
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
+                .label(reg.paper_label())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+        }
+        chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw()?;
+    }
+    Ok(())
+}
