@@ -25,7 +25,7 @@ use envs::{TaskId, TaskParams};
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     /// The file could not be read.
-    #[error("cannot read experiment file {file}: {source}")]
+    #[error("cannot read experiment file {}", file.display())]
     Io {
         /// The file.
         file: PathBuf,
@@ -33,7 +33,7 @@ pub enum ConfigError {
         source: std::io::Error,
     },
     /// The YAML is malformed, or a field has the wrong name, type or value.
-    #[error("{file}:{line}:{column}: field `{path}`: {message}")]
+    #[error("{}: field `{path}`: {message}", located(file, *line, *column))]
     Invalid {
         /// The file.
         file: PathBuf,
@@ -43,9 +43,13 @@ pub enum ConfigError {
         column: u64,
         /// Dotted path of the field, e.g. `groups.main.tasks[1]`.
         path: String,
-        /// What is wrong, and how to fix it.
+        /// What is wrong, and how to fix it (with a snippet of the file where known).
         message: String,
     },
+}
+
+fn located(file: &Path, line: u64, column: u64) -> String {
+    if line == 0 { file.display().to_string() } else { format!("{}:{line}:{column}", file.display()) }
 }
 
 /// The device a run's networks live on.
@@ -348,8 +352,8 @@ impl Experiment {
                 file: path.to_owned(),
                 line,
                 column,
-                path: if field_path.is_empty() || field_path == "." { "(top level)".into() } else { field_path.clone() },
-                message: strip_location(&e.to_string()),
+                path: tidy_path(&field_path),
+                message: tidy_message(&e.to_string(), path),
             }
         })?;
         let exp = Self { path: path.to_owned(), file };
@@ -473,12 +477,20 @@ impl Experiment {
     }
 }
 
-/// serde-saphyr appends the position to its messages; the error prints it
-/// once, up front, instead.
-fn strip_location(message: &str) -> String {
-    let m = message.trim();
-    match m.rfind(" at line ") {
-        Some(i) => m[..i].trim_end_matches(',').to_owned(),
-        None => m.to_owned(),
-    }
+/// `Spanned` values add a `.value` step to the path; users never write it.
+fn tidy_path(p: &str) -> String {
+    let p = p.strip_suffix(".value").unwrap_or(p);
+    if p.is_empty() || p == "." { "(top level)".into() } else { p.to_owned() }
+}
+
+/// serde-saphyr's message starts `error: line L column C: `, which the error
+/// already says up front; its snippet names the input `<input>`: name the file.
+fn tidy_message(message: &str, file: &Path) -> String {
+    let (first, rest) = message.split_once('\n').unwrap_or((message, ""));
+    let first = first.trim().strip_prefix("error: ").unwrap_or(first.trim());
+    let first = match first.split_once(": ") {
+        Some((pos, msg)) if pos.starts_with("line ") => msg,
+        _ => first,
+    };
+    if rest.is_empty() { first.to_owned() } else { format!("{first}\n{}", rest.replace("<input>", &file.display().to_string())) }
 }

@@ -173,22 +173,17 @@ where
                 .caption(format!("{} — {}: λ_T ablation", super::task_label(task.name()), reg.paper_label()), ("sans-serif", 15))
                 .margin(6)
                 .x_label_area_size(24)
-                .y_label_area_size(60)
+                .y_label_area_size(10)
                 .build_cartesian_2d(0f64..n, -2.0..spacing * traces.len() as f64)?;
-            let labels: Vec<(f64, String)> = traces.iter().enumerate().map(|(k, (l, _))| (spacing * k as f64, format!("λ={l}"))).collect();
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_desc("step")
-                .y_labels(traces.len() * 4)
-                .y_label_formatter(&|y| labels.iter().find(|(o, _)| (o - y).abs() < 0.2).map(|(_, s)| s.clone()).unwrap_or_default())
-                .draw()?;
+            chart.configure_mesh().disable_mesh().disable_y_axis().x_desc("step").draw()?;
             let c = colour(*reg);
             for (k, (_, (_, target, pred))) in traces.iter().enumerate() {
                 let off = spacing * k as f64;
                 chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, y + off)), RGBColor(150, 150, 150).stroke_width(1)))?;
                 chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, y + off)), c.stroke_width(2)))?;
             }
+            let labels = traces.iter().enumerate().map(|(k, (l, _))| Text::new(format!("λ_T = {l}"), (n * 0.01, spacing * k as f64 + 1.45), ("sans-serif", 13)));
+            chart.draw_series(labels)?;
         }
     }
     Ok(())

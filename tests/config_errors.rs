@@ -1,0 +1,124 @@
+//! Bad experiment files get an error naming the file, the line and the field,
+//! and a non-zero exit from the CLI — never a panic.
+mod common;
+
+use std::path::Path;
+
+use bench_suite::config::{ConfigError, Experiment};
+
+const GOOD: &str = include_str!("../experiments/wave_tracking.yaml");
+
+fn parse_err(text: &str) -> (u64, String, String) {
+    match Experiment::parse(Path::new("bad.yaml"), text) {
+        Ok(_) => panic!("accepted a bad file"),
+        Err(ConfigError::Invalid { line, path, message, file, .. }) => {
+            assert_eq!(file, Path::new("bad.yaml"));
+            (line, path, message)
+        }
+        Err(other) => panic!("unexpected error {other}"),
+    }
+}
+
+fn line_of(text: &str, needle: &str) -> u64 {
+    text.lines().position(|l| l.contains(needle)).expect("needle") as u64 + 1
+}
+
+#[test]
+fn the_shipped_experiment_parses_and_expands() {
+    let exp = Experiment::parse(Path::new("wave_tracking.yaml"), GOOD).unwrap();
+    let full = exp.expand(None).unwrap();
+    // 2 waves × 3 variants × 5 seeds + 2 waves × 2 regularisers × 7 λ_T × 1 seed.
+    assert_eq!(full.len(), 30 + 28);
+    let smoke = exp.expand(Some("smoke")).unwrap();
+    assert_eq!(smoke.len(), 6 + 8);
+    assert!(smoke.iter().all(|r| r.steps == 3000 && r.seed == 0));
+    let ids: std::collections::BTreeSet<_> = full.iter().map(|r| &r.id).collect();
+    assert_eq!(ids.len(), full.len(), "run ids must be unique");
+}
+
+#[test]
+fn unknown_key() {
+    let text = GOOD.replacen("  steps: 20000", "  stepz: 20000", 1);
+    let (line, path, message) = parse_err(&text);
+    assert_eq!(line, line_of(&text, "stepz"));
+    assert_eq!(path, "defaults.stepz");
+    assert!(message.contains("unknown field `stepz`"), "{message}");
+}
+
+#[test]
+fn wrong_type() {
+    let text = GOOD.replacen("  steps: 20000", "  steps: many", 1);
+    let (line, path, message) = parse_err(&text);
+    assert_eq!(line, line_of(&text, "steps: many"));
+    assert_eq!(path, "defaults.steps");
+    assert!(message.contains("u64"), "{message}");
+}
+
+#[test]
+fn unknown_task() {
+    let text = GOOD.replacen("tasks: [wave_square, wave_cosine]", "tasks: [wave_square, wave_sine]", 1);
+    let (line, path, message) = parse_err(&text);
+    assert_eq!(line, line_of(&text, "wave_sine"));
+    assert_eq!(path, "groups.main.tasks[1]");
+    assert!(message.contains("unknown variant `wave_sine`") && message.contains("wave_cosine"), "{message}");
+}
+
+#[test]
+fn unknown_algorithm() {
+    let text = GOOD.replacen("algorithms: [sac]", "algorithms: [sac, ppo]", 1);
+    let (line, path, message) = parse_err(&text);
+    assert_eq!(line, line_of(&text, "ppo"));
+    assert_eq!(path, "groups.main.algorithms[1]");
+    assert!(message.contains("unknown variant `ppo`"), "{message}");
+}
+
+#[test]
+fn algorithm_not_implemented_yet_is_refused_by_name() {
+    let text = GOOD.replacen("algorithms: [sac]", "algorithms: [sac, d4pg]", 1);
+    let (line, path, message) = parse_err(&text);
+    assert_eq!(line, line_of(&text, "d4pg"));
+    assert_eq!(path, "groups.main.algorithms[1]");
+    assert!(message.contains("`d4pg` is not implemented"), "{message}");
+}
+
+#[test]
+fn unknown_regulariser_option() {
+    let text = GOOD.replacen("normalisation: tanh", "normalisation: tan", 1);
+    let (_, path, message) = parse_err(&text);
+    assert_eq!(path, "defaults.grad_caps.normalisation");
+    assert!(message.contains("`tan`") && message.contains("divide"), "{message}");
+}
+
+#[test]
+fn table_naming_a_missing_group() {
+    let text = GOOD.replacen("    group: main\n    metric: score", "    group: mian\n    metric: score", 1);
+    let (_, path, message) = parse_err(&text);
+    assert_eq!(path, "tables.wave_reward.group");
+    assert!(message.contains("no group named `mian`"), "{message}");
+}
+
+#[test]
+fn unknown_profile() {
+    let exp = Experiment::parse(Path::new("x.yaml"), GOOD).unwrap();
+    let err = exp.expand(Some("tiny")).unwrap_err().to_string();
+    assert!(err.contains("x.yaml") && err.contains("no profile named `tiny`") && err.contains("smoke"), "{err}");
+}
+
+#[test]
+fn cli_exits_non_zero_with_a_located_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = GOOD.replacen("  eval_every: 2000", "  eval_every: 2000\n  evaluation: 3", 1);
+    std::fs::write(dir.path().join("bad.yaml"), &text).unwrap();
+    let out = common::run(&["plan", "bad.yaml"], dir.path());
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = line_of(&text, "evaluation: 3");
+    assert!(err.contains(&format!("bad.yaml:{line}:")), "{err}");
+    assert!(err.contains("`defaults.evaluation`"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+
+    let out = common::run(&["run", "no_such_file.yaml"], dir.path());
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot read experiment file no_such_file.yaml") && err.contains("No such file"), "{err}");
+}

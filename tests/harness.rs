@@ -1,0 +1,107 @@
+//! The harness end to end through the CLI: determinism of result files,
+//! resuming an interrupted sweep, and the report.
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn result_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.ends_with(".timing.json") {
+            out.insert(name, std::fs::read(&p).unwrap());
+        }
+    }
+    out
+}
+
+fn run_ok(args: &[&str], cwd: &Path) -> String {
+    let out = common::run(args, cwd);
+    assert!(out.status.success(), "bench-suite {args:?} failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn same_yaml_and_seed_give_identical_result_files() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 600)).unwrap();
+    // Once with two runs in parallel, once one at a time: scheduling must not matter.
+    run_ok(&["run", "tiny.yaml", "--jobs", "2", "--results", "a", "--quiet"], dir.path());
+    run_ok(&["run", "tiny.yaml", "--jobs", "1", "--results", "b", "--quiet"], dir.path());
+    let a = result_files(&dir.path().join("a/tiny"));
+    let b = result_files(&dir.path().join("b/tiny"));
+    assert_eq!(a.len(), 6);
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (name, bytes) in &a {
+        assert!(bytes == &b[name], "{name} differs between the two sweeps");
+    }
+    // Different seeds do give different results.
+    assert_ne!(a["main-wave_cosine-sac-vanilla-s0.json"], a["main-wave_cosine-sac-vanilla-s1.json"]);
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_and_a_changed_spec_reruns() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    let out = run_ok(&["run", "tiny.yaml", "--profile", "smoke", "--results", "r", "--quiet"], dir.path());
+    assert!(out.contains("3 runs completed, 0 already complete"), "{out}");
+    let folder = dir.path().join("r/tiny");
+    // Simulate an interruption: one result lost, plus a stray temporary file.
+    std::fs::remove_file(folder.join("main-wave_cosine-sac-caps-s0.json")).unwrap();
+    std::fs::write(folder.join(".tmpXYZ"), b"half").unwrap();
+    let before = std::fs::read(folder.join("main-wave_cosine-sac-vanilla-s0.json")).unwrap();
+    let out = run_ok(&["run", "tiny.yaml", "--profile", "smoke", "--results", "r", "--quiet"], dir.path());
+    assert!(out.contains("1 runs completed, 2 already complete"), "{out}");
+    assert_eq!(before, std::fs::read(folder.join("main-wave_cosine-sac-vanilla-s0.json")).unwrap());
+    // Every result file is whole JSON; no temporary file of ours is left.
+    for e in std::fs::read_dir(&folder).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "json") {
+            serde_json::from_slice::<serde_json::Value>(&std::fs::read(&p).unwrap()).unwrap();
+        }
+    }
+    // The same ids with another spec (the full profile) are not "complete".
+    let out = run_ok(&["run", "tiny.yaml", "--results", "r", "--quiet"], dir.path());
+    assert!(out.contains("6 runs completed, 0 already complete"), "{out}");
+}
+
+#[test]
+fn plan_lists_every_run_with_a_cost() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    let out = run_ok(&["plan", "tiny.yaml"], dir.path());
+    for id in ["main-wave_cosine-sac-vanilla-s0", "main-wave_cosine-sac-grad_caps-s1"] {
+        assert!(out.contains(id), "{out}");
+    }
+    assert!(out.contains("6 runs; estimated"), "{out}");
+}
+
+#[test]
+fn report_writes_tables_figures_and_readme_beside_the_paper() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir_all(d.join("experiments")).unwrap();
+    std::fs::create_dir_all(d.join("paper")).unwrap();
+    std::fs::write(d.join("experiments/tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    std::fs::write(
+        d.join("paper/tiny.yaml"),
+        "source: test\nvalues:\n  - {table: tiny_reward, task: wave_cosine, algorithm: sac, regulariser: grad_caps, mean: -14.2, std: 1.8}\n",
+    )
+    .unwrap();
+    run_ok(&["run", "experiments/tiny.yaml", "--results", "r", "--quiet"], d);
+    let out = run_ok(&["report", "--results", "r", "--out", "out", "--experiments", "experiments", "--paper", "paper"], d);
+    assert!(out.contains("6 runs read"), "{out}");
+    let tex = std::fs::read_to_string(d.join("out/tables/tiny_reward.tex")).unwrap();
+    assert!(tex.contains("\\toprule") && tex.contains("\\bottomrule") && tex.contains("Grad-CAPS"), "{tex}");
+    assert!(tex.contains("\\textbf{-14.20 $\\pm$ 1.80}"), "the paper's number, best of its column:\n{tex}");
+    let md = std::fs::read_to_string(d.join("out/README.md")).unwrap();
+    assert!(md.contains("| Vanilla |") && md.contains("-14.20 ± 1.80"), "{md}");
+    for f in ["tiny_tracking.png", "tiny_tracking.svg", "tiny_curves.png", "tiny_curves.svg"] {
+        let len = std::fs::metadata(d.join("out/figures").join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 1000, "{f} missing or empty");
+    }
+    let png = std::fs::read(d.join("out/figures/tiny_tracking.png")).unwrap();
+    assert_eq!(&png[..4], b"\x89PNG");
+}

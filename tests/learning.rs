@@ -1,0 +1,40 @@
+//! Learning against a threshold: SAC on the wave task, on a small budget,
+//! must beat the zero-action policy by a clear margin — with each regulariser.
+use std::path::Path;
+
+use bench_suite::config::Experiment;
+use bench_suite::runner;
+
+const YAML: &str = r#"
+experiment: learning_test
+defaults:
+  steps: 3000
+  learning_starts: 500
+  eval_every: 500
+  eval_episodes: 5
+  sac: {hidden: [64, 64], batch_size: 128}
+groups:
+  main:
+    tasks: [wave_cosine, wave_square]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0]
+"#;
+
+#[test]
+fn sac_beats_the_zero_action_policy_on_both_waves() {
+    tch::set_num_threads(1);
+    let exp = Experiment::parse(Path::new("learning_test.yaml"), YAML).unwrap();
+    let mut report = Vec::new();
+    for spec in exp.expand(None).unwrap() {
+        let zero = runner::zero_action_return(&spec);
+        let result = runner::train(&spec, &|_| {}).unwrap();
+        let score = result.best.return_mean;
+        report.push(format!("{}: score {score:.1} vs zero-action {zero:.1}", spec.id));
+        // The zero action scores about −127 (cosine) and −200 (square) per
+        // 200-step episode; a policy that follows the wave scores above −40.
+        assert!(zero < -100.0, "{}", report.join("\n"));
+        assert!(score > zero * 0.3, "not learning:\n{}", report.join("\n"));
+    }
+    eprintln!("{}", report.join("\n"));
+}
