@@ -4,10 +4,11 @@
 #
 # The paper gives no budget, network size or task constants for this toy task.
 # Chosen here: 20k environment steps (100 episodes of 200 steps), 1k random
-# warm-up steps, evaluation every 2k steps on 10 episodes, 64×64 networks (the
-# state has 2 dimensions and the action 1; 256×256 gave no better returns in
-# trials and costs 4× the time). The task's constants are WaveParams'
-# defaults (envs/src/wave.rs), spelled out below.
+# warm-up steps, evaluation every 2k steps on 10 episodes, and 64×64 networks
+# (the state has 2 dimensions and the action 1; SAC's standard 256×256 would
+# cost several times the update time and was not tried for these tables).
+# The task's constants are WaveParams' defaults (envs/src/wave.rs), spelled
+# out below.
 experiment: wave_tracking
 description: >
   Trajectory tracking of a square and a cosine wave with SAC (paper §IV, Table

@@ -22,9 +22,10 @@ use crate::runner;
 /// machine kind: 23 ms for the 0.60 GFLOP update of SETUP-FACTS.md
 /// (obs 24, act 6, 256×256, batch 256).
 pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
-/// Fixed libtorch overhead per update (op dispatch, allocation), measured on
-/// the wave task's 64×64 networks where the FLOPs are negligible.
-pub const UPDATE_OVERHEAD_SECONDS: f64 = 1.2e-3;
+/// Fixed libtorch overhead per update (op dispatch, allocation). With it the
+/// model gives 2.6 ms for the wave task's Grad-CAPS update (64×64, batch
+/// 256), where the smoke profile measured about 2.4 ms (2 runs in parallel).
+pub const UPDATE_OVERHEAD_SECONDS: f64 = 0.5e-3;
 
 /// Estimated seconds one run takes on one core.
 pub fn estimated_seconds(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
