@@ -79,8 +79,8 @@ rm -rf "$deps/fonts" "$deps/mpl" && mkdir -p "$deps/fonts"
 unzip_into "$wheels"/matplotlib-"$MATPLOTLIB"-*.whl "$deps/mpl" 'matplotlib/mpl-data/fonts/ttf/DejaVuSans.ttf'
 mv "$deps/mpl/matplotlib/mpl-data/fonts/ttf/DejaVuSans.ttf" "$deps/fonts/" && rm -rf "$deps/mpl"
 
-# The wheels are only a download cache; drop the big one to keep disk use down.
-rm -f "$wheels"/torch-*.whl
+# The wheels are only a download cache (pip keeps its own): drop them.
+rm -rf "$wheels"
 rm -f "$deps"/.stamp-*
 touch "$stamp"
 echo "setup: done in $(( $(date +%s) - start )) s; .deps uses $(du -sh "$deps" | cut -f1)"

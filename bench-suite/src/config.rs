@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use indexmap::IndexMap;
 use serde_saphyr::Spanned;
 
-use crate::agents::{AlgorithmConfig, AlgorithmKind, SacConfig};
+use crate::agents::{AlgorithmConfig, AlgorithmKind, D4pgConfig, DdpgConfig, SacConfig, Td3Config};
 use crate::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
 use envs::{TaskId, TaskParams};
 
@@ -93,6 +93,12 @@ pub struct RunSettings {
     pub device: DeviceKind,
     /// SAC hyperparameters.
     pub sac: SacConfig,
+    /// TD3 hyperparameters.
+    pub td3: Td3Config,
+    /// DDPG hyperparameters.
+    pub ddpg: DdpgConfig,
+    /// D4PG hyperparameters.
+    pub d4pg: D4pgConfig,
     /// CAPS parameters.
     pub caps: CapsConfig,
     /// Grad-CAPS parameters.
@@ -112,6 +118,9 @@ impl Default for RunSettings {
             record_episodes: 1,
             device: DeviceKind::Cpu,
             sac: SacConfig::default(),
+            td3: Td3Config::default(),
+            ddpg: DdpgConfig::default(),
+            d4pg: D4pgConfig::default(),
             caps: CapsConfig::default(),
             grad_caps: GradCapsConfig::default(),
             tasks: TaskParams::default(),
@@ -374,7 +383,7 @@ impl Experiment {
                         Some(&a.referenced),
                         format!("groups.{name}.algorithms[{i}]"),
                         format!(
-                            "algorithm `{}` is not implemented in this suite yet (implemented: sac); remove it from the group",
+                            "algorithm `{}` is not implemented in this suite yet; remove it from the group",
                             a.value.name()
                         ),
                     ));
@@ -454,7 +463,9 @@ impl Experiment {
         };
         let algorithm = match alg {
             AlgorithmKind::Sac => AlgorithmConfig::Sac(s.sac.clone()),
-            other => unreachable!("validate() refuses {other:?}"),
+            AlgorithmKind::Td3 => AlgorithmConfig::Td3(s.td3.clone()),
+            AlgorithmKind::Ddpg => AlgorithmConfig::Ddpg(s.ddpg.clone()),
+            AlgorithmKind::D4pg => AlgorithmConfig::D4pg(s.d4pg.clone()),
         };
         let lambda_part = lambda.map(|l| format!("-lt{l}")).unwrap_or_default();
         RunSpec {

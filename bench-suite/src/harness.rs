@@ -27,27 +27,40 @@ pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
 /// 256), where the smoke profile measured about 2.4 ms (2 runs in parallel).
 pub const UPDATE_OVERHEAD_SECONDS: f64 = 0.5e-3;
 
-/// Estimated seconds one run takes on one core.
-pub fn estimated_seconds(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
-    let AlgorithmConfig::Sac(c) = &spec.algorithm;
+/// FLOPs of one gradient update of `spec`'s algorithm (forward and backward
+/// passes, as the agents compute them).
+pub fn update_flops(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
     let layers = |input: usize, output: usize| {
         let mut sizes = vec![input as f64];
-        sizes.extend(c.hidden.iter().map(|&h| h as f64));
+        sizes.extend(spec.algorithm.hidden().iter().map(|&h| h as f64));
         sizes.push(output as f64);
         sizes.windows(2).map(|w| 2.0 * w[0] * w[1]).sum::<f64>()
     };
-    let actor = layers(obs_dim, 2 * act_dim);
-    let critic = layers(obs_dim + act_dim, 1);
-    // Forward + backward passes of one update (see agents/sac.rs): target
-    // (A + 2C), critic step (6C), actor step (3A + 4C), regulariser (3kA).
+    // (actor outputs, critic outputs, critics trained, critics in the actor loss, actor steps per update)
+    let (actor_out, critic_out, critics, in_actor_loss, actor_rate) = match &spec.algorithm {
+        AlgorithmConfig::Sac(_) => (2 * act_dim, 1, 2.0, 2.0, 1.0),
+        AlgorithmConfig::Td3(c) => (act_dim, 1, 2.0, 1.0, 1.0 / c.policy_delay.max(1) as f64),
+        AlgorithmConfig::Ddpg(_) => (act_dim, 1, 1.0, 1.0, 1.0),
+        AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 1.0, 1.0),
+    };
+    let a = layers(obs_dim, actor_out);
+    let c = layers(obs_dim + act_dim, critic_out);
     let k = match spec.regulariser.kind() {
         crate::regularisers::RegulariserKind::Vanilla => 0.0,
         crate::regularisers::RegulariserKind::Caps => 2.0,
         crate::regularisers::RegulariserKind::GradCaps => 3.0,
     };
-    let flops = c.batch_size as f64 * (4.0 * actor + 12.0 * critic + 3.0 * k * actor);
+    // Target (A + nC), critic step (3nC: forward, input and weight gradients),
+    // actor step (A forward + 2A backward, critics forward and input-gradient
+    // only: 2mC), regulariser (k extra actor batches, forward and backward: 3kA).
+    let per_sample = a + critics * c + 3.0 * critics * c + actor_rate * (3.0 * a + 2.0 * in_actor_loss * c + 3.0 * k * a);
+    spec.algorithm.batch_size() as f64 * per_sample
+}
+
+/// Estimated seconds one run takes on one core.
+pub fn estimated_seconds(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
     let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
-    updates * (flops / CPU_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS)
+    updates * (update_flops(spec, obs_dim, act_dim) / CPU_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS)
 }
 
 /// A planned run and its estimated cost.

@@ -108,6 +108,156 @@ pub fn first_row(t: &Tensor) -> Vec<f64> {
     Vec::<f64>::try_from(t.to_kind(Kind::Double).flatten(0, -1)).expect("a float tensor")
 }
 
+/// Maps the unit box `[−1, 1]^d` onto an environment's action bounds.
+#[derive(Debug)]
+pub struct ActionScale {
+    /// Half-range `(high − low)/2`, `[1, d]`.
+    pub scale: Tensor,
+    /// Centre `(high + low)/2`, `[1, d]`.
+    pub bias: Tensor,
+    /// Lower bounds, `[1, d]`.
+    pub low: Tensor,
+    /// Upper bounds, `[1, d]`.
+    pub high: Tensor,
+}
+
+impl ActionScale {
+    /// The scale for bounds `[low, high]`.
+    pub fn new(low: &[f64], high: &[f64], device: Device) -> Self {
+        let row = |v: Vec<f64>| {
+            let v: Vec<f32> = v.into_iter().map(|x| x as f32).collect();
+            Tensor::from_slice(&v).reshape([1, low.len() as i64]).to_device(device)
+        };
+        let zip = |f: fn(f64, f64) -> f64| low.iter().zip(high).map(|(l, h)| f(*l, *h)).collect::<Vec<_>>();
+        Self { scale: row(zip(|l, h| (h - l) / 2.0)), bias: row(zip(|l, h| (h + l) / 2.0)), low: row(low.to_vec()), high: row(high.to_vec()) }
+    }
+
+    /// `unit · scale + bias`.
+    pub fn apply(&self, unit: &Tensor) -> Tensor {
+        unit * &self.scale + &self.bias
+    }
+
+    /// `x` clamped into the bounds.
+    pub fn clamp(&self, x: &Tensor) -> Tensor {
+        x.maximum(&self.low).minimum(&self.high)
+    }
+
+    /// Number of action dimensions.
+    pub fn dim(&self) -> i64 {
+        self.scale.size()[1]
+    }
+}
+
+/// A deterministic actor `π(s) = tanh(MLP(s))` scaled to the action bounds
+/// (TD3, DDPG, D4PG).
+#[derive(Debug)]
+pub struct DeterministicActor {
+    net: Mlp,
+    /// The action bounds.
+    pub bounds: ActionScale,
+}
+
+impl DeterministicActor {
+    /// Builds the actor under `path`.
+    pub fn new(path: &nn::Path<'_>, obs_dim: i64, hidden: &[i64], bounds: ActionScale, rng: &mut RunRng) -> Self {
+        Self { net: Mlp::new(path, obs_dim, hidden, bounds.dim(), rng), bounds }
+    }
+
+    /// The action in environment units.
+    pub fn forward(&self, obs: &Tensor) -> Tensor {
+        self.bounds.apply(&self.net.forward(obs).tanh())
+    }
+}
+
+/// A state-action value network `Q(s, a)` with `outputs` heads (1, or the
+/// atoms of a distributional critic).
+#[derive(Debug)]
+pub struct Critic {
+    net: Mlp,
+}
+
+impl Critic {
+    /// Builds the critic under `path`.
+    pub fn new(path: &nn::Path<'_>, obs_dim: i64, act_dim: i64, hidden: &[i64], outputs: i64, rng: &mut RunRng) -> Self {
+        Self { net: Mlp::new(path, obs_dim + act_dim, hidden, outputs, rng) }
+    }
+
+    /// `Q(s, a)`, `[B, outputs]`.
+    pub fn forward(&self, obs: &Tensor, action: &Tensor) -> Tensor {
+        self.net.forward(&Tensor::cat(&[obs, action], -1))
+    }
+}
+
+/// Two critics, as SAC and TD3 use against overestimation.
+#[derive(Debug)]
+pub struct TwinCritic {
+    /// `Q₁`.
+    pub q1: Critic,
+    /// `Q₂`.
+    pub q2: Critic,
+}
+
+impl TwinCritic {
+    /// Both critics, under `vs`'s `q1` and `q2`.
+    pub fn new(vs: &nn::VarStore, obs_dim: i64, act_dim: i64, hidden: &[i64], rng: &mut RunRng) -> Self {
+        let root = vs.root();
+        Self { q1: Critic::new(&(&root / "q1"), obs_dim, act_dim, hidden, 1, rng), q2: Critic::new(&(&root / "q2"), obs_dim, act_dim, hidden, 1, rng) }
+    }
+
+    /// `(Q₁(s, a), Q₂(s, a))`.
+    pub fn forward(&self, obs: &Tensor, action: &Tensor) -> (Tensor, Tensor) {
+        (self.q1.forward(obs, action), self.q2.forward(obs, action))
+    }
+}
+
+/// A network and its target copy, each in its own variable store.
+pub struct WithTarget<N> {
+    /// The online network.
+    pub online: N,
+    /// Its variables.
+    pub vs: nn::VarStore,
+    /// The target network (frozen; moved by [`WithTarget::soft_update`]).
+    pub target: N,
+    /// Its variables.
+    pub target_vs: nn::VarStore,
+}
+
+impl<N> WithTarget<N> {
+    /// Builds the online network and a target initialised to the same values.
+    pub fn new(device: Device, rng: &mut RunRng, build: impl Fn(&nn::VarStore, &mut RunRng) -> N) -> Result<Self, tch::TchError> {
+        let vs = nn::VarStore::new(device);
+        let online = build(&vs, rng);
+        let mut target_vs = nn::VarStore::new(device);
+        let target = build(&target_vs, rng);
+        target_vs.copy(&vs)?;
+        target_vs.freeze();
+        Ok(Self { online, vs, target, target_vs })
+    }
+
+    /// `target ← τ·online + (1 − τ)·target`.
+    pub fn soft_update(&mut self, tau: f64) {
+        soft_update(&mut self.target_vs, &self.vs, tau);
+    }
+}
+
+/// Re-draws the variables of layer `layer` (e.g. `l2`) of `vs` from
+/// `U(−bound, bound)` — the small final-layer initialisation of DDPG.
+pub fn reinit_uniform(vs: &nn::VarStore, layer: &str, bound: f64, rng: &mut RunRng) {
+    let prefix = format!("{layer}.");
+    let mut vars: Vec<(String, Tensor)> = vs.variables().into_iter().filter(|(n, _)| n.starts_with(&prefix)).collect();
+    vars.sort_by(|a, b| a.0.cmp(&b.0));
+    tch::no_grad(|| {
+        for (_, mut t) in vars {
+            t.copy_(&uniform(&t.size(), bound, rng));
+        }
+    });
+}
+
+/// Mean-squared error, averaged over the batch.
+pub fn mse(x: &Tensor, target: &Tensor) -> Tensor {
+    x.mse_loss(target, tch::Reduction::Mean)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

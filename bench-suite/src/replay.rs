@@ -2,9 +2,12 @@
 //!
 //! Grad-CAPS needs `(s_{t−1}, s_t, s_{t+1})` from one episode. Each stored
 //! transition `t` carries `(s_t, a_t, r_t, s_{t+1}, terminated_t)` plus its
-//! episode id and step index; a triple is valid when slot `t−1` still holds
-//! step `t−1` of the same episode. So no triple crosses an episode boundary,
-//! nor the ring buffer's overwrite point.
+//! episode id, step index and links to the slots of steps `t−1` and `t+1`;
+//! a triple (or an n-step window) is valid only while the linked slots still
+//! hold those steps of the same episode. So none crosses an episode boundary,
+//! nor the ring buffer's overwrite point — also when several actors'
+//! episodes are interleaved in the buffer (each actor pushes on its own
+//! stream).
 use rand::Rng;
 use tch::{Device, Tensor};
 
@@ -20,6 +23,8 @@ pub struct Transition<'a> {
     pub next_obs: &'a [f64],
     /// Whether `s_{t+1}` is terminal (truncation is not).
     pub terminated: bool,
+    /// Whether a time limit ended the episode at `s_{t+1}`.
+    pub truncated: bool,
     /// Whether this is the first transition of its episode.
     pub first_in_episode: bool,
 }
@@ -50,12 +55,17 @@ pub struct ReplayBuffer {
     actions: Vec<f32>,
     rewards: Vec<f32>,
     terminated: Vec<f32>,
+    ended: Vec<bool>,
     episode: Vec<u64>,
     step: Vec<u64>,
+    prev_slot: Vec<Option<usize>>,
+    next_slot: Vec<Option<usize>>,
     len: usize,
     head: usize,
-    current_episode: u64,
-    current_step: u64,
+    episodes_started: u64,
+    /// Per stream: (episode id, next step index, last slot written).
+    streams: Vec<(u64, u64, Option<usize>)>,
+    priorities: Option<PrioritySampler>,
 }
 
 impl ReplayBuffer {
@@ -71,12 +81,32 @@ impl ReplayBuffer {
             actions: vec![0.0; capacity * act_dim],
             rewards: vec![0.0; capacity],
             terminated: vec![0.0; capacity],
+            ended: vec![false; capacity],
             episode: vec![0; capacity],
             step: vec![0; capacity],
+            prev_slot: vec![None; capacity],
+            next_slot: vec![None; capacity],
             len: 0,
             head: 0,
-            current_episode: 0,
-            current_step: 0,
+            episodes_started: 0,
+            streams: Vec::new(),
+            priorities: None,
+        }
+    }
+
+    /// Switches to proportional prioritised sampling (Schaul et al. 2016)
+    /// for [`ReplayBuffer::sample_n_step`]; new transitions get the largest
+    /// priority seen so far.
+    pub fn enable_priorities(&mut self, config: PriorityConfig) {
+        self.priorities = Some(PrioritySampler::new(self.capacity, config));
+    }
+
+    /// Sets the priorities of sampled slots (e.g. to their losses).
+    pub fn update_priorities(&mut self, slots: &[usize], values: &[f64]) {
+        if let Some(p) = &mut self.priorities {
+            for (&i, &v) in slots.iter().zip(values) {
+                p.set(i, v);
+            }
         }
     }
 
@@ -92,10 +122,20 @@ impl ReplayBuffer {
 
     /// Stores one transition, overwriting the oldest when full.
     pub fn push(&mut self, t: &Transition<'_>) {
-        if t.first_in_episode {
-            self.current_episode += 1;
-            self.current_step = 0;
+        self.push_stream(0, t);
+    }
+
+    /// Stores one transition of actor `stream`; each stream's transitions
+    /// must come in episode order, but streams may interleave freely.
+    pub fn push_stream(&mut self, stream: usize, t: &Transition<'_>) {
+        if self.streams.len() <= stream {
+            self.streams.resize(stream + 1, (0, 0, None));
         }
+        if t.first_in_episode || self.streams[stream].2.is_none() {
+            self.episodes_started += 1;
+            self.streams[stream] = (self.episodes_started, 0, None);
+        }
+        let (episode, step, last) = self.streams[stream];
         let i = self.head;
         let (o, a) = (self.obs_dim, self.act_dim);
         copy_f32(&mut self.obs[i * o..(i + 1) * o], t.obs);
@@ -103,23 +143,25 @@ impl ReplayBuffer {
         copy_f32(&mut self.actions[i * a..(i + 1) * a], t.action);
         self.rewards[i] = t.reward as f32;
         self.terminated[i] = if t.terminated { 1.0 } else { 0.0 };
-        self.episode[i] = self.current_episode;
-        self.step[i] = self.current_step;
-        self.current_step += 1;
+        self.ended[i] = t.terminated || t.truncated;
+        self.episode[i] = episode;
+        self.step[i] = step;
+        self.prev_slot[i] = last;
+        self.next_slot[i] = None;
+        if let Some(p) = last {
+            self.next_slot[p] = Some(i);
+        }
+        self.streams[stream] = (episode, step + 1, Some(i));
+        if let Some(p) = &mut self.priorities {
+            p.set_max(i);
+        }
         self.head = (self.head + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
     }
 
     /// The slot holding step `t−1` of slot `i`'s episode, if it is still stored.
     fn previous_of(&self, i: usize) -> Option<usize> {
-        if self.step[i] == 0 || self.len < 2 {
-            return None;
-        }
-        let oldest = if self.len < self.capacity { 0 } else { self.head };
-        if i == oldest {
-            return None;
-        }
-        let p = (i + self.capacity - 1) % self.capacity;
+        let p = self.prev_slot[i]?;
         (self.episode[p] == self.episode[i] && self.step[p] + 1 == self.step[i]).then_some(p)
     }
 
@@ -147,24 +189,209 @@ impl ReplayBuffer {
     /// Samples a batch as tensors on `device`.
     pub fn sample(&self, batch_size: usize, with_prev: bool, rng: &mut impl Rng, device: Device) -> Batch {
         let idx = self.sample_indices(batch_size, with_prev, rng);
-        let (o, a) = (self.obs_dim, self.act_dim);
-        let gather = |src: &[f32], width: usize, pick: &dyn Fn(&(usize, Option<usize>)) -> usize| {
-            let mut v = Vec::with_capacity(idx.len() * width);
-            for k in &idx {
-                let i = pick(k);
-                v.extend_from_slice(&src[i * width..(i + 1) * width]);
+        self.gather(&idx, with_prev, device)
+    }
+}
+
+/// `Σ_{k<m} γ^k r_{t+k}` over the `m ≤ n` steps of one episode from a slot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NStepWindow {
+    /// The discounted reward sum.
+    pub ret: f64,
+    /// `γ^m` to bootstrap from `s_{t+m}`, or 0 when the episode terminated inside the window.
+    pub discount: f64,
+    /// The slot whose `next_obs` is `s_{t+m}`.
+    pub last: usize,
+}
+
+/// A batch for n-step (and possibly prioritised) learning.
+pub struct NStepBatch {
+    /// The one-step fields of the sampled slots (the regularisers use them).
+    pub batch: Batch,
+    /// n-step discounted reward sums, `[B, 1]`.
+    pub returns: Tensor,
+    /// `s_{t+m}`, `[B, obs]`.
+    pub bootstrap_obs: Tensor,
+    /// `γ^m`, or 0 after a terminal state, `[B, 1]`.
+    pub bootstrap_discount: Tensor,
+    /// The sampled slots (for priority updates).
+    pub slots: Vec<usize>,
+    /// Importance-sampling weights, normalised to a maximum of 1 (all 1
+    /// without priorities), `[B, 1]`.
+    pub weights: Tensor,
+}
+
+impl ReplayBuffer {
+    /// The slot holding the next step of slot `i`'s episode, if stored yet.
+    fn next_of(&self, i: usize) -> Option<usize> {
+        let j = self.next_slot[i]?;
+        (self.episode[j] == self.episode[i] && self.step[j] == self.step[i] + 1).then_some(j)
+    }
+
+    /// The n-step window starting at slot `i`, or `None` while the episode
+    /// has not yet produced `n` more steps (nor ended).
+    pub fn n_step_window(&self, i: usize, n: usize, gamma: f64) -> Option<NStepWindow> {
+        let (mut j, mut ret, mut g) = (i, 0.0, 1.0);
+        for k in 0..n.max(1) {
+            ret += g * self.rewards[j] as f64;
+            g *= gamma;
+            if self.terminated[j] > 0.5 {
+                return Some(NStepWindow { ret, discount: 0.0, last: j });
             }
-            Tensor::from_slice(&v).reshape([idx.len() as i64, width as i64]).to_device(device)
-        };
-        let cur = |k: &(usize, Option<usize>)| k.0;
-        Batch {
-            prev_obs: with_prev.then(|| gather(&self.obs, o, &|k| k.1.unwrap())),
-            obs: gather(&self.obs, o, &cur),
-            actions: gather(&self.actions, a, &cur),
-            rewards: gather(&self.rewards, 1, &cur),
-            next_obs: gather(&self.next_obs, o, &cur),
-            terminated: gather(&self.terminated, 1, &cur),
+            if self.ended[j] || k + 1 == n.max(1) {
+                return Some(NStepWindow { ret, discount: g, last: j });
+            }
+            j = self.next_of(j)?;
         }
+        unreachable!("the loop returns by its last step")
+    }
+
+    /// Samples `batch_size` slots with complete n-step windows (and, with
+    /// `with_prev`, a stored previous state), by priority when enabled.
+    pub fn sample_n_step(&self, batch_size: usize, n: usize, gamma: f64, with_prev: bool, rng: &mut impl Rng, device: Device) -> NStepBatch {
+        assert!(!self.is_empty(), "sampling from an empty replay buffer");
+        let valid = |i: usize| {
+            let prev = if with_prev { self.previous_of(i).map(Some) } else { Some(None) };
+            prev.and_then(|p| self.n_step_window(i, n, gamma).map(|w| (i, p, w)))
+        };
+        let mut picked = Vec::with_capacity(batch_size);
+        let mut probs = Vec::with_capacity(batch_size);
+        let mut tries = 0usize;
+        while picked.len() < batch_size {
+            tries += 1;
+            assert!(tries < 1000 * batch_size + 1000, "no transition with a complete n-step window");
+            let (i, p) = match &self.priorities {
+                Some(pr) => {
+                    // Stratified: one draw in each of `batch_size` equal slices of the total.
+                    let k = picked.len();
+                    let total = pr.total();
+                    let u = (k as f64 + rng.random::<f64>()) / batch_size as f64 * total;
+                    let i = pr.find(u).min(self.len - 1);
+                    (i, pr.get(i) / total)
+                }
+                None => (rng.random_range(0..self.len), 1.0 / self.len as f64),
+            };
+            if let Some(v) = valid(i) {
+                picked.push(v);
+                probs.push(p);
+            }
+        }
+        let weights: Vec<f32> = match &self.priorities {
+            Some(pr) => {
+                let w: Vec<f64> = probs.iter().map(|p| (self.len as f64 * p.max(1e-12)).powf(-pr.config.beta)).collect();
+                let max = w.iter().cloned().fold(f64::MIN_POSITIVE, f64::max);
+                w.iter().map(|x| (x / max) as f32).collect()
+            }
+            None => vec![1.0; picked.len()],
+        };
+        let idx: Vec<(usize, Option<usize>)> = picked.iter().map(|(i, p, _)| (*i, *p)).collect();
+        let batch = self.gather(&idx, with_prev, device);
+        let col = |v: Vec<f32>| Tensor::from_slice(&v).reshape([v.len() as i64, 1]).to_device(device);
+        let lasts: Vec<(usize, Option<usize>)> = picked.iter().map(|(_, _, w)| (w.last, None)).collect();
+        NStepBatch {
+            returns: col(picked.iter().map(|(_, _, w)| w.ret as f32).collect()),
+            bootstrap_discount: col(picked.iter().map(|(_, _, w)| w.discount as f32).collect()),
+            bootstrap_obs: self.gather_rows(&self.next_obs, self.obs_dim, &lasts, device),
+            slots: picked.iter().map(|(i, _, _)| *i).collect(),
+            weights: col(weights),
+            batch,
+        }
+    }
+
+    fn gather_rows(&self, src: &[f32], width: usize, idx: &[(usize, Option<usize>)], device: Device) -> Tensor {
+        let mut v = Vec::with_capacity(idx.len() * width);
+        for &(i, _) in idx {
+            v.extend_from_slice(&src[i * width..(i + 1) * width]);
+        }
+        Tensor::from_slice(&v).reshape([idx.len() as i64, width as i64]).to_device(device)
+    }
+
+    fn gather(&self, idx: &[(usize, Option<usize>)], with_prev: bool, device: Device) -> Batch {
+        let (o, a) = (self.obs_dim, self.act_dim);
+        let prev: Vec<(usize, Option<usize>)> = idx.iter().map(|k| (k.1.unwrap_or(k.0), None)).collect();
+        Batch {
+            prev_obs: with_prev.then(|| self.gather_rows(&self.obs, o, &prev, device)),
+            obs: self.gather_rows(&self.obs, o, idx, device),
+            actions: self.gather_rows(&self.actions, a, idx, device),
+            rewards: self.gather_rows(&self.rewards, 1, idx, device),
+            next_obs: self.gather_rows(&self.next_obs, o, idx, device),
+            terminated: self.gather_rows(&self.terminated, 1, idx, device),
+        }
+    }
+}
+
+/// Parameters of prioritised replay.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PriorityConfig {
+    /// Priority exponent `α` (0: uniform).
+    pub alpha: f64,
+    /// Importance-sampling exponent `β` (1: full correction).
+    pub beta: f64,
+    /// Added to every priority so none is zero.
+    pub epsilon: f64,
+}
+
+impl Default for PriorityConfig {
+    fn default() -> Self {
+        Self { alpha: 0.6, beta: 0.4, epsilon: 1e-6 }
+    }
+}
+
+/// Proportional priorities `p_i^α` in a sum tree.
+#[derive(Debug, Clone)]
+struct PrioritySampler {
+    config: PriorityConfig,
+    leaves: usize,
+    tree: Vec<f64>,
+    max_priority: f64,
+}
+
+impl PrioritySampler {
+    fn new(capacity: usize, config: PriorityConfig) -> Self {
+        let leaves = capacity.next_power_of_two();
+        Self { config, leaves, tree: vec![0.0; 2 * leaves], max_priority: 1.0 }
+    }
+
+    fn total(&self) -> f64 {
+        self.tree[1]
+    }
+
+    fn get(&self, i: usize) -> f64 {
+        self.tree[self.leaves + i]
+    }
+
+    fn set_raw(&mut self, i: usize, value: f64) {
+        let mut k = self.leaves + i;
+        self.tree[k] = value;
+        while k > 1 {
+            k /= 2;
+            self.tree[k] = self.tree[2 * k] + self.tree[2 * k + 1];
+        }
+    }
+
+    fn set(&mut self, i: usize, priority: f64) {
+        let p = priority.abs() + self.config.epsilon;
+        self.max_priority = self.max_priority.max(p);
+        self.set_raw(i, p.powf(self.config.alpha));
+    }
+
+    fn set_max(&mut self, i: usize) {
+        self.set_raw(i, self.max_priority.powf(self.config.alpha));
+    }
+
+    /// The leaf where the prefix sum reaches `u`.
+    fn find(&self, mut u: f64) -> usize {
+        let mut k = 1;
+        while k < self.leaves {
+            if u < self.tree[2 * k] || self.tree[2 * k + 1] == 0.0 {
+                k *= 2;
+            } else {
+                u -= self.tree[2 * k];
+                k = 2 * k + 1;
+            }
+        }
+        k - self.leaves
     }
 }
 
@@ -192,6 +419,7 @@ mod tests {
                     reward: 0.0,
                     next_obs: &next,
                     terminated: s + 1 == len,
+                    truncated: false,
                     first_in_episode: s == 0,
                 });
             }
@@ -234,5 +462,106 @@ mod tests {
         assert!(idx.iter().all(|&(i, p)| i == 4 && p == Some(3)));
         let all: std::collections::BTreeSet<_> = rb.sample_indices(200, false, &mut rng).into_iter().map(|k| k.0).collect();
         assert_eq!(all.len(), 5);
+    }
+
+    /// Episodes A (rewards 1, 2, 3, terminal), B (10, 20, truncated), C (5, 6, still running).
+    fn three_episodes() -> ReplayBuffer {
+        let mut rb = ReplayBuffer::new(100, 1, 1);
+        let eps: [(&[f64], bool, bool); 3] = [(&[1.0, 2.0, 3.0], true, false), (&[10.0, 20.0], false, true), (&[5.0, 6.0], false, false)];
+        for (rewards, term, trunc) in eps {
+            for (k, &r) in rewards.iter().enumerate() {
+                let last = k + 1 == rewards.len();
+                rb.push(&Transition {
+                    obs: &[k as f64],
+                    action: &[0.0],
+                    reward: r,
+                    next_obs: &[k as f64 + 1.0],
+                    terminated: last && term,
+                    truncated: last && trunc,
+                    first_in_episode: k == 0,
+                });
+            }
+        }
+        rb
+    }
+
+    #[test]
+    fn n_step_returns_by_hand_across_episode_ends() {
+        let rb = three_episodes();
+        let w = |i, n| rb.n_step_window(i, n, 0.5);
+        // Terminal inside the window: no bootstrap.
+        assert_eq!(w(0, 5), Some(NStepWindow { ret: 1.0 + 0.5 * 2.0 + 0.25 * 3.0, discount: 0.0, last: 2 }));
+        assert_eq!(w(1, 5), Some(NStepWindow { ret: 2.0 + 0.5 * 3.0, discount: 0.0, last: 2 }));
+        // A full window: bootstrap with γ^n.
+        assert_eq!(w(0, 2), Some(NStepWindow { ret: 1.0 + 0.5 * 2.0, discount: 0.25, last: 1 }));
+        // Truncated inside the window: bootstrap from the last state with γ^m.
+        assert_eq!(w(3, 5), Some(NStepWindow { ret: 10.0 + 0.5 * 20.0, discount: 0.25, last: 4 }));
+        // Never into the next episode, and not before the running episode has n steps.
+        assert_eq!(w(5, 2), Some(NStepWindow { ret: 5.0 + 0.5 * 6.0, discount: 0.25, last: 6 }));
+        assert_eq!(w(5, 3), None);
+        assert_eq!(w(6, 1), Some(NStepWindow { ret: 6.0, discount: 0.5, last: 6 }));
+    }
+
+    #[test]
+    fn n_step_batches_bootstrap_from_the_window_end() {
+        let rb = three_episodes();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(0);
+        let b = rb.sample_n_step(64, 5, 0.5, false, &mut rng, Device::Cpu);
+        assert!(!b.slots.contains(&5) && !b.slots.contains(&6), "incomplete windows are not sampled");
+        let disc = Vec::<f32>::try_from(b.bootstrap_discount.flatten(0, -1)).unwrap();
+        for (slot, d) in b.slots.iter().zip(disc) {
+            // A terminates (slots 0–2); B is truncated at slot 4: γ² from slot 3, γ from slot 4.
+            let want = match slot {
+                0..=2 => 0.0,
+                3 => 0.25,
+                _ => 0.5,
+            };
+            assert_eq!(d, want, "slot {slot}");
+        }
+    }
+
+    #[test]
+    fn priorities_bias_sampling_and_weights_correct_it() {
+        let mut rb = filled(8, &[8]);
+        rb.enable_priorities(PriorityConfig { alpha: 1.0, beta: 1.0, epsilon: 0.0 });
+        // Slot 3 gets 10× the priority of the others.
+        rb.update_priorities(&[0, 1, 2, 3, 4, 5, 6, 7], &[1.0, 1.0, 1.0, 10.0, 1.0, 1.0, 1.0, 1.0]);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(1);
+        let mut hits = 0;
+        let mut total = 0;
+        for _ in 0..200 {
+            let b = rb.sample_n_step(17, 1, 0.9, false, &mut rng, Device::Cpu);
+            hits += b.slots.iter().filter(|&&s| s == 3).count();
+            total += b.slots.len();
+            let w = Vec::<f32>::try_from(b.weights.flatten(0, -1)).unwrap();
+            for (s, w) in b.slots.iter().zip(w) {
+                // w ∝ 1/P: the favoured slot is weighted down tenfold.
+                let want = if *s == 3 { 0.1 } else { 1.0 };
+                if b.slots.iter().any(|&x| x != 3) {
+                    assert!((w - want).abs() < 1e-5, "slot {s}: weight {w}");
+                }
+            }
+        }
+        let frac = hits as f64 / total as f64;
+        assert!((frac - 10.0 / 17.0).abs() < 0.03, "slot 3 drawn {frac}");
+    }
+
+    #[test]
+    fn interleaved_actors_keep_their_own_triples_and_windows() {
+        // Two actors push alternately; obs = [actor, step], reward = step.
+        let mut rb = ReplayBuffer::new(64, 2, 1);
+        for step in 0..10 {
+            for actor in 0..2 {
+                let obs = [actor as f64, step as f64];
+                let next = [actor as f64, step as f64 + 1.0];
+                rb.push_stream(actor, &Transition {
+                    obs: &obs, action: &[0.0], reward: step as f64, next_obs: &next,
+                    terminated: false, truncated: step == 9, first_in_episode: step == 0,
+                });
+            }
+        }
+        check_triples(&rb);
+        // Slot 4 is actor 0, step 2: rewards 2, 3, 4 with γ = 1, then bootstrap from actor 0's s_5.
+        assert_eq!(rb.n_step_window(4, 3, 1.0), Some(NStepWindow { ret: 9.0, discount: 1.0, last: 8 }));
     }
 }

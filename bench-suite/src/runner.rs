@@ -5,10 +5,11 @@
 //! (training-episode resets, exploration, learner), never from libtorch's
 //! global generator, so a run is a pure function of its [`RunSpec`].
 use std::collections::BTreeMap;
+use std::sync::mpsc;
 
 use rand::{Rng, RngCore};
 
-use crate::agents::{Agent, AlgorithmConfig, Sac};
+use crate::agents::{ActorCopy, ActorParams, Agent, AlgorithmConfig, D4pg, Ddpg, DistributedActing, Sac, Td3};
 use crate::config::RunSpec;
 use crate::metrics;
 use crate::nn::{RunRng, run_rng};
@@ -32,16 +33,12 @@ pub fn eval_seed(seed: u64, j: usize) -> u64 {
 pub fn make_agent(spec: &RunSpec, env: &dyn Env) -> anyhow::Result<Box<dyn Agent>> {
     let mut rng = run_rng(spec.seed, STREAM_INIT);
     let a = env.action_spec();
+    let (reg, obs, dev) = (spec.regulariser.clone(), env.observation_spec().dim(), spec.device.tch());
     Ok(match &spec.algorithm {
-        AlgorithmConfig::Sac(c) => Box::new(Sac::new(
-            c.clone(),
-            spec.regulariser.clone(),
-            env.observation_spec().dim(),
-            &a.low,
-            &a.high,
-            spec.device.tch(),
-            &mut rng,
-        )?),
+        AlgorithmConfig::Sac(c) => Box::new(Sac::new(c.clone(), reg, obs, &a.low, &a.high, dev, &mut rng)?),
+        AlgorithmConfig::Td3(c) => Box::new(Td3::new(c.clone(), reg, obs, &a.low, &a.high, dev, &mut rng)?),
+        AlgorithmConfig::Ddpg(c) => Box::new(Ddpg::new(c.clone(), reg, obs, &a.low, &a.high, dev, &mut rng)?),
+        AlgorithmConfig::D4pg(c) => Box::new(D4pg::new(c.clone(), reg, obs, &a.low, &a.high, dev, &mut rng)?),
     })
 }
 
@@ -98,6 +95,10 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
     let mut agent = make_agent(spec, env.as_ref())?;
     let act_spec = env.action_spec().clone();
     let mut replay = ReplayBuffer::new(spec.buffer_size.max(2), env.observation_spec().dim(), act_spec.dim());
+    agent.configure_replay(&mut replay);
+    if let Some(d) = agent.distributed_acting() {
+        return train_distributed(spec, agent, replay, d, progress);
+    }
 
     let mut env_rng = run_rng(spec.seed, STREAM_ENV);
     let mut explore_rng = run_rng(spec.seed, STREAM_EXPLORE);
@@ -123,6 +124,7 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
             reward: s.reward,
             next_obs: &s.obs,
             terminated: s.terminated,
+            truncated: s.truncated,
             first_in_episode: first,
         });
         episode_return += s.reward;
@@ -130,13 +132,14 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
             train_returns.push((step + 1, episode_return));
             episode_return = 0.0;
             obs = env.reset(env_rng.next_u64());
+            agent.episode_start();
             first = true;
         } else {
             obs = s.obs;
             first = false;
         }
         if step >= spec.learning_starts {
-            agent.update(&replay, &mut learn_rng);
+            agent.update(&mut replay, &mut learn_rng);
         }
         if (step + 1) % spec.eval_every.max(1) == 0 || step + 1 == spec.steps {
             let (point, traces) = evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, step + 1);
@@ -151,6 +154,142 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
         // A run of zero steps: evaluate the initial policy.
         evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, 0)
     });
+    Ok(RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve, best, trajectories, train_returns })
+}
+
+/// A transition an actor thread recorded.
+struct OwnedTransition {
+    obs: Vec<f64>,
+    action: Vec<f64>,
+    reward: f64,
+    next_obs: Vec<f64>,
+    terminated: bool,
+    truncated: bool,
+    first: bool,
+}
+
+/// What the learner asks of an actor thread for one round.
+struct ActorTask {
+    params: ActorParams,
+    steps: u64,
+    random: bool,
+}
+
+/// What an actor thread returns after a round.
+struct ActorOutput {
+    transitions: Vec<OwnedTransition>,
+    episode_returns: Vec<f64>,
+}
+
+/// One actor thread: its own environment (built here, so environments need
+/// not be `Send`), noise and RNG streams, acting with the latest parameters.
+fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, out: mpsc::Sender<ActorOutput>) {
+    tch::set_num_threads(1);
+    let mut env = envs::make(spec.task, &spec.task_params);
+    let act_spec = env.action_spec().clone();
+    let mut env_rng = run_rng(spec.seed, 100 + 2 * actor as u64);
+    let mut explore_rng = run_rng(spec.seed, 101 + 2 * actor as u64);
+    let mut obs = env.reset(env_rng.next_u64());
+    let mut first = true;
+    let mut episode_return = 0.0;
+    let mut policy: Option<ActorCopy> = None;
+    while let Ok(task) = tasks.recv() {
+        match &mut policy {
+            None => policy = Some(ActorCopy::new(&task.params)),
+            Some(p) => p.load(&task.params),
+        }
+        let p = policy.as_mut().expect("set above");
+        let mut transitions = Vec::with_capacity(task.steps as usize);
+        let mut episode_returns = Vec::new();
+        for _ in 0..task.steps {
+            let action = if task.random { uniform_action(&act_spec, &mut explore_rng) } else { act_spec.clip(&p.explore(&obs, &mut explore_rng)) };
+            let s = env.step(&action);
+            episode_return += s.reward;
+            let done = s.terminated || s.truncated;
+            transitions.push(OwnedTransition { obs: obs.clone(), action, reward: s.reward, next_obs: s.obs.clone(), terminated: s.terminated, truncated: s.truncated, first });
+            if done {
+                episode_returns.push(episode_return);
+                episode_return = 0.0;
+                obs = env.reset(env_rng.next_u64());
+                p.episode_start();
+                first = true;
+            } else {
+                obs = s.obs;
+                first = false;
+            }
+        }
+        if out.send(ActorOutput { transitions, episode_returns }).is_err() {
+            return;
+        }
+    }
+}
+
+/// The distributed environment loop (D4PG): actor threads act concurrently
+/// with copies of the policy; at each synchronisation the learner appends
+/// their transitions to the replay in actor order (deterministic), then takes
+/// one update per environment step collected.
+fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: ReplayBuffer, d: DistributedActing, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
+    let mut eval_env = envs::make(spec.task, &spec.task_params);
+    let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
+    let mut curve = Vec::new();
+    let mut train_returns = Vec::new();
+    let mut best: Option<(EvalPoint, Vec<EpisodeTrace>)> = None;
+    std::thread::scope(|scope| -> anyhow::Result<()> {
+        let mut links = Vec::new();
+        for a in 0..d.actors {
+            let (task_tx, task_rx) = mpsc::channel::<ActorTask>();
+            let (out_tx, out_rx) = mpsc::channel::<ActorOutput>();
+            scope.spawn(move || actor_loop(spec, a, task_rx, out_tx));
+            links.push((task_tx, out_rx));
+        }
+        let mut env_steps = 0u64;
+        let mut next_eval = spec.eval_every.max(1);
+        while env_steps < spec.steps {
+            let remaining = spec.steps - env_steps;
+            let per_actor = d.sync_period.min(remaining.div_ceil(d.actors as u64));
+            let random = env_steps < spec.learning_starts;
+            let mut assigned = 0;
+            for (task_tx, _) in &links {
+                let steps = per_actor.min(remaining - assigned);
+                assigned += steps;
+                let params = agent.actor_params().ok_or_else(|| anyhow::anyhow!("this algorithm cannot act from actor threads"))?;
+                task_tx.send(ActorTask { params, steps, random }).map_err(|_| anyhow::anyhow!("an actor thread stopped"))?;
+            }
+            for (a, (_, out_rx)) in links.iter().enumerate() {
+                let out = out_rx.recv().map_err(|_| anyhow::anyhow!("actor thread {a} stopped (it panicked?)"))?;
+                for t in &out.transitions {
+                    replay.push_stream(a, &Transition {
+                        obs: &t.obs,
+                        action: &t.action,
+                        reward: t.reward,
+                        next_obs: &t.next_obs,
+                        terminated: t.terminated,
+                        truncated: t.truncated,
+                        first_in_episode: t.first,
+                    });
+                    env_steps += 1;
+                    if env_steps > spec.learning_starts {
+                        agent.update(&mut replay, &mut learn_rng);
+                    }
+                }
+                train_returns.extend(out.episode_returns.iter().map(|r| (env_steps, *r)));
+            }
+            if env_steps >= next_eval || env_steps >= spec.steps {
+                while next_eval <= env_steps {
+                    next_eval += spec.eval_every.max(1);
+                }
+                let (point, traces) = evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, env_steps);
+                if best.as_ref().is_none_or(|(b, _)| point.return_mean > b.return_mean) {
+                    best = Some((point.clone(), traces));
+                }
+                curve.push(point);
+                progress(env_steps);
+            }
+        }
+        Ok(())
+        // Dropping the task senders ends the actor threads.
+    })?;
+    let (best, trajectories) = best.unwrap_or_else(|| evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, 0));
     Ok(RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve, best, trajectories, train_returns })
 }
 

@@ -5,14 +5,23 @@
 //! [`Agent`] for actions and feeds the replay buffer; [`Agent::update`]
 //! samples the replay and takes gradient steps. Agents never touch an
 //! environment.
+pub mod d4pg;
+pub mod ddpg;
+pub mod exploration;
 pub mod sac;
+pub mod td3;
 
 use serde::{Deserialize, Serialize};
+use tch::{Device, Tensor, nn};
 
-use crate::nn::RunRng;
+use crate::nn::{ActionScale, DeterministicActor, RunRng, first_row, obs_tensor};
 use crate::replay::ReplayBuffer;
+use exploration::{Exploration, NoiseProcess};
 
+pub use d4pg::{D4pg, D4pgConfig};
+pub use ddpg::{Ddpg, DdpgConfig};
 pub use sac::{Sac, SacConfig};
+pub use td3::{Td3, Td3Config};
 
 /// The algorithms a YAML file may name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -20,11 +29,11 @@ pub use sac::{Sac, SacConfig};
 pub enum AlgorithmKind {
     /// Soft Actor-Critic (Haarnoja et al. 2018).
     Sac,
-    /// TD3 (Fujimoto et al. 2018) — not implemented yet.
+    /// TD3 (Fujimoto et al. 2018).
     Td3,
-    /// DDPG (Lillicrap et al. 2015) — not implemented yet.
+    /// DDPG (Lillicrap et al. 2016).
     Ddpg,
-    /// D4PG (Barth-Maron et al. 2018) — not implemented yet.
+    /// D4PG (Barth-Maron et al. 2018).
     D4pg,
 }
 
@@ -51,7 +60,7 @@ impl AlgorithmKind {
 
     /// Whether this suite can run the algorithm yet.
     pub fn is_implemented(self) -> bool {
-        matches!(self, AlgorithmKind::Sac)
+        true
     }
 }
 
@@ -61,6 +70,12 @@ impl AlgorithmKind {
 pub enum AlgorithmConfig {
     /// SAC and its hyperparameters.
     Sac(SacConfig),
+    /// TD3 and its hyperparameters.
+    Td3(Td3Config),
+    /// DDPG and its hyperparameters.
+    Ddpg(DdpgConfig),
+    /// D4PG and its hyperparameters.
+    D4pg(D4pgConfig),
 }
 
 impl AlgorithmConfig {
@@ -68,6 +83,19 @@ impl AlgorithmConfig {
     pub fn kind(&self) -> AlgorithmKind {
         match self {
             AlgorithmConfig::Sac(_) => AlgorithmKind::Sac,
+            AlgorithmConfig::Td3(_) => AlgorithmKind::Td3,
+            AlgorithmConfig::Ddpg(_) => AlgorithmKind::Ddpg,
+            AlgorithmConfig::D4pg(_) => AlgorithmKind::D4pg,
+        }
+    }
+
+    /// Hidden layer widths of the networks.
+    pub fn hidden(&self) -> &[i64] {
+        match self {
+            AlgorithmConfig::Sac(c) => &c.hidden,
+            AlgorithmConfig::Td3(c) => &c.hidden,
+            AlgorithmConfig::Ddpg(c) => &c.hidden,
+            AlgorithmConfig::D4pg(c) => &c.hidden,
         }
     }
 
@@ -75,6 +103,9 @@ impl AlgorithmConfig {
     pub fn batch_size(&self) -> usize {
         match self {
             AlgorithmConfig::Sac(c) => c.batch_size,
+            AlgorithmConfig::Td3(c) => c.batch_size,
+            AlgorithmConfig::Ddpg(c) => c.batch_size,
+            AlgorithmConfig::D4pg(c) => c.batch_size,
         }
     }
 }
@@ -97,6 +128,95 @@ pub trait Agent {
     /// The deterministic action for `obs` (evaluation; the action the
     /// regularisers see).
     fn exploit(&self, obs: &[f64]) -> Vec<f64>;
-    /// One gradient update from the replay buffer.
-    fn update(&mut self, replay: &ReplayBuffer, rng: &mut RunRng) -> UpdateStats;
+    /// One gradient update from the replay buffer (which it may re-prioritise).
+    fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats;
+    /// Called by the environment loop when a new episode starts (resets
+    /// temporally correlated exploration noise).
+    fn episode_start(&mut self) {}
+    /// Sets the replay up as the algorithm needs (e.g. priorities).
+    fn configure_replay(&self, _replay: &mut ReplayBuffer) {}
+    /// Whether the algorithm acts from several actor threads, and how.
+    fn distributed_acting(&self) -> Option<DistributedActing> {
+        None
+    }
+    /// A copy of the acting policy for actor threads.
+    fn actor_params(&self) -> Option<ActorParams> {
+        None
+    }
+}
+
+/// How many actor threads act, and how often they fetch new parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DistributedActing {
+    /// Actor threads.
+    pub actors: usize,
+    /// Environment steps per actor between synchronisations.
+    pub sync_period: u64,
+}
+
+/// The parameters an actor thread needs to act like the learner's policy:
+/// the architecture, and deep copies of the actor's variables (on the CPU).
+pub struct ActorParams {
+    obs_dim: i64,
+    hidden: Vec<i64>,
+    low: Vec<f64>,
+    high: Vec<f64>,
+    exploration: Exploration,
+    values: Vec<(String, Tensor)>,
+}
+
+impl ActorParams {
+    /// A snapshot of the deterministic actor in `vs`.
+    pub fn of(vs: &nn::VarStore, obs_dim: i64, hidden: &[i64], low: &[f64], high: &[f64], exploration: &Exploration) -> Self {
+        let values = tch::no_grad(|| vs.variables().into_iter().map(|(n, t)| (n, t.detach().to_device(Device::Cpu).copy())).collect());
+        Self { obs_dim, hidden: hidden.to_vec(), low: low.to_vec(), high: high.to_vec(), exploration: exploration.clone(), values }
+    }
+}
+
+/// An actor thread's own copy of a deterministic policy with exploration noise.
+pub struct ActorCopy {
+    vs: nn::VarStore,
+    actor: DeterministicActor,
+    noise: NoiseProcess,
+    half_range: Vec<f64>,
+}
+
+impl ActorCopy {
+    /// A copy with the architecture and values of `p`.
+    pub fn new(p: &ActorParams) -> Self {
+        let vs = nn::VarStore::new(Device::Cpu);
+        // The initial values are overwritten by `load` at once.
+        let actor = DeterministicActor::new(&vs.root(), p.obs_dim, &p.hidden, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
+        let mut copy = Self {
+            vs,
+            actor,
+            noise: NoiseProcess::new(p.exploration.clone(), p.low.len()),
+            half_range: p.low.iter().zip(&p.high).map(|(l, h)| (h - l) / 2.0).collect(),
+        };
+        copy.load(p);
+        copy
+    }
+
+    /// Takes the values of `p`.
+    pub fn load(&mut self, p: &ActorParams) {
+        let vars = self.vs.variables();
+        tch::no_grad(|| {
+            for (name, value) in &p.values {
+                let mut t = vars[name].shallow_clone();
+                t.copy_(value);
+            }
+        });
+    }
+
+    /// An exploration action.
+    pub fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
+        let a = tch::no_grad(|| first_row(&self.actor.forward(&obs_tensor(obs, Device::Cpu))));
+        let n = self.noise.sample(rng);
+        a.iter().zip(&n).zip(&self.half_range).map(|((a, n), h)| a + n * h).collect()
+    }
+
+    /// Restarts the exploration noise.
+    pub fn episode_start(&mut self) {
+        self.noise.reset();
+    }
 }

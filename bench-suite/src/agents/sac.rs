@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
 
 use super::{Agent, UpdateStats};
-use crate::nn::{Mlp, RunRng, first_row, obs_tensor, soft_update, standard_normal};
+use crate::nn::{ActionScale, Mlp, RunRng, TwinCritic, WithTarget, first_row, mse, obs_tensor, standard_normal};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
@@ -61,8 +61,7 @@ impl Default for SacConfig {
 struct Actor {
     net: Mlp,
     act_dim: i64,
-    scale: Tensor,
-    bias: Tensor,
+    bounds: ActionScale,
 }
 
 impl Actor {
@@ -78,7 +77,7 @@ impl Actor {
     /// The deterministic action `tanh(μ)` in environment units.
     fn deterministic(&self, obs: &Tensor) -> Tensor {
         let (mean, _) = self.gaussian(obs);
-        mean.tanh() * &self.scale + &self.bias
+        self.bounds.apply(&mean.tanh())
     }
 
     /// A reparameterised sample and its log-probability (with the tanh correction).
@@ -88,28 +87,11 @@ impl Actor {
         let eps = standard_normal(&mean.size(), rng, mean.device());
         let x = &mean + &std * &eps;
         let y = x.tanh();
-        let action = &y * &self.scale + &self.bias;
+        let action = self.bounds.apply(&y);
         let log_normal = eps.square() * -0.5 - &log_std - 0.5 * (2.0 * std::f64::consts::PI).ln();
-        let squash_jacobian: Tensor = (y.square() * -1.0 + 1.0) * &self.scale + 1e-6;
+        let squash_jacobian: Tensor = (y.square() * -1.0 + 1.0) * &self.bounds.scale + 1e-6;
         let log_prob = log_normal - squash_jacobian.log();
         (action, log_prob.sum_dim_intlist(-1, true, Kind::Float))
-    }
-}
-
-struct TwinCritic {
-    q1: Mlp,
-    q2: Mlp,
-}
-
-impl TwinCritic {
-    fn new(vs: &nn::VarStore, input: i64, hidden: &[i64], rng: &mut RunRng) -> Self {
-        let root = vs.root();
-        Self { q1: Mlp::new(&(&root / "q1"), input, hidden, 1, rng), q2: Mlp::new(&(&root / "q2"), input, hidden, 1, rng) }
-    }
-
-    fn forward(&self, obs: &Tensor, action: &Tensor) -> (Tensor, Tensor) {
-        let x = Tensor::cat(&[obs, action], -1);
-        (self.q1.forward(&x), self.q2.forward(&x))
     }
 }
 
@@ -121,11 +103,8 @@ pub struct Sac {
     actor: Actor,
     actor_vs: nn::VarStore,
     actor_opt: nn::Optimizer,
-    critic: TwinCritic,
-    critic_vs: nn::VarStore,
+    critic: WithTarget<TwinCritic>,
     critic_opt: nn::Optimizer,
-    critic_target: TwinCritic,
-    critic_target_vs: nn::VarStore,
     log_alpha: Tensor,
     alpha_opt: Option<nn::Optimizer>,
     _alpha_vs: nn::VarStore,
@@ -146,30 +125,20 @@ impl Sac {
     ) -> Result<Self, tch::TchError> {
         let act_dim = low.len() as i64;
         let obs_dim = obs_dim as i64;
-        let per_dim = |f: &dyn Fn(f64, f64) -> f64| {
-            let v: Vec<f32> = low.iter().zip(high).map(|(l, h)| f(*l, *h) as f32).collect();
-            Tensor::from_slice(&v).reshape([1, act_dim]).to_device(device)
-        };
         let actor_vs = nn::VarStore::new(device);
         let actor = Actor {
             net: Mlp::new(&actor_vs.root(), obs_dim, &config.hidden, 2 * act_dim, rng),
             act_dim,
-            scale: per_dim(&|l, h| (h - l) / 2.0),
-            bias: per_dim(&|l, h| (h + l) / 2.0),
+            bounds: ActionScale::new(low, high, device),
         };
-        let critic_vs = nn::VarStore::new(device);
-        let critic = TwinCritic::new(&critic_vs, obs_dim + act_dim, &config.hidden, rng);
-        let mut critic_target_vs = nn::VarStore::new(device);
-        let critic_target = TwinCritic::new(&critic_target_vs, obs_dim + act_dim, &config.hidden, rng);
-        critic_target_vs.copy(&critic_vs)?;
-        critic_target_vs.freeze();
+        let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, obs_dim, act_dim, &config.hidden, rng))?;
 
         let alpha_vs = nn::VarStore::new(device);
         let log_alpha = alpha_vs.root().var("log_alpha", &[1], nn::Init::Const(config.alpha.ln()));
         let alpha_opt = if config.autotune { Some(nn::Adam::default().build(&alpha_vs, config.alpha_lr)?) } else { None };
         Ok(Self {
             actor_opt: nn::Adam::default().build(&actor_vs, config.actor_lr)?,
-            critic_opt: nn::Adam::default().build(&critic_vs, config.critic_lr)?,
+            critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
             target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)),
             config,
             regulariser,
@@ -177,9 +146,6 @@ impl Sac {
             actor,
             actor_vs,
             critic,
-            critic_vs,
-            critic_target,
-            critic_target_vs,
             log_alpha,
             alpha_opt,
             _alpha_vs: alpha_vs,
@@ -205,7 +171,7 @@ impl Agent for Sac {
         tch::no_grad(|| first_row(&self.actor.deterministic(&obs_tensor(obs, self.device))))
     }
 
-    fn update(&mut self, replay: &ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
+    fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
         let c = &self.config;
         let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
         let alpha = self.alpha();
@@ -213,19 +179,19 @@ impl Agent for Sac {
         // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
         let next_q_value = tch::no_grad(|| {
             let (next_action, next_log_prob) = self.actor.sample(&b.next_obs, rng);
-            let (q1_next_target, q2_next_target) = self.critic_target.forward(&b.next_obs, &next_action);
+            let (q1_next_target, q2_next_target) = self.critic.target.forward(&b.next_obs, &next_action);
             let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next_log_prob;
             &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
         });
-        let (q1, q2) = self.critic.forward(&b.obs, &b.actions);
-        let qf_loss = q1.mse_loss(&next_q_value, tch::Reduction::Mean) + q2.mse_loss(&next_q_value, tch::Reduction::Mean);
+        let (q1, q2) = self.critic.online.forward(&b.obs, &b.actions);
+        let qf_loss = mse(&q1, &next_q_value) + mse(&q2, &next_q_value);
         self.critic_opt.backward_step(&qf_loss);
 
         // Policy step. The critics are frozen so that backward computes no
         // weight gradients for them: the actor step does not update them.
-        self.critic_vs.freeze();
+        self.critic.vs.freeze();
         let (pi, log_pi) = self.actor.sample(&b.obs, rng);
-        let (q1_pi, q2_pi) = self.critic.forward(&b.obs, &pi);
+        let (q1_pi, q2_pi) = self.critic.online.forward(&b.obs, &pi);
         let min_q_pi = q1_pi.minimum(&q2_pi);
         let mut actor_loss = (&alpha * &log_pi - min_q_pi).mean(Kind::Float);
         let actor = &self.actor;
@@ -237,14 +203,14 @@ impl Agent for Sac {
             actor_loss = actor_loss + r;
         }
         self.actor_opt.backward_step(&actor_loss);
-        self.critic_vs.unfreeze();
+        self.critic.vs.unfreeze();
 
         if let Some(opt) = &mut self.alpha_opt {
             let alpha_loss = (-self.log_alpha.exp() * (log_pi.detach() + self.target_entropy)).mean(Kind::Float);
             opt.backward_step(&alpha_loss);
         }
 
-        soft_update(&mut self.critic_target_vs, &self.critic_vs, c.tau);
+        self.critic.soft_update(c.tau);
         UpdateStats {
             critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN),
             actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
@@ -281,13 +247,13 @@ mod tests {
         // whatever the next state's value, so Q(s, a) converges to 1.
         let mut a = agent(3);
         let mut rb = ReplayBuffer::new(10, 2, 1);
-        rb.push(&Transition { obs: &[0.5, 0.5], action: &[0.2], reward: 1.0, next_obs: &[9.0, 9.0], terminated: true, first_in_episode: true });
+        rb.push(&Transition { obs: &[0.5, 0.5], action: &[0.2], reward: 1.0, next_obs: &[9.0, 9.0], terminated: true, truncated: false, first_in_episode: true });
         let mut rng = run_rng(3, 4);
         a.config.gamma = 0.99;
         for _ in 0..800 {
-            a.update(&rb, &mut rng);
+            a.update(&mut rb, &mut rng);
         }
-        let (q1, q2) = tch::no_grad(|| a.critic.forward(&obs_tensor(&[0.5, 0.5], Device::Cpu), &obs_tensor(&[0.2], Device::Cpu)));
+        let (q1, q2) = tch::no_grad(|| a.critic.online.forward(&obs_tensor(&[0.5, 0.5], Device::Cpu), &obs_tensor(&[0.2], Device::Cpu)));
         let (q1, q2) = (f64::try_from(q1).unwrap(), f64::try_from(q2).unwrap());
         assert!((q1 - 1.0).abs() < 0.05 && (q2 - 1.0).abs() < 0.05, "{q1} {q2}");
     }
@@ -298,11 +264,11 @@ mod tests {
         let cfg = SacConfig { hidden: vec![8], batch_size: 4, critic_lr: 0.0, ..SacConfig::default() };
         let mut a = Sac::new(cfg, RegulariserConfig::Vanilla, 2, &[-1.0], &[1.0], Device::Cpu, &mut run_rng(0, 1)).unwrap();
         let mut rb = ReplayBuffer::new(10, 2, 1);
-        rb.push(&Transition { obs: &[0.1, 0.1], action: &[0.1], reward: 1.0, next_obs: &[0.2, 0.2], terminated: false, first_in_episode: true });
-        let before: Vec<f64> = a.critic_vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
+        rb.push(&Transition { obs: &[0.1, 0.1], action: &[0.1], reward: 1.0, next_obs: &[0.2, 0.2], terminated: false, truncated: false, first_in_episode: true });
+        let before: Vec<f64> = a.critic.vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
         let actor_before = f64::try_from(a.actor_vs.trainable_variables()[0].sum(Kind::Double)).unwrap();
-        a.update(&rb, &mut run_rng(0, 2));
-        let after: Vec<f64> = a.critic_vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
+        a.update(&mut rb, &mut run_rng(0, 2));
+        let after: Vec<f64> = a.critic.vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
         let actor_after = f64::try_from(a.actor_vs.trainable_variables()[0].sum(Kind::Double)).unwrap();
         assert_eq!(before, after);
         assert_ne!(actor_before, actor_after);

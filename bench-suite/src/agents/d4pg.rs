@@ -1,0 +1,301 @@
+//! D4PG — Barth-Maron et al., "Distributed Distributional Deterministic
+//! Policy Gradients" (ICLR 2018): a categorical distributional critic
+//! (C51-style: `atoms` atoms on `[v_min, v_max]`), the projected n-step
+//! distributional Bellman target, several actors filling one replay, and
+//! optionally prioritised replay.
+//!
+//! The distributed part: `actors` threads act concurrently, each with its own
+//! environment, noise and copy of the policy, synchronised with the learner
+//! every `actor_sync_period` steps (see `runner::train_distributed`). Their
+//! transitions enter the shared replay in actor order at each sync point, so
+//! runs stay deterministic.
+//!
+//! Targets are updated by a hard copy every `target_update_period` learner
+//! steps, as in Acme's D4PG. The smoothness regulariser is added to the
+//! actor loss on the actor output.
+use serde::{Deserialize, Serialize};
+use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+
+use super::exploration::{Exploration, NoiseProcess};
+use super::{ActorParams, Agent, DistributedActing, UpdateStats};
+use crate::nn::{ActionScale, Critic, DeterministicActor, RunRng, WithTarget, first_row, obs_tensor};
+use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use crate::replay::{PriorityConfig, ReplayBuffer};
+
+/// D4PG hyperparameters. Defaults: Acme's D4PG (learning rates 1e-4,
+/// n = 5, 51 atoms on ±150, Gaussian exploration σ = 0.3, hard target
+/// updates every 100 steps), 256×256 layers, 4 actors, uniform replay.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct D4pgConfig {
+    /// Hidden layer widths of actor and critic.
+    pub hidden: Vec<i64>,
+    /// Adam learning rate of the actor.
+    pub actor_lr: f64,
+    /// Adam learning rate of the critic.
+    pub critic_lr: f64,
+    /// Discount `γ`.
+    pub gamma: f64,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// Steps `N` of the n-step return.
+    pub n_step: usize,
+    /// Atoms of the categorical value distribution.
+    pub atoms: i64,
+    /// Smallest value of the support (choose for the task's discounted return range).
+    pub v_min: f64,
+    /// Largest value of the support.
+    pub v_max: f64,
+    /// Exploration noise of every actor.
+    pub exploration: Exploration,
+    /// Learner steps between hard target updates.
+    pub target_update_period: u64,
+    /// Prioritised replay (priority: the sample's cross-entropy loss); absent: uniform.
+    pub prioritized: Option<PriorityConfig>,
+    /// Actor threads.
+    pub actors: usize,
+    /// Environment steps each actor takes between parameter synchronisations.
+    pub actor_sync_period: u64,
+}
+
+impl Default for D4pgConfig {
+    fn default() -> Self {
+        Self {
+            hidden: vec![256, 256],
+            actor_lr: 1e-4,
+            critic_lr: 1e-4,
+            gamma: 0.99,
+            batch_size: 256,
+            n_step: 5,
+            atoms: 51,
+            v_min: -150.0,
+            v_max: 150.0,
+            exploration: Exploration::Gaussian { sigma: 0.3 },
+            target_update_period: 100,
+            prioritized: None,
+            actors: 4,
+            actor_sync_period: 100,
+        }
+    }
+}
+
+/// The support `z_i = v_min + i·Δz`, `i = 0..atoms`.
+#[derive(Debug)]
+pub struct CategoricalSupport {
+    /// `v_min`.
+    pub v_min: f64,
+    /// `v_max`.
+    pub v_max: f64,
+    /// The atoms `z`, `[1, atoms]`.
+    pub z: Tensor,
+}
+
+impl CategoricalSupport {
+    /// `atoms` evenly spaced atoms on `[v_min, v_max]`.
+    pub fn new(v_min: f64, v_max: f64, atoms: i64, device: Device) -> Self {
+        Self { v_min, v_max, z: Tensor::linspace(v_min, v_max, atoms, (Kind::Float, device)).reshape([1, atoms]) }
+    }
+
+    fn delta(&self) -> f64 {
+        (self.v_max - self.v_min) / (self.z.size()[1] - 1) as f64
+    }
+
+    /// The mean `Σ p_i z_i` of distributions `probs`, `[B, 1]`.
+    pub fn mean(&self, probs: &Tensor) -> Tensor {
+        (probs * &self.z).sum_dim_intlist(-1, true, Kind::Float)
+    }
+}
+
+/// Projects the target distribution `r + γ^m z` (probabilities `next_probs`
+/// on the support) back onto the support (Bellemare et al. 2017, Algorithm 1):
+/// each shifted atom is clipped to `[v_min, v_max]` and its mass split
+/// between the two neighbouring atoms in proportion to closeness.
+/// `discounts` is `γ^m`, or 0 after a terminal state (all mass at `r`).
+pub fn categorical_projection(next_probs: &Tensor, returns: &Tensor, discounts: &Tensor, support: &CategoricalSupport) -> Tensor {
+    let tz = (returns + discounts * &support.z).clamp(support.v_min, support.v_max);
+    let b = (tz - support.v_min) / support.delta();
+    let lower = b.floor();
+    let upper = b.ceil();
+    // Where b lands on an atom, lower == upper and both weights below are 0:
+    // all of the mass goes to that atom.
+    let on_atom = lower.eq_tensor(&upper).to_kind(Kind::Float);
+    let w_lower = (&upper - &b) + on_atom;
+    let w_upper = &b - &lower;
+    let zeros = next_probs.zeros_like();
+    zeros
+        .scatter_add(1, &lower.to_kind(Kind::Int64), &(next_probs * w_lower))
+        .scatter_add(1, &upper.to_kind(Kind::Int64), &(next_probs * w_upper))
+}
+
+/// A D4PG agent with a smoothness regulariser.
+pub struct D4pg {
+    config: D4pgConfig,
+    regulariser: RegulariserConfig,
+    device: Device,
+    obs_dim: i64,
+    low: Vec<f64>,
+    high: Vec<f64>,
+    actor: WithTarget<DeterministicActor>,
+    actor_opt: nn::Optimizer,
+    critic: WithTarget<Critic>,
+    critic_opt: nn::Optimizer,
+    support: CategoricalSupport,
+    noise: NoiseProcess,
+    updates: u64,
+}
+
+impl D4pg {
+    /// A new agent for observations of `obs_dim` and actions in `[low, high]`.
+    pub fn new(config: D4pgConfig, regulariser: RegulariserConfig, obs_dim: usize, low: &[f64], high: &[f64], device: Device, rng: &mut RunRng) -> Result<Self, tch::TchError> {
+        let (o, a) = (obs_dim as i64, low.len() as i64);
+        let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
+        let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
+        Ok(Self {
+            actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
+            critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
+            support: CategoricalSupport::new(config.v_min, config.v_max, config.atoms, device),
+            noise: NoiseProcess::new(config.exploration.clone(), low.len()),
+            obs_dim: o,
+            low: low.to_vec(),
+            high: high.to_vec(),
+            config,
+            regulariser,
+            device,
+            actor,
+            critic,
+            updates: 0,
+        })
+    }
+}
+
+impl Agent for D4pg {
+    fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
+        let a = self.exploit(obs);
+        let n = self.noise.sample(rng);
+        a.iter().zip(&n).zip(self.low.iter().zip(&self.high)).map(|((a, n), (l, h))| a + n * (h - l) / 2.0).collect()
+    }
+
+    fn exploit(&self, obs: &[f64]) -> Vec<f64> {
+        tch::no_grad(|| first_row(&self.actor.online.forward(&obs_tensor(obs, self.device))))
+    }
+
+    fn episode_start(&mut self) {
+        self.noise.reset();
+    }
+
+    fn configure_replay(&self, replay: &mut ReplayBuffer) {
+        if let Some(p) = &self.config.prioritized {
+            replay.enable_priorities(p.clone());
+        }
+    }
+
+    fn distributed_acting(&self) -> Option<DistributedActing> {
+        (self.config.actors > 1).then_some(DistributedActing { actors: self.config.actors, sync_period: self.config.actor_sync_period.max(1) })
+    }
+
+    fn actor_params(&self) -> Option<ActorParams> {
+        Some(ActorParams::of(&self.actor.vs, self.obs_dim, &self.config.hidden, &self.low, &self.high, &self.config.exploration))
+    }
+
+    fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
+        let c = &self.config;
+        let nb = replay.sample_n_step(c.batch_size, c.n_step, c.gamma, self.regulariser.needs_previous_state(), rng, self.device);
+        let b = &nb.batch;
+
+        // The projected n-step distributional target Φ(R + γ^m Z'(s_{t+m}, π'(s_{t+m}))).
+        let target = tch::no_grad(|| {
+            let next_action = self.actor.target.forward(&nb.bootstrap_obs);
+            let next_probs = self.critic.target.forward(&nb.bootstrap_obs, &next_action).softmax(-1, Kind::Float);
+            categorical_projection(&next_probs, &nb.returns, &nb.bootstrap_discount, &self.support)
+        });
+        let log_probs = self.critic.online.forward(&b.obs, &b.actions).log_softmax(-1, Kind::Float);
+        let cross_entropy = -(target * log_probs).sum_dim_intlist(-1, true, Kind::Float);
+        let critic_loss = (&cross_entropy * &nb.weights).mean(Kind::Float);
+        self.critic_opt.backward_step(&critic_loss);
+        if c.prioritized.is_some() {
+            let priorities = Vec::<f64>::try_from(cross_entropy.detach().to_kind(Kind::Double).flatten(0, -1)).unwrap_or_default();
+            replay.update_priorities(&nb.slots, &priorities);
+        }
+
+        self.critic.vs.freeze();
+        let actor = &self.actor.online;
+        let probs = self.critic.online.forward(&b.obs, &actor.forward(&b.obs)).softmax(-1, Kind::Float);
+        let mut actor_loss = -self.support.mean(&probs).mean(Kind::Float);
+        let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+        let mut regulariser_loss = 0.0;
+        if let Some(r) = regularisers::loss(&self.regulariser, &|s: &Tensor| actor.forward(s), &window, rng) {
+            regulariser_loss = f64::try_from(&r).unwrap_or(f64::NAN);
+            actor_loss = actor_loss + r;
+        }
+        self.actor_opt.backward_step(&actor_loss);
+        self.critic.vs.unfreeze();
+
+        self.updates += 1;
+        if self.updates % c.target_update_period.max(1) == 0 {
+            self.actor.soft_update(1.0);
+            self.critic.soft_update(1.0);
+        }
+        UpdateStats {
+            critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
+            actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
+            regulariser_loss,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn project(probs: &[f32], ret: f32, discount: f32) -> Vec<f32> {
+        // Support {−2, −1, 0, 1, 2}: Δz = 1.
+        let support = CategoricalSupport::new(-2.0, 2.0, 5, Device::Cpu);
+        let p = Tensor::from_slice(probs).reshape([1, 5]);
+        let r = Tensor::from_slice(&[ret]).reshape([1, 1]);
+        let d = Tensor::from_slice(&[discount]).reshape([1, 1]);
+        Vec::<f32>::try_from(categorical_projection(&p, &r, &d, &support).flatten(0, -1)).unwrap()
+    }
+
+    fn close(got: &[f32], want: &[f32]) {
+        assert!(got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-6), "got {got:?}, want {want:?}");
+    }
+
+    #[test]
+    fn identity_when_nothing_changes() {
+        close(&project(&[0.1, 0.2, 0.3, 0.25, 0.15], 0.0, 1.0), &[0.1, 0.2, 0.3, 0.25, 0.15]);
+    }
+
+    #[test]
+    fn shift_between_atoms_splits_the_mass() {
+        // All mass at z = 0, r = 0.25, γ = 1: Tz = 0.25 → 0.75 on 0, 0.25 on 1.
+        close(&project(&[0.0, 0.0, 1.0, 0.0, 0.0], 0.25, 1.0), &[0.0, 0.0, 0.75, 0.25, 0.0]);
+        // Mass ½ at −1 and ½ at 1, r = 0.5, γ = 0.5: Tz = 0 and 1 → exactly on atoms.
+        close(&project(&[0.0, 0.5, 0.0, 0.5, 0.0], 0.5, 0.5), &[0.0, 0.0, 0.5, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn terminal_transitions_put_all_mass_at_the_reward() {
+        // γ^m = 0: every atom maps to r = −0.5 → half on −1, half on 0, whatever p was.
+        close(&project(&[0.2, 0.2, 0.2, 0.2, 0.2], -0.5, 0.0), &[0.0, 0.5, 0.5, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn values_outside_the_support_are_clipped_to_its_ends() {
+        // r = 3 lands every atom above v_max = 2; r = −7 below v_min.
+        close(&project(&[0.2, 0.2, 0.2, 0.2, 0.2], 3.0, 0.5), &[0.0, 0.0, 0.0, 0.0, 1.0]);
+        close(&project(&[0.2, 0.2, 0.2, 0.2, 0.2], -7.0, 1.0), &[1.0, 0.0, 0.0, 0.0, 0.0]);
+        // Partly out: mass ½ at 2 with r = 1 (→ 3, clipped to 2) and ½ at −2 (→ −1).
+        close(&project(&[0.5, 0.0, 0.0, 0.0, 0.5], 1.0, 1.0), &[0.0, 0.5, 0.0, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn projection_conserves_probability() {
+        let support = CategoricalSupport::new(-10.0, 10.0, 51, Device::Cpu);
+        let p = Tensor::rand([64, 51], (Kind::Float, Device::Cpu)).softmax(-1, Kind::Float);
+        let r = Tensor::rand([64, 1], (Kind::Float, Device::Cpu)) * 6.0 - 3.0;
+        let d = Tensor::rand([64, 1], (Kind::Float, Device::Cpu));
+        let m = categorical_projection(&p, &r, &d, &support);
+        let sums = Vec::<f32>::try_from(m.sum_dim_intlist(-1, false, Kind::Float)).unwrap();
+        assert!(sums.iter().all(|s| (s - 1.0).abs() < 1e-5), "{sums:?}");
+    }
+}

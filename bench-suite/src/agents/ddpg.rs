@@ -1,0 +1,169 @@
+//! DDPG — Lillicrap et al., "Continuous control with deep reinforcement
+//! learning" (ICLR 2016): one critic, a deterministic actor trained through
+//! it, and slowly tracking target networks.
+//!
+//! **Variant.** The defaults are the re-tuned DDPG of the TD3 paper
+//! ("OurDDPG": Gaussian exploration σ = 0.1, τ = 0.005, no weight decay, no
+//! small final-layer initialisation), with CleanRL's 3e-4 learning rates and
+//! 256×256 layers. The original is one YAML block away (see
+//! [`DdpgConfig::original`]): OU noise (θ 0.15, σ 0.2), τ = 0.001, actor
+//! lr 1e-4, critic lr 1e-3 with L2 weight decay 1e-2, batch 64, 400×300
+//! layers, final layers initialised in ±3e-3.
+//!
+//! The smoothness regulariser is added to the actor loss on the actor output.
+use serde::{Deserialize, Serialize};
+use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+
+use super::exploration::{Exploration, NoiseProcess};
+use super::{Agent, UpdateStats};
+use crate::nn::{ActionScale, Critic, DeterministicActor, RunRng, WithTarget, first_row, mse, obs_tensor};
+use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use crate::replay::ReplayBuffer;
+
+/// DDPG hyperparameters (see the module docs for the two variants).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DdpgConfig {
+    /// Hidden layer widths of actor and critic.
+    pub hidden: Vec<i64>,
+    /// Adam learning rate of the actor.
+    pub actor_lr: f64,
+    /// Adam learning rate of the critic.
+    pub critic_lr: f64,
+    /// L2 weight decay of the critic (the original: 1e-2).
+    pub critic_weight_decay: f64,
+    /// Discount `γ`.
+    pub gamma: f64,
+    /// Target tracking rate `τ`.
+    pub tau: f64,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// Exploration noise.
+    pub exploration: Exploration,
+    /// Re-initialise the last layer of actor and critic in `±final_layer_init`
+    /// (the original: 3e-3); `None` keeps the default initialisation.
+    pub final_layer_init: Option<f64>,
+}
+
+impl Default for DdpgConfig {
+    fn default() -> Self {
+        Self {
+            hidden: vec![256, 256],
+            actor_lr: 3e-4,
+            critic_lr: 3e-4,
+            critic_weight_decay: 0.0,
+            gamma: 0.99,
+            tau: 0.005,
+            batch_size: 256,
+            exploration: Exploration::Gaussian { sigma: 0.1 },
+            final_layer_init: None,
+        }
+    }
+}
+
+impl DdpgConfig {
+    /// The hyperparameters of Lillicrap et al. (2016), §7 (low-dimensional inputs).
+    pub fn original() -> Self {
+        Self {
+            hidden: vec![400, 300],
+            actor_lr: 1e-4,
+            critic_lr: 1e-3,
+            critic_weight_decay: 1e-2,
+            gamma: 0.99,
+            tau: 0.001,
+            batch_size: 64,
+            exploration: Exploration::OrnsteinUhlenbeck { theta: 0.15, sigma: 0.2, dt: 1.0 },
+            final_layer_init: Some(3e-3),
+        }
+    }
+}
+
+/// A DDPG agent with a smoothness regulariser.
+pub struct Ddpg {
+    config: DdpgConfig,
+    regulariser: RegulariserConfig,
+    device: Device,
+    actor: WithTarget<DeterministicActor>,
+    actor_opt: nn::Optimizer,
+    critic: WithTarget<Critic>,
+    critic_opt: nn::Optimizer,
+    noise: NoiseProcess,
+    half_range: Vec<f64>,
+}
+
+impl Ddpg {
+    /// A new agent for observations of `obs_dim` and actions in `[low, high]`.
+    pub fn new(config: DdpgConfig, regulariser: RegulariserConfig, obs_dim: usize, low: &[f64], high: &[f64], device: Device, rng: &mut RunRng) -> Result<Self, tch::TchError> {
+        let (o, a) = (obs_dim as i64, low.len() as i64);
+        let mut actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
+        let mut critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, 1, rng))?;
+        if let Some(bound) = config.final_layer_init {
+            let last = format!("l{}", config.hidden.len());
+            crate::nn::reinit_uniform(&actor.vs, &last, bound, rng);
+            crate::nn::reinit_uniform(&critic.vs, &last, bound, rng);
+            actor.target_vs.copy(&actor.vs)?;
+            critic.target_vs.copy(&critic.vs)?;
+        }
+        let critic_opt = nn::Adam { wd: config.critic_weight_decay, ..Default::default() }.build(&critic.vs, config.critic_lr)?;
+        Ok(Self {
+            actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
+            critic_opt,
+            noise: NoiseProcess::new(config.exploration.clone(), low.len()),
+            half_range: low.iter().zip(high).map(|(l, h)| (h - l) / 2.0).collect(),
+            config,
+            regulariser,
+            device,
+            actor,
+            critic,
+        })
+    }
+}
+
+impl Agent for Ddpg {
+    fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
+        let a = self.exploit(obs);
+        let n = self.noise.sample(rng);
+        a.iter().zip(&n).zip(&self.half_range).map(|((a, n), h)| a + n * h).collect()
+    }
+
+    fn exploit(&self, obs: &[f64]) -> Vec<f64> {
+        tch::no_grad(|| first_row(&self.actor.online.forward(&obs_tensor(obs, self.device))))
+    }
+
+    fn episode_start(&mut self) {
+        self.noise.reset();
+    }
+
+    fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
+        let c = &self.config;
+        let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
+
+        // y = r + γ(1 − d)·Q'(s', π'(s')) (Lillicrap et al., Algorithm 1).
+        let y = tch::no_grad(|| {
+            let next_q = self.critic.target.forward(&b.next_obs, &self.actor.target.forward(&b.next_obs));
+            &b.rewards + (1.0 - &b.terminated) * c.gamma * next_q
+        });
+        let critic_loss = mse(&self.critic.online.forward(&b.obs, &b.actions), &y);
+        self.critic_opt.backward_step(&critic_loss);
+
+        self.critic.vs.freeze();
+        let actor = &self.actor.online;
+        let mut actor_loss = -self.critic.online.forward(&b.obs, &actor.forward(&b.obs)).mean(Kind::Float);
+        let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+        let mut regulariser_loss = 0.0;
+        if let Some(r) = regularisers::loss(&self.regulariser, &|s: &Tensor| actor.forward(s), &window, rng) {
+            regulariser_loss = f64::try_from(&r).unwrap_or(f64::NAN);
+            actor_loss = actor_loss + r;
+        }
+        self.actor_opt.backward_step(&actor_loss);
+        self.critic.vs.unfreeze();
+
+        self.actor.soft_update(c.tau);
+        self.critic.soft_update(c.tau);
+        UpdateStats {
+            critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
+            actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
+            regulariser_loss,
+        }
+    }
+}
