@@ -38,3 +38,35 @@ fn sac_beats_the_zero_action_policy_on_both_waves() {
     }
     eprintln!("{}", report.join("\n"));
 }
+
+const DETERMINISTIC_ACTORS: &str = r#"
+experiment: learning_test_deterministic
+defaults:
+  steps: 3000
+  learning_starts: 500
+  eval_every: 500
+  eval_episodes: 5
+  td3: {hidden: [64, 64], batch_size: 128}
+  ddpg: {hidden: [64, 64], batch_size: 128}
+  d4pg: {hidden: [64, 64], batch_size: 128, actor_lr: 3.0e-4, critic_lr: 3.0e-4, v_min: -60.0, v_max: 5.0, actors: 2, actor_sync_period: 50}
+groups:
+  main:
+    tasks: [wave_cosine]
+    algorithms: [td3, ddpg, d4pg]
+    regularisers: [vanilla, grad_caps]
+    seeds: [0]
+"#;
+
+#[test]
+fn td3_ddpg_and_d4pg_beat_the_zero_action_policy() {
+    tch::set_num_threads(1);
+    let exp = Experiment::parse(Path::new("learning_test_deterministic.yaml"), DETERMINISTIC_ACTORS).unwrap();
+    let mut report = Vec::new();
+    for spec in exp.expand(None).unwrap() {
+        let zero = runner::zero_action_return(&spec);
+        let score = runner::train(&spec, &|_| {}).unwrap().best.return_mean;
+        report.push(format!("{}: score {score:.1} vs zero-action {zero:.1}", spec.id));
+        assert!(score > zero * 0.3, "not learning:\n{}", report.join("\n"));
+    }
+    eprintln!("{}", report.join("\n"));
+}
