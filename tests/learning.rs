@@ -27,7 +27,7 @@ fn sac_beats_the_zero_action_policy_on_both_waves() {
     let exp = Experiment::parse(Path::new("learning_test.yaml"), YAML).unwrap();
     let mut report = Vec::new();
     for spec in exp.expand(None).unwrap() {
-        let zero = runner::zero_action_return(&spec);
+        let zero = runner::zero_action_return(&spec).unwrap();
         let result = runner::train(&spec, &|_| {}).unwrap();
         let score = result.best.return_mean;
         report.push(format!("{}: score {score:.1} vs zero-action {zero:.1}", spec.id));
@@ -63,7 +63,7 @@ fn td3_ddpg_and_d4pg_beat_the_zero_action_policy() {
     let exp = Experiment::parse(Path::new("learning_test_deterministic.yaml"), DETERMINISTIC_ACTORS).unwrap();
     let mut report = Vec::new();
     for spec in exp.expand(None).unwrap() {
-        let zero = runner::zero_action_return(&spec);
+        let zero = runner::zero_action_return(&spec).unwrap();
         let score = runner::train(&spec, &|_| {}).unwrap().best.return_mean;
         report.push(format!("{}: score {score:.1} vs zero-action {zero:.1}", spec.id));
         assert!(score > zero * 0.3, "not learning:\n{}", report.join("\n"));

@@ -28,7 +28,7 @@ fn regularisers(c: &mut Criterion) {
 }
 
 fn wave_step(c: &mut Criterion) {
-    let mut env = envs::make(envs::TaskId::WaveCosine, &envs::TaskParams::default());
+    let mut env = envs::make(envs::TaskId::WaveCosine, &envs::TaskParams::default()).unwrap();
     env.reset(0);
     c.bench_function("wave_cosine_step", |bench| {
         bench.iter(|| {

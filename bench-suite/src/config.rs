@@ -133,7 +133,7 @@ impl Default for RunSettings {
 #[serde(deny_unknown_fields)]
 pub struct Group {
     /// Tasks.
-    pub tasks: Vec<TaskId>,
+    pub tasks: Vec<Spanned<TaskId>>,
     /// Algorithms.
     pub algorithms: Vec<Spanned<AlgorithmKind>>,
     /// Regularisers.
@@ -409,6 +409,33 @@ impl Experiment {
         Ok(())
     }
 
+    /// An error naming every task of the file that cannot run yet (not
+    /// ported), located at its first mention; `Ok` when all can run.
+    pub fn check_runnable(&self) -> Result<(), ConfigError> {
+        let mut first = None;
+        let mut names: Vec<&str> = Vec::new();
+        for (name, g) in self.file.groups.iter() {
+            for (i, t) in g.tasks.iter().enumerate() {
+                if !t.value.is_available() {
+                    first.get_or_insert((t.referenced, format!("groups.{name}.tasks[{i}]"), t.value));
+                    if !names.contains(&t.value.name()) {
+                        names.push(t.value.name());
+                    }
+                }
+            }
+        }
+        match first {
+            None => Ok(()),
+            Some((at, path, task)) => {
+                let mut message = envs::EnvError::NotPorted(task).to_string();
+                if names.len() > 1 {
+                    message += &format!("; not ported either: {}", names[1..].join(", "));
+                }
+                Err(self.invalid(Some(&at), path, message))
+            }
+        }
+    }
+
     /// The runs of this experiment under `profile` (none: the full experiment).
     pub fn expand(&self, profile: Option<&str>) -> Result<Vec<RunSpec>, ConfigError> {
         let prof = match profile {
@@ -436,7 +463,7 @@ impl Experiment {
                 None => vec![None],
                 Some(v) => prof.lambda_t.as_ref().unwrap_or(v).iter().map(|&l| Some(l)).collect(),
             };
-            for &task in &g.tasks {
+            for task in g.tasks.iter().map(|t| t.value) {
                 for alg in &g.algorithms {
                     for &reg in &g.regularisers {
                         let lambda_axis: &[Option<f64>] = if reg == RegulariserKind::Vanilla { &[None] } else { &lambdas };

@@ -57,10 +57,47 @@ pub fn update_flops(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
     spec.algorithm.batch_size() as f64 * per_sample
 }
 
-/// Estimated seconds one run takes on one core.
-pub fn estimated_seconds(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
+/// Learner rates measured by `bench-suite bench learner`
+/// (`reports/bench/learner.json`), which `plan` uses when present.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+pub struct MeasuredRates {
+    /// The GEMM rate measured with them, FLOP/s.
+    pub gemm_flops: f64,
+    /// Per algorithm name: updates per second and FLOPs per update at the benchmark's shape.
+    pub algorithms: std::collections::BTreeMap<String, MeasuredRate>,
+}
+
+/// One algorithm's measured learner rate.
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+pub struct MeasuredRate {
+    /// Updates per second.
+    pub updates_per_second: f64,
+    /// FLOPs of one of those updates.
+    pub flops_per_update: f64,
+}
+
+impl MeasuredRates {
+    /// Reads `path`, if it exists and parses.
+    pub fn load(path: &Path) -> Option<Self> {
+        serde_json::from_slice(&std::fs::read(path).ok()?).ok()
+    }
+
+    /// The sustained FLOP rate of `algorithm`'s update, net of the fixed overhead.
+    fn flop_rate(&self, algorithm: &str) -> Option<f64> {
+        let r = self.algorithms.get(algorithm)?;
+        let compute = (1.0 / r.updates_per_second - UPDATE_OVERHEAD_SECONDS).max(1e-6);
+        Some(r.flops_per_update / compute)
+    }
+}
+
+/// Estimated seconds one run takes on one core: its updates at the
+/// measured rate of its algorithm (scaled by FLOPs), or at
+/// [`CPU_FLOPS_PER_SECOND`] without measurements, plus its environment steps.
+pub fn estimated_seconds(spec: &RunSpec, rates: Option<&MeasuredRates>) -> f64 {
+    let shape = spec.task.shape();
+    let rate = rates.and_then(|r| r.flop_rate(spec.algorithm.kind().name())).unwrap_or(CPU_FLOPS_PER_SECOND);
     let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
-    updates * (update_flops(spec, obs_dim, act_dim) / CPU_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS)
+    updates * (update_flops(spec, shape.obs_dim, shape.act_dim) / rate + UPDATE_OVERHEAD_SECONDS) + spec.steps as f64 * shape.step_micros * 1e-6
 }
 
 /// A planned run and its estimated cost.
@@ -72,14 +109,8 @@ pub struct PlannedRun {
 }
 
 /// Plans `specs`: their estimated cost on one core each.
-pub fn plan(specs: &[RunSpec]) -> Vec<PlannedRun> {
-    specs
-        .iter()
-        .map(|s| {
-            let env = envs::make(s.task, &s.task_params);
-            PlannedRun { seconds: estimated_seconds(s, env.observation_spec().dim(), env.action_spec().dim()), spec: s.clone() }
-        })
-        .collect()
+pub fn plan(specs: &[RunSpec], rates: Option<&MeasuredRates>) -> Vec<PlannedRun> {
+    specs.iter().map(|s| PlannedRun { seconds: estimated_seconds(s, rates), spec: s.clone() }).collect()
 }
 
 /// What a sweep did.

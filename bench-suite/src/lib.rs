@@ -25,6 +25,7 @@
 #![deny(missing_docs)]
 
 pub mod agents;
+pub mod bench;
 pub mod config;
 pub mod harness;
 pub mod metrics;

@@ -3,7 +3,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use bench_suite::{config::Experiment, harness, report};
+use bench_suite::{bench, config::Experiment, harness, report};
 use clap::{Parser, Subcommand};
 
 /// Reproduce the experiments of "Gradient-based Regularization for Action
@@ -27,6 +27,9 @@ enum Command {
         /// Parallel runs assumed for the wall-time estimate.
         #[arg(long, default_value_t = default_jobs())]
         jobs: usize,
+        /// Learner rates measured by `bench-suite bench learner` (the built-in model without it).
+        #[arg(long, default_value = "reports/bench/learner.json")]
+        rates: PathBuf,
     },
     /// Run every run of an experiment file that has no complete result yet.
     Run {
@@ -44,6 +47,9 @@ enum Command {
         /// Hide the progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Skip (and list) runs whose task is not ported yet, instead of refusing the file.
+        #[arg(long)]
+        skip_unavailable: bool,
     },
     /// Aggregate result files into tables, figures and a README.
     Report {
@@ -62,6 +68,33 @@ enum Command {
         /// Folder of the paper's numbers.
         #[arg(long, default_value = "reports/paper")]
         paper: PathBuf,
+    },
+    /// Measure the suite's speed (see also `cargo bench`).
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Updates per second of every learner, beside PyTorch and the matmul floor.
+    Learner {
+        /// Updates per timed repeat.
+        #[arg(long, default_value_t = 100)]
+        updates: usize,
+        /// Timed repeats (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        /// Python of the PyTorch reference (`make bench-setup` makes it).
+        #[arg(long, default_value = ".venv-bench/bin/python")]
+        python: PathBuf,
+        /// The reference script.
+        #[arg(long, default_value = "scripts/learner_bench.py")]
+        script: PathBuf,
+        /// Save the measured rates here for `plan` [default: reports/bench/learner.json].
+        #[arg(long, default_missing_value = "reports/bench/learner.json", num_args = 0..=1)]
+        save: Option<PathBuf>,
     },
 }
 
@@ -90,10 +123,11 @@ fn main() -> ExitCode {
 
 fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        Command::Plan { file, profile, jobs } => {
+        Command::Plan { file, profile, jobs, rates } => {
             let exp = Experiment::load(&file)?;
             let runs = exp.expand(profile.as_deref())?;
-            let planned = harness::plan(&runs);
+            let measured = harness::MeasuredRates::load(&rates);
+            let planned = harness::plan(&runs, measured.as_ref());
             println!("{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9}", "id", "task", "algo", "regulariser", "seed", "steps", "est. s");
             for p in &planned {
                 let s = &p.spec;
@@ -111,17 +145,28 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let total: f64 = planned.iter().map(|p| p.seconds).sum();
             let longest = planned.iter().map(|p| p.seconds).fold(0.0, f64::max);
             let wall = (total / jobs.max(1) as f64).max(longest);
-            println!(
-                "{} runs; estimated {:.2} core-hours, about {:.1} min of wall time with {jobs} parallel runs (model: harness::estimated_seconds)",
-                planned.len(),
-                total / 3600.0,
-                wall / 60.0
-            );
+            let wall_text = if wall < 7200.0 { format!("{:.1} min", wall / 60.0) } else { format!("{:.1} h", wall / 3600.0) };
+            let source = match &measured {
+                Some(_) => format!("learner rates measured in {}", rates.display()),
+                None => format!("built-in cost model ({} not found: run `bench-suite bench learner`)", rates.display()),
+            };
+            println!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
+            if let Err(e) = exp.check_runnable() {
+                println!("note: not every run can run yet: {e}");
+            }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run { file, profile, jobs, results, quiet } => {
+        Command::Run { file, profile, jobs, results, quiet, skip_unavailable } => {
             let exp = Experiment::load(&file)?;
-            let runs = exp.expand(profile.as_deref())?;
+            let mut runs = exp.expand(profile.as_deref())?;
+            if let Err(e) = exp.check_runnable() {
+                if !skip_unavailable {
+                    return Err(anyhow::Error::from(e).context("refusing to run (pass --skip-unavailable to run the rest)"));
+                }
+                let before = runs.len();
+                runs.retain(|r| r.task.is_available());
+                eprintln!("warning: skipping {} of {before} runs of {}: {e}", before - runs.len(), file.display());
+            }
             let dir = results_dir(&profile, results);
             let start = std::time::Instant::now();
             let summary = harness::run_sweep(&runs, &dir, jobs, !quiet)?;
@@ -147,6 +192,15 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let paths = report::ReportPaths { results: results_dir(&profile, results), experiments, paper, out };
             let summary = report::make_report(&paths).context("making the report")?;
             println!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Learner { updates, repeats, python, script, save } } => {
+            let report = bench::learner(updates, repeats, &python, &script)?;
+            print!("{report}");
+            if let Some(path) = save {
+                bench_suite::results::write_atomic(&path, &serde_json::to_vec_pretty(&report.measured_rates())?)?;
+                println!("rates saved to {} (`bench-suite plan` uses them)", path.display());
+            }
             Ok(ExitCode::SUCCESS)
         }
     }

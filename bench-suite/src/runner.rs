@@ -90,8 +90,8 @@ pub fn evaluate(agent: &dyn Agent, env: &mut dyn Env, seed: u64, episodes: usize
 
 /// Trains the run, calling `progress(steps_done)` now and then.
 pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
-    let mut env = envs::make(spec.task, &spec.task_params);
-    let mut eval_env = envs::make(spec.task, &spec.task_params);
+    let mut env = envs::make(spec.task, &spec.task_params)?;
+    let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut agent = make_agent(spec, env.as_ref())?;
     let act_spec = env.action_spec().clone();
     let mut replay = ReplayBuffer::new(spec.buffer_size.max(2), env.observation_spec().dim(), act_spec.dim());
@@ -185,7 +185,8 @@ struct ActorOutput {
 /// not be `Send`), noise and RNG streams, acting with the latest parameters.
 fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, out: mpsc::Sender<ActorOutput>) {
     tch::set_num_threads(1);
-    let mut env = envs::make(spec.task, &spec.task_params);
+    // The learner built this task already, so it exists.
+    let Ok(mut env) = envs::make(spec.task, &spec.task_params) else { return };
     let act_spec = env.action_spec().clone();
     let mut env_rng = run_rng(spec.seed, 100 + 2 * actor as u64);
     let mut explore_rng = run_rng(spec.seed, 101 + 2 * actor as u64);
@@ -229,7 +230,7 @@ fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, ou
 /// their transitions to the replay in actor order (deterministic), then takes
 /// one update per environment step collected.
 fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: ReplayBuffer, d: DistributedActing, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
-    let mut eval_env = envs::make(spec.task, &spec.task_params);
+    let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
     let mut curve = Vec::new();
     let mut train_returns = Vec::new();
@@ -299,8 +300,8 @@ fn uniform_action(spec: &envs::BoxSpec, rng: &mut RunRng) -> Vec<f64> {
 
 /// The return of the all-zero action over the evaluation episodes of `spec`
 /// (the reference that learning tests must beat).
-pub fn zero_action_return(spec: &RunSpec) -> f64 {
-    let mut env = envs::make(spec.task, &spec.task_params);
+pub fn zero_action_return(spec: &RunSpec) -> anyhow::Result<f64> {
+    let mut env = envs::make(spec.task, &spec.task_params)?;
     let dim = env.action_spec().dim();
     let returns: Vec<f64> = (0..spec.eval_episodes)
         .map(|j| {
@@ -315,5 +316,5 @@ pub fn zero_action_return(spec: &RunSpec) -> f64 {
             }
         })
         .collect();
-    metrics::mean(&returns)
+    Ok(metrics::mean(&returns))
 }

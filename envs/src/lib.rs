@@ -13,7 +13,7 @@
 //! ```
 //! use envs::{make, Env, TaskId, TaskParams};
 //!
-//! let mut env = make(TaskId::WaveCosine, &TaskParams::default());
+//! let mut env = make(TaskId::WaveCosine, &TaskParams::default()).unwrap();
 //! let obs = env.reset(7);
 //! assert_eq!(obs.len(), env.observation_spec().dim());
 //! let step = env.step(&[0.0]);
@@ -89,7 +89,9 @@ pub trait Env {
     fn time_limit(&self) -> usize;
 }
 
-/// The tasks this crate provides, by the names the YAML uses.
+/// The tasks of the paper, by the names the YAML uses. Those not yet ported
+/// to Rust are known by name and shape (so experiments can be planned) but
+/// [`make`] refuses them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TaskId {
@@ -97,19 +99,91 @@ pub enum TaskId {
     WaveSquare,
     /// Tracking a cosine wave ([`WaveTracking`]).
     WaveCosine,
+    /// DMControl cartpole-swingup (not ported yet).
+    CartpoleSwingup,
+    /// DMControl reacher-easy (not ported yet).
+    ReacherEasy,
+    /// DMControl ball_in_cup-catch (not ported yet).
+    BallInCupCatch,
+    /// DMControl walker-run (not ported yet).
+    WalkerRun,
+    /// Gymnasium HalfCheetah-v5 (not ported yet).
+    HalfCheetah,
+    /// Gymnasium Humanoid-v5 (not ported yet).
+    Humanoid,
+}
+
+/// Shape and cost of a task, known without building it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskShape {
+    /// Observation dimensions (dm_control's observation dict flattened; gymnasium's default observation).
+    pub obs_dim: usize,
+    /// Action dimensions.
+    pub act_dim: usize,
+    /// Steps per episode.
+    pub episode_length: usize,
+    /// Estimated microseconds per environment step on this project's
+    /// machine: measured for ported tasks; for the others, the raw
+    /// `mj_step` time of SETUP-FACTS.md times the physics substeps.
+    pub step_micros: f64,
 }
 
 impl TaskId {
     /// Every task, in the order reports list them.
-    pub const ALL: [TaskId; 2] = [TaskId::WaveSquare, TaskId::WaveCosine];
+    pub const ALL: [TaskId; 8] = [
+        TaskId::WaveSquare,
+        TaskId::WaveCosine,
+        TaskId::ReacherEasy,
+        TaskId::CartpoleSwingup,
+        TaskId::WalkerRun,
+        TaskId::BallInCupCatch,
+        TaskId::HalfCheetah,
+        TaskId::Humanoid,
+    ];
 
     /// The name used in YAML files, result files and reports.
     pub fn name(self) -> &'static str {
         match self {
             TaskId::WaveSquare => "wave_square",
             TaskId::WaveCosine => "wave_cosine",
+            TaskId::CartpoleSwingup => "cartpole_swingup",
+            TaskId::ReacherEasy => "reacher_easy",
+            TaskId::BallInCupCatch => "ball_in_cup_catch",
+            TaskId::WalkerRun => "walker_run",
+            TaskId::HalfCheetah => "half_cheetah",
+            TaskId::Humanoid => "humanoid",
         }
     }
+
+    /// Whether [`make`] can build it.
+    pub fn is_available(self) -> bool {
+        matches!(self, TaskId::WaveSquare | TaskId::WaveCosine)
+    }
+
+    /// Shape and estimated step cost.
+    pub fn shape(self) -> TaskShape {
+        let s = |obs_dim, act_dim, episode_length, step_micros| TaskShape { obs_dim, act_dim, episode_length, step_micros };
+        match self {
+            // Measured: `cargo bench -p bench-suite --bench regularisers` (wave_cosine_step).
+            TaskId::WaveSquare | TaskId::WaveCosine => s(2, 1, 200, 0.05),
+            // dm_control: control timestep / physics timestep substeps × ≈8 µs (cartpole measured).
+            TaskId::CartpoleSwingup => s(5, 1, 1000, 8.0 * 10.0),
+            TaskId::ReacherEasy => s(6, 2, 1000, 8.0 * 2.0),
+            TaskId::BallInCupCatch => s(8, 2, 1000, 8.0 * 10.0),
+            TaskId::WalkerRun => s(24, 6, 1000, 10.0 * 10.0),
+            // gymnasium frame_skip 5 × ≈10 µs (half_cheetah measured); Humanoid ≈3× the model.
+            TaskId::HalfCheetah => s(17, 6, 1000, 10.0 * 5.0),
+            TaskId::Humanoid => s(348, 17, 1000, 30.0 * 5.0),
+        }
+    }
+}
+
+/// Why [`make`] could not build a task.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EnvError {
+    /// The task is known but has no Rust implementation yet.
+    #[error("task `{0}` is not ported to Rust yet (tracked in the MuJoCo-tasks issue); it can be planned but not run")]
+    NotPorted(TaskId),
 }
 
 impl std::fmt::Display for TaskId {
@@ -127,9 +201,10 @@ pub struct TaskParams {
 }
 
 /// Builds the environment for `task`.
-pub fn make(task: TaskId, params: &TaskParams) -> Box<dyn Env> {
-    match task {
+pub fn make(task: TaskId, params: &TaskParams) -> Result<Box<dyn Env>, EnvError> {
+    Ok(match task {
         TaskId::WaveSquare => Box::new(WaveTracking::new(WaveShape::Square, params.wave.clone())),
         TaskId::WaveCosine => Box::new(WaveTracking::new(WaveShape::Cosine, params.wave.clone())),
-    }
+        other => return Err(EnvError::NotPorted(other)),
+    })
 }

@@ -145,6 +145,47 @@ pub trait Agent {
     }
 }
 
+/// Wall time per named phase of an update, for the learner benchmark's
+/// breakdown. Off unless enabled; libtorch's CPU ops are synchronous, so a
+/// lap measures the phase's own work.
+#[derive(Debug, Default)]
+pub struct PhaseTimer {
+    enabled: bool,
+    last: Option<std::time::Instant>,
+    totals: Vec<(&'static str, f64)>,
+}
+
+impl PhaseTimer {
+    /// Starts recording.
+    pub fn enable(&mut self) {
+        self.enabled = true;
+    }
+
+    /// Marks the start of an update.
+    pub fn start(&mut self) {
+        if self.enabled {
+            self.last = Some(std::time::Instant::now());
+        }
+    }
+
+    /// Adds the time since the last mark to `phase`.
+    pub fn lap(&mut self, phase: &'static str) {
+        let Some(last) = self.last else { return };
+        let now = std::time::Instant::now();
+        let dt = (now - last).as_secs_f64();
+        match self.totals.iter_mut().find(|(p, _)| *p == phase) {
+            Some((_, t)) => *t += dt,
+            None => self.totals.push((phase, dt)),
+        }
+        self.last = Some(now);
+    }
+
+    /// Seconds per phase, in first-seen order.
+    pub fn totals(&self) -> &[(&'static str, f64)] {
+        &self.totals
+    }
+}
+
 /// How many actor threads act, and how often they fetch new parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DistributedActing {

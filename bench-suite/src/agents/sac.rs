@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
 
-use super::{Agent, UpdateStats};
+use super::{Agent, PhaseTimer, UpdateStats};
 use crate::nn::{ActionScale, Mlp, RunRng, TwinCritic, WithTarget, first_row, mse, obs_tensor, standard_normal};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
@@ -109,6 +109,8 @@ pub struct Sac {
     alpha_opt: Option<nn::Optimizer>,
     _alpha_vs: nn::VarStore,
     target_entropy: f64,
+    /// Per-phase timing for the learner benchmark (off by default).
+    pub timer: PhaseTimer,
 }
 
 impl Sac {
@@ -149,6 +151,7 @@ impl Sac {
             log_alpha,
             alpha_opt,
             _alpha_vs: alpha_vs,
+            timer: PhaseTimer::default(),
         })
     }
 
@@ -172,9 +175,11 @@ impl Agent for Sac {
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
+        self.timer.start();
         let c = &self.config;
         let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
         let alpha = self.alpha();
+        self.timer.lap("sample batch");
 
         // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
         let next_q_value = tch::no_grad(|| {
@@ -183,9 +188,11 @@ impl Agent for Sac {
             let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next_log_prob;
             &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
         });
+        self.timer.lap("Bellman target (no grad)");
         let (q1, q2) = self.critic.online.forward(&b.obs, &b.actions);
         let qf_loss = mse(&q1, &next_q_value) + mse(&q2, &next_q_value);
         self.critic_opt.backward_step(&qf_loss);
+        self.timer.lap("critic step");
 
         // Policy step. The critics are frozen so that backward computes no
         // weight gradients for them: the actor step does not update them.
@@ -204,18 +211,23 @@ impl Agent for Sac {
         }
         self.actor_opt.backward_step(&actor_loss);
         self.critic.vs.unfreeze();
+        self.timer.lap("actor step (regulariser included)");
 
         if let Some(opt) = &mut self.alpha_opt {
             let alpha_loss = (-self.log_alpha.exp() * (log_pi.detach() + self.target_entropy)).mean(Kind::Float);
             opt.backward_step(&alpha_loss);
         }
+        self.timer.lap("temperature step");
 
         self.critic.soft_update(c.tau);
-        UpdateStats {
+        self.timer.lap("target update");
+        let stats = UpdateStats {
             critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN),
             actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
             regulariser_loss,
-        }
+        };
+        self.timer.lap("loss read-back");
+        stats
     }
 }
 

@@ -43,7 +43,8 @@ pub struct PaperValue {
 pub struct PaperFile {
     /// Where in the paper the numbers are.
     pub source: String,
-    /// The numbers, already in the suite table's units.
+    /// The numbers as the paper prints them (already in the table's units,
+    /// e.g. fluctuation in 10^-2: `scale` is not applied to them).
     pub values: Vec<PaperValue>,
 }
 
@@ -89,15 +90,21 @@ pub fn task_label(task: &str) -> String {
     match task {
         "wave_square" => "Square Wave".into(),
         "wave_cosine" => "Cosine Wave".into(),
+        "reacher_easy" => "Reacher".into(),
+        "cartpole_swingup" => "Cartpole".into(),
+        "walker_run" => "Walker".into(),
+        "ball_in_cup_catch" => "Ball-In-Cup".into(),
+        "half_cheetah" => "Half-Cheetah".into(),
+        "humanoid" => "Humanoid".into(),
         other => other.to_owned(),
     }
 }
 
-fn format_stat(mean: f64, std: Option<f64>, spec: &TableSpec) -> String {
-    let d = spec.decimals;
+fn format_stat(mean: f64, std: Option<f64>, scale: f64, decimals: usize) -> String {
+    let d = decimals;
     match std {
-        Some(s) => format!("{:.d$} ± {:.d$}", mean * spec.scale, s * spec.scale),
-        None => format!("{:.d$}", mean * spec.scale),
+        Some(s) => format!("{:.d$} ± {:.d$}", mean * scale, s * scale),
+        None => format!("{:.d$}", mean * scale),
     }
 }
 
@@ -130,7 +137,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &Has
         let mut best_ours: Vec<Option<f64>> = vec![None; group.tasks.len()];
         let mut best_paper: Vec<Option<f64>> = vec![None; group.tasks.len()];
         for reg in &group.regularisers {
-            for (j, t) in group.tasks.iter().enumerate() {
+            for (j, t) in group.tasks.iter().map(|t| &t.value).enumerate() {
                 if let Some(s) = find(t.name(), alg.name(), reg.name()) {
                     if best_ours[j].is_none_or(|b| better(s.mean, b)) {
                         best_ours[j] = Some(s.mean);
@@ -147,13 +154,13 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &Has
         for reg in &group.regularisers {
             let label = if single_alg { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
             let mut cells = Vec::new();
-            for (j, t) in group.tasks.iter().enumerate() {
+            for (j, t) in group.tasks.iter().map(|t| &t.value).enumerate() {
                 match find(t.name(), alg.name(), reg.name()) {
-                    Some(s) => cells.push(Cell { text: format_stat(s.mean, Some(s.std), spec), bold: best_ours[j] == Some(s.mean) }),
+                    Some(s) => cells.push(Cell { text: format_stat(s.mean, Some(s.std), spec.scale, spec.decimals), bold: best_ours[j] == Some(s.mean) }),
                     None => cells.push(Cell::plain("–")),
                 }
                 match find_paper(t.name(), alg.name(), reg.name()) {
-                    Some(p) => cells.push(Cell { text: format_stat(p.mean, p.std, spec), bold: best_paper[j] == Some(p.mean) }),
+                    Some(p) => cells.push(Cell { text: format_stat(p.mean, p.std, 1.0, spec.decimals), bold: best_paper[j] == Some(p.mean) }),
                     None => cells.push(Cell::plain("–")),
                 }
             }
@@ -169,6 +176,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &Has
         groups: group
             .tasks
             .iter()
+            .map(|t| &t.value)
             .map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.name())), columns: vec!["ours".into(), "paper".into()] })
             .collect(),
         sections,

@@ -1,0 +1,240 @@
+//! `bench-suite bench learner`: updates per second of each algorithm's
+//! learner on one thread, beside the same SAC and TD3 updates in PyTorch and
+//! the matmul floor, all measured in one command.
+//!
+//! The shape is the SETUP-FACTS reference: observations 24, actions 6,
+//! 256×256 networks, batch 256. The floor is the update's FLOPs
+//! ([`crate::harness::update_flops`]) over the GEMM rate measured here on a
+//! 256×256×256 product.
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::Context;
+use rand::Rng;
+use tch::{Device, Kind, Tensor};
+
+use crate::agents::{Agent, AlgorithmConfig, D4pg, D4pgConfig, Ddpg, DdpgConfig, Sac, SacConfig, Td3, Td3Config};
+use crate::config::{DeviceKind, RunSpec};
+use crate::nn::run_rng;
+use crate::regularisers::RegulariserConfig;
+use crate::replay::{ReplayBuffer, Transition};
+
+/// Observation size of the benchmark.
+pub const OBS_DIM: usize = 24;
+/// Action size of the benchmark.
+pub const ACT_DIM: usize = 6;
+
+/// One measured learner.
+#[derive(Debug, Clone)]
+pub struct LearnerRow {
+    /// Algorithm name.
+    pub algorithm: &'static str,
+    /// Median updates per second over the repeats.
+    pub updates_per_second: f64,
+    /// Updates per second at the matmul floor.
+    pub floor_updates_per_second: f64,
+    /// PyTorch's median updates per second, where the reference ran.
+    pub pytorch: Option<f64>,
+}
+
+/// A whole learner benchmark.
+#[derive(Debug, Clone)]
+pub struct LearnerReport {
+    /// Measured GEMM rate, FLOP/s.
+    pub gemm_flops: f64,
+    /// Rows, SAC first.
+    pub rows: Vec<LearnerRow>,
+    /// SAC's time per update phase, seconds per update.
+    pub sac_phases: Vec<(&'static str, f64)>,
+    /// PyTorch's SAC with the critics frozen during the actor step, updates/s.
+    pub pytorch_sac_frozen: Option<f64>,
+    /// Why the PyTorch reference did not run, if it did not.
+    pub pytorch_note: Option<String>,
+}
+
+fn filled_replay() -> ReplayBuffer {
+    let mut rb = ReplayBuffer::new(20_000, OBS_DIM, ACT_DIM);
+    let mut rng = run_rng(0, 99);
+    let mut obs: Vec<f64> = (0..OBS_DIM).map(|_| rng.random_range(-1.0..1.0)).collect();
+    for i in 0..20_000 {
+        let next: Vec<f64> = (0..OBS_DIM).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let action: Vec<f64> = (0..ACT_DIM).map(|_| rng.random_range(-1.0..1.0)).collect();
+        rb.push(&Transition {
+            obs: &obs,
+            action: &action,
+            reward: rng.random_range(0.0..1.0),
+            next_obs: &next,
+            terminated: false,
+            truncated: i % 1000 == 999,
+            first_in_episode: i % 1000 == 0,
+        });
+        obs = next;
+    }
+    rb
+}
+
+/// Median of `repeats` timings of `updates` updates, as updates per second.
+fn time_updates(agent: &mut dyn Agent, replay: &mut ReplayBuffer, updates: usize, repeats: usize) -> f64 {
+    let mut rng = run_rng(1, 1);
+    for _ in 0..10 {
+        agent.update(replay, &mut rng);
+    }
+    let mut rates: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..updates {
+                agent.update(replay, &mut rng);
+            }
+            updates as f64 / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    rates.sort_by(f64::total_cmp);
+    rates[rates.len() / 2]
+}
+
+/// FLOP/s of a 256×256×256 single-precision matmul on this thread (median of 5).
+pub fn gemm_rate() -> f64 {
+    let a = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
+    let b = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
+    let mut out = Tensor::zeros([256, 256], (Kind::Float, Device::Cpu));
+    let n = 400;
+    let mut rates: Vec<f64> = (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..n {
+                let _ = a.matmul_out(&mut out, &b);
+            }
+            n as f64 * 2.0 * 256f64.powi(3) / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    rates.sort_by(f64::total_cmp);
+    rates[2]
+}
+
+fn spec_for(algorithm: AlgorithmConfig) -> RunSpec {
+    RunSpec {
+        experiment: "bench".into(),
+        group: "learner".into(),
+        id: "bench".into(),
+        task: envs::TaskId::WaveCosine,
+        task_params: Default::default(),
+        algorithm,
+        regulariser: RegulariserConfig::Vanilla,
+        seed: 0,
+        steps: 1,
+        learning_starts: 0,
+        buffer_size: 1,
+        eval_every: 1,
+        eval_episodes: 1,
+        record_episodes: 0,
+        device: DeviceKind::Cpu,
+    }
+}
+
+/// Runs the reference script with `python`; returns its JSON.
+fn pytorch_reference(python: &Path, script: &Path, updates: usize, repeats: usize) -> anyhow::Result<serde_json::Value> {
+    let out = Command::new(python)
+        .arg(script)
+        .args(["--updates", &updates.to_string(), "--repeats", &repeats.to_string()])
+        .output()
+        .with_context(|| format!("running {}", python.display()))?;
+    anyhow::ensure!(out.status.success(), "{} failed: {}", script.display(), String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).context("reading the reference's JSON")
+}
+
+/// Measures every learner (and the PyTorch reference when `python` exists).
+pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> anyhow::Result<LearnerReport> {
+    tch::set_num_threads(1);
+    let mut replay = filled_replay();
+    let (low, high) = (vec![-1.0; ACT_DIM], vec![1.0; ACT_DIM]);
+    let mut rng = run_rng(0, 0);
+    let reg = RegulariserConfig::Vanilla;
+    let dev = Device::Cpu;
+    let gemm = gemm_rate();
+
+    let mut sac = Sac::new(SacConfig::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
+    let sac_rate = time_updates(&mut sac, &mut replay, updates, repeats);
+    sac.timer.enable();
+    let n_profiled = updates * 2;
+    let mut prng = run_rng(2, 2);
+    for _ in 0..n_profiled {
+        sac.update(&mut replay, &mut prng);
+    }
+    let sac_phases = sac.timer.totals().iter().map(|(p, t)| (*p, t / n_profiled as f64)).collect();
+
+    let mut td3 = Td3::new(Td3Config::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
+    let td3_rate = time_updates(&mut td3, &mut replay, updates, repeats);
+    let mut ddpg = Ddpg::new(DdpgConfig::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
+    let ddpg_rate = time_updates(&mut ddpg, &mut replay, updates, repeats);
+    let d4pg_cfg = D4pgConfig { actors: 1, ..D4pgConfig::default() };
+    let mut d4pg = D4pg::new(d4pg_cfg.clone(), reg, OBS_DIM, &low, &high, dev, &mut rng)?;
+    let d4pg_rate = time_updates(&mut d4pg, &mut replay, updates, repeats);
+
+    let (reference, note) = if python.exists() {
+        match pytorch_reference(python, script, updates, repeats) {
+            Ok(v) => (Some(v), None),
+            Err(e) => (None, Some(format!("{e:#}"))),
+        }
+    } else {
+        (None, Some(format!("{} not found: run `make bench-setup` for the PyTorch reference", python.display())))
+    };
+    let py = |k: &str| reference.as_ref().and_then(|v| v.get(k)).and_then(|x| x.as_f64());
+    let floor = |a: AlgorithmConfig| gemm / crate::harness::update_flops(&spec_for(a), OBS_DIM, ACT_DIM);
+    let rows = vec![
+        LearnerRow { algorithm: "SAC", updates_per_second: sac_rate, floor_updates_per_second: floor(AlgorithmConfig::Sac(SacConfig::default())), pytorch: py("sac") },
+        LearnerRow { algorithm: "TD3", updates_per_second: td3_rate, floor_updates_per_second: floor(AlgorithmConfig::Td3(Td3Config::default())), pytorch: py("td3") },
+        LearnerRow { algorithm: "DDPG", updates_per_second: ddpg_rate, floor_updates_per_second: floor(AlgorithmConfig::Ddpg(DdpgConfig::default())), pytorch: None },
+        LearnerRow { algorithm: "D4PG", updates_per_second: d4pg_rate, floor_updates_per_second: floor(AlgorithmConfig::D4pg(d4pg_cfg)), pytorch: None },
+    ];
+    Ok(LearnerReport { gemm_flops: gemm, rows, sac_phases, pytorch_sac_frozen: py("sac_frozen_critics"), pytorch_note: note })
+}
+
+impl LearnerReport {
+    /// The rates `bench-suite plan` reads.
+    pub fn measured_rates(&self) -> crate::harness::MeasuredRates {
+        let mut algorithms = std::collections::BTreeMap::new();
+        for r in &self.rows {
+            algorithms.insert(
+                r.algorithm.to_lowercase(),
+                crate::harness::MeasuredRate { updates_per_second: r.updates_per_second, flops_per_update: self.gemm_flops / r.floor_updates_per_second },
+            );
+        }
+        crate::harness::MeasuredRates { gemm_flops: self.gemm_flops, algorithms }
+    }
+}
+
+impl std::fmt::Display for LearnerReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "learner benchmark: obs {OBS_DIM}, act {ACT_DIM}, 256x256, batch 256, 1 thread; GEMM 256^3: {:.1} GFLOP/s", self.gemm_flops / 1e9)?;
+        writeln!(f, "{:<6} {:>10} {:>12} {:>12} {:>12} {:>14}", "algo", "ours upd/s", "PyTorch upd/s", "ours/PyTorch", "floor upd/s", "time/floor")?;
+        for r in &self.rows {
+            let (py, ratio) = match r.pytorch {
+                Some(p) => (format!("{p:.1}"), format!("{:.2}x", r.updates_per_second / p)),
+                None => ("-".into(), "-".into()),
+            };
+            writeln!(
+                f,
+                "{:<6} {:>10.1} {:>12} {:>12} {:>12.1} {:>13.2}x",
+                r.algorithm,
+                r.updates_per_second,
+                py,
+                ratio,
+                r.floor_updates_per_second,
+                r.floor_updates_per_second / r.updates_per_second
+            )?;
+        }
+        if let Some(p) = self.pytorch_sac_frozen {
+            writeln!(f, "PyTorch SAC with critics frozen in the actor step: {p:.1} upd/s")?;
+        }
+        if let Some(n) = &self.pytorch_note {
+            writeln!(f, "PyTorch reference: {n}")?;
+        }
+        let total: f64 = self.sac_phases.iter().map(|(_, t)| t).sum();
+        writeln!(f, "SAC update, time by phase ({:.2} ms per update):", total * 1e3)?;
+        for (p, t) in &self.sac_phases {
+            writeln!(f, "  {:<36} {:>7.3} ms {:>5.1} %", p, t * 1e3, 100.0 * t / total)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,59 @@
+# DMControl (Grad-CAPS paper §IV-C, Tables I and II): cartpole-swingup,
+# reacher-easy, ball_in_cup-catch and walker-run × SAC, TD3, DDPG, D4PG ×
+# Vanilla, CAPS, Grad-CAPS × 5 seeds = 240 runs.
+#
+# The paper gives no step budget; the field's standard for DMControl
+# state-based tasks is 500k environment steps (action repeat 1), evaluated
+# every 10k steps on 10 episodes; the score is the best evaluation.
+# Hyperparameters are each algorithm's defaults (SAC: Haarnoja et al.;
+# TD3: Fujimoto et al. with CleanRL's 3e-4 learning rates; DDPG: the TD3
+# paper's re-tuned variant; D4PG: Acme's), 256×256 networks, λ_T = 1.
+#
+# The DMControl tasks are not ported to Rust yet: `bench-suite plan` works,
+# `bench-suite run` refuses them by name (see the MuJoCo-tasks issue).
+experiment: dmcontrol
+description: >
+  DMControl tasks with four off-policy algorithms, each without a smoothness
+  term (Vanilla), with CAPS and with Grad-CAPS (paper Tables I and II).
+
+defaults:
+  steps: 500000
+  learning_starts: 5000
+  buffer_size: 1000000
+  eval_every: 10000
+  eval_episodes: 10
+  caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05}
+  grad_caps: {lambda_t: 1.0}
+  # DMControl rewards are in [0, 1] per step: discounted values lie in
+  # [0, 100]; Acme's D4PG support ±150 covers them.
+  d4pg: {v_min: -150.0, v_max: 150.0, actors: 4}
+
+groups:
+  main:
+    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
+    algorithms: [sac, td3, ddpg, d4pg]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1, 2, 3, 4]
+
+profiles:
+  smoke:
+    steps: 3000
+    learning_starts: 1000
+    eval_every: 1000
+    eval_episodes: 2
+    seeds: [0]
+
+tables:
+  - name: dmc_reward
+    caption: "The average reward on DMControl (higher is better)"
+    group: main
+    metric: score
+    higher_is_better: true
+    decimals: 2
+  - name: dmc_fluctuation
+    caption: "Action fluctuation on DMControl, in units of 10^-2 (lower is smoother)"
+    group: main
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100.0
+    decimals: 2

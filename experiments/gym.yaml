@@ -1,0 +1,53 @@
+# OpenAI Gym (Grad-CAPS paper §IV-D): HalfCheetah-v5 and Humanoid-v5 with SAC
+# × Vanilla, CAPS, Grad-CAPS × 5 seeds. (Car Racing, the third task of the
+# paper's table, needs a pixel-based agent and is not in the suite yet.)
+#
+# The paper gives no step budget; the field's standard for these MuJoCo tasks
+# is 1M environment steps (SAC's own paper), evaluated every 10k steps on 10
+# episodes. SAC's defaults (256×256, lr 3e-4, autotuned α), λ_T = 1.
+#
+# The Gym tasks are not ported to Rust yet: `bench-suite plan` works,
+# `bench-suite run` refuses them by name (see the MuJoCo-tasks issue).
+experiment: gym
+description: >
+  Gymnasium MuJoCo tasks with SAC without a smoothness term, with CAPS and
+  with Grad-CAPS (paper Table "Results of SAC agent ... OpenAI Gym").
+
+defaults:
+  steps: 1000000
+  learning_starts: 5000
+  buffer_size: 1000000
+  eval_every: 10000
+  eval_episodes: 10
+  caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05}
+  grad_caps: {lambda_t: 1.0}
+
+groups:
+  main:
+    tasks: [half_cheetah, humanoid]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1, 2, 3, 4]
+
+profiles:
+  smoke:
+    steps: 3000
+    learning_starts: 1000
+    eval_every: 1000
+    eval_episodes: 2
+    seeds: [0]
+
+tables:
+  - name: gym_reward
+    caption: "The average reward on OpenAI Gym environments, SAC (higher is better)"
+    group: main
+    metric: score
+    higher_is_better: true
+    decimals: 0
+  - name: gym_fluctuation
+    caption: "Action fluctuation on OpenAI Gym environments, SAC, in units of 10^-2 (lower is smoother)"
+    group: main
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100.0
+    decimals: 2
