@@ -79,13 +79,13 @@ tables:
     group: main
     metric: score
     higher_is_better: true
-    decimals: 1
+    decimals: 2
   - name: wave_fluctuation
     caption: "Trajectory tracking, action fluctuation (lower is smoother)"
     group: main
     metric: fluctuation
     higher_is_better: false
-    decimals: 2
+    decimals: 3
 
 figures:
   - {name: wave_tracking, kind: tracking, group: main}
