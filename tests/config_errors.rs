@@ -73,15 +73,6 @@ fn unknown_algorithm() {
 }
 
 #[test]
-fn algorithm_not_implemented_yet_is_refused_by_name() {
-    let text = GOOD.replacen("algorithms: [sac]", "algorithms: [sac, d4pg]", 1);
-    let (line, path, message) = parse_err(&text);
-    assert_eq!(line, line_of(&text, "d4pg"));
-    assert_eq!(path, "groups.main.algorithms[1]");
-    assert!(message.contains("`d4pg` is not implemented"), "{message}");
-}
-
-#[test]
 fn unknown_regulariser_option() {
     let text = GOOD.replacen("normalisation: tanh", "normalisation: tan", 1);
     let (_, path, message) = parse_err(&text);

@@ -32,8 +32,11 @@ pub struct LearnerRow {
     pub algorithm: &'static str,
     /// Median updates per second over the repeats.
     pub updates_per_second: f64,
-    /// Updates per second at the matmul floor.
+    /// Updates per second at the matmul floor (all FLOPs at the 256³ GEMM rate).
     pub floor_updates_per_second: f64,
+    /// Updates per second if every pass ran at the rate measured for its own
+    /// layer's shape (thin first and last layers are far slower than 256³).
+    pub shape_floor_updates_per_second: f64,
     /// PyTorch's median updates per second, where the reference ran.
     pub pytorch: Option<f64>,
 }
@@ -45,8 +48,9 @@ pub struct LearnerReport {
     pub gemm_flops: f64,
     /// Rows, SAC first.
     pub rows: Vec<LearnerRow>,
-    /// SAC's time per update phase, seconds per update.
-    pub sac_phases: Vec<(&'static str, f64)>,
+    /// SAC's time per update phase, seconds per update, with the phase's
+    /// shape-aware GEMM floor where it has matrix products.
+    pub sac_phases: Vec<(&'static str, f64, Option<f64>)>,
     /// PyTorch's SAC with the critics frozen during the actor step, updates/s.
     pub pytorch_sac_frozen: Option<f64>,
     /// Why the PyTorch reference did not run, if it did not.
@@ -91,6 +95,43 @@ fn time_updates(agent: &mut dyn Agent, replay: &mut ReplayBuffer, updates: usize
         .collect();
     rates.sort_by(f64::total_cmp);
     rates[rates.len() / 2]
+}
+
+/// FLOP/s of a linear layer's GEMM `x[B, k]·W[n, k]ᵀ + b` on this thread (median of 5).
+pub fn linear_rate(batch: i64, k: i64, n: i64) -> f64 {
+    let x = Tensor::randn([batch, k], (Kind::Float, Device::Cpu));
+    let w = Tensor::randn([n, k], (Kind::Float, Device::Cpu));
+    let b = Tensor::randn([n], (Kind::Float, Device::Cpu));
+    let reps = (4e8 / (2 * batch * k * n) as f64).clamp(50.0, 20_000.0) as usize;
+    let mut rates: Vec<f64> = (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..reps {
+                let _ = x.linear(&w, Some(&b));
+            }
+            reps as f64 * 2.0 * (batch * k * n) as f64 / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    rates.sort_by(f64::total_cmp);
+    rates[2]
+}
+
+/// Seconds of one pass through the actor and through one critic, each layer
+/// at its own shape's measured GEMM rate.
+fn pass_seconds(spec: &RunSpec) -> (f64, f64) {
+    let p = crate::harness::update_passes(spec, ACT_DIM);
+    let b = spec.algorithm.batch_size() as i64;
+    let time = |shapes: Vec<(usize, usize)>| {
+        shapes.iter().map(|&(i, o)| 2.0 * (b as f64) * (i * o) as f64 / linear_rate(b, i as i64, o as i64)).sum::<f64>()
+    };
+    (time(crate::harness::layer_shapes(spec, OBS_DIM, p.actor_out)), time(crate::harness::layer_shapes(spec, OBS_DIM + ACT_DIM, p.critic_out)))
+}
+
+/// Seconds per update if each pass ran at its layer shape's measured rate.
+fn shape_floor_seconds(spec: &RunSpec) -> f64 {
+    let p = crate::harness::update_passes(spec, ACT_DIM);
+    let (actor, critic) = pass_seconds(spec);
+    p.actor * actor + p.critic * critic
 }
 
 /// FLOP/s of a 256×256×256 single-precision matmul on this thread (median of 5).
@@ -161,7 +202,15 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
     for _ in 0..n_profiled {
         sac.update(&mut replay, &mut prng);
     }
-    let sac_phases = sac.timer.totals().iter().map(|(p, t)| (*p, t / n_profiled as f64)).collect();
+    // Passes per phase (see harness::update_passes): target A + 2C, critic step 6C, actor step 3A + 4C.
+    let (ta, tc) = pass_seconds(&spec_for(AlgorithmConfig::Sac(SacConfig::default())));
+    let phase_floor = |p: &str| match p {
+        "Bellman target (no grad)" => Some(ta + 2.0 * tc),
+        "critic step" => Some(6.0 * tc),
+        "actor step (regulariser included)" => Some(3.0 * ta + 4.0 * tc),
+        _ => None,
+    };
+    let sac_phases = sac.timer.totals().iter().map(|(p, t)| (*p, t / n_profiled as f64, phase_floor(p))).collect();
 
     let mut td3 = Td3::new(Td3Config::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
     let td3_rate = time_updates(&mut td3, &mut replay, updates, repeats);
@@ -180,12 +229,21 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
         (None, Some(format!("{} not found: run `make bench-setup` for the PyTorch reference", python.display())))
     };
     let py = |k: &str| reference.as_ref().and_then(|v| v.get(k)).and_then(|x| x.as_f64());
-    let floor = |a: AlgorithmConfig| gemm / crate::harness::update_flops(&spec_for(a), OBS_DIM, ACT_DIM);
+    let row = |algorithm, updates_per_second, a: AlgorithmConfig, pytorch| {
+        let spec = spec_for(a);
+        LearnerRow {
+            algorithm,
+            updates_per_second,
+            floor_updates_per_second: gemm / crate::harness::update_flops(&spec, OBS_DIM, ACT_DIM),
+            shape_floor_updates_per_second: 1.0 / shape_floor_seconds(&spec),
+            pytorch,
+        }
+    };
     let rows = vec![
-        LearnerRow { algorithm: "SAC", updates_per_second: sac_rate, floor_updates_per_second: floor(AlgorithmConfig::Sac(SacConfig::default())), pytorch: py("sac") },
-        LearnerRow { algorithm: "TD3", updates_per_second: td3_rate, floor_updates_per_second: floor(AlgorithmConfig::Td3(Td3Config::default())), pytorch: py("td3") },
-        LearnerRow { algorithm: "DDPG", updates_per_second: ddpg_rate, floor_updates_per_second: floor(AlgorithmConfig::Ddpg(DdpgConfig::default())), pytorch: None },
-        LearnerRow { algorithm: "D4PG", updates_per_second: d4pg_rate, floor_updates_per_second: floor(AlgorithmConfig::D4pg(d4pg_cfg)), pytorch: None },
+        row("SAC", sac_rate, AlgorithmConfig::Sac(SacConfig::default()), py("sac")),
+        row("TD3", td3_rate, AlgorithmConfig::Td3(Td3Config::default()), py("td3")),
+        row("DDPG", ddpg_rate, AlgorithmConfig::Ddpg(DdpgConfig::default()), None),
+        row("D4PG", d4pg_rate, AlgorithmConfig::D4pg(d4pg_cfg), None),
     ];
     Ok(LearnerReport { gemm_flops: gemm, rows, sac_phases, pytorch_sac_frozen: py("sac_frozen_critics"), pytorch_note: note })
 }
@@ -207,7 +265,11 @@ impl LearnerReport {
 impl std::fmt::Display for LearnerReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(f, "learner benchmark: obs {OBS_DIM}, act {ACT_DIM}, 256x256, batch 256, 1 thread; GEMM 256^3: {:.1} GFLOP/s", self.gemm_flops / 1e9)?;
-        writeln!(f, "{:<6} {:>10} {:>12} {:>12} {:>12} {:>14}", "algo", "ours upd/s", "PyTorch upd/s", "ours/PyTorch", "floor upd/s", "time/floor")?;
+        writeln!(
+            f,
+            "{:<6} {:>10} {:>13} {:>12} {:>11} {:>10} {:>16} {:>15}",
+            "algo", "ours upd/s", "PyTorch upd/s", "ours/PyTorch", "floor upd/s", "time/floor", "shape-floor upd/s", "time/shape-floor"
+        )?;
         for r in &self.rows {
             let (py, ratio) = match r.pytorch {
                 Some(p) => (format!("{p:.1}"), format!("{:.2}x", r.updates_per_second / p)),
@@ -215,13 +277,15 @@ impl std::fmt::Display for LearnerReport {
             };
             writeln!(
                 f,
-                "{:<6} {:>10.1} {:>12} {:>12} {:>12.1} {:>13.2}x",
+                "{:<6} {:>10.1} {:>13} {:>12} {:>11.1} {:>9.2}x {:>16.1} {:>14.2}x",
                 r.algorithm,
                 r.updates_per_second,
                 py,
                 ratio,
                 r.floor_updates_per_second,
-                r.floor_updates_per_second / r.updates_per_second
+                r.floor_updates_per_second / r.updates_per_second,
+                r.shape_floor_updates_per_second,
+                r.shape_floor_updates_per_second / r.updates_per_second
             )?;
         }
         if let Some(p) = self.pytorch_sac_frozen {
@@ -230,10 +294,11 @@ impl std::fmt::Display for LearnerReport {
         if let Some(n) = &self.pytorch_note {
             writeln!(f, "PyTorch reference: {n}")?;
         }
-        let total: f64 = self.sac_phases.iter().map(|(_, t)| t).sum();
-        writeln!(f, "SAC update, time by phase ({:.2} ms per update):", total * 1e3)?;
-        for (p, t) in &self.sac_phases {
-            writeln!(f, "  {:<36} {:>7.3} ms {:>5.1} %", p, t * 1e3, 100.0 * t / total)?;
+        let total: f64 = self.sac_phases.iter().map(|(_, t, _)| t).sum();
+        writeln!(f, "SAC update, time by phase ({:.2} ms per update; floor: its GEMMs at their shapes' rates):", total * 1e3)?;
+        for (p, t, floor) in &self.sac_phases {
+            let floor = floor.map_or(String::new(), |fl| format!("  floor {:.3} ms ({:.2}x)", fl * 1e3, t / fl));
+            writeln!(f, "  {:<36} {:>7.3} ms {:>5.1} %{floor}", p, t * 1e3, 100.0 * t / total)?;
         }
         Ok(())
     }

@@ -135,7 +135,7 @@ pub struct Group {
     /// Tasks.
     pub tasks: Vec<Spanned<TaskId>>,
     /// Algorithms.
-    pub algorithms: Vec<Spanned<AlgorithmKind>>,
+    pub algorithms: Vec<AlgorithmKind>,
     /// Regularisers.
     pub regularisers: Vec<RegulariserKind>,
     /// Seeds.
@@ -377,18 +377,6 @@ impl Experiment {
 
     fn validate(&self) -> Result<(), ConfigError> {
         for (name, g) in self.file.groups.iter() {
-            for (i, a) in g.algorithms.iter().enumerate() {
-                if !a.value.is_implemented() {
-                    return Err(self.invalid(
-                        Some(&a.referenced),
-                        format!("groups.{name}.algorithms[{i}]"),
-                        format!(
-                            "algorithm `{}` is not implemented in this suite yet; remove it from the group",
-                            a.value.name()
-                        ),
-                    ));
-                }
-            }
             for (axis, empty) in [("tasks", g.tasks.is_empty()), ("algorithms", g.algorithms.is_empty()), ("regularisers", g.regularisers.is_empty()), ("seeds", g.seeds.is_empty())] {
                 if empty {
                     return Err(self.invalid(None, format!("groups.{name}.{axis}"), format!("`{axis}` is empty: the group would expand to no runs")));
@@ -469,7 +457,7 @@ impl Experiment {
                         let lambda_axis: &[Option<f64>] = if reg == RegulariserKind::Vanilla { &[None] } else { &lambdas };
                         for &lambda in lambda_axis {
                             for &seed in seeds {
-                                runs.push(self.resolve(group_name, &settings, task, alg.value, reg, lambda, seed));
+                                runs.push(self.resolve(group_name, &settings, task, *alg, reg, lambda, seed));
                             }
                         }
                     }

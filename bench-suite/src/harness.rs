@@ -27,33 +27,55 @@ pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
 /// 256), where the smoke profile measured about 2.4 ms (2 runs in parallel).
 pub const UPDATE_OVERHEAD_SECONDS: f64 = 0.5e-3;
 
-/// FLOPs of one gradient update of `spec`'s algorithm (forward and backward
-/// passes, as the agents compute them).
-pub fn update_flops(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
-    let layers = |input: usize, output: usize| {
-        let mut sizes = vec![input as f64];
-        sizes.extend(spec.algorithm.hidden().iter().map(|&h| h as f64));
-        sizes.push(output as f64);
-        sizes.windows(2).map(|w| 2.0 * w[0] * w[1]).sum::<f64>()
-    };
+/// How many batch-sized passes (forward, or one gradient GEMM each) one
+/// update makes through the actor and through one critic network, and the
+/// networks' output widths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UpdatePasses {
+    /// Passes through the actor.
+    pub actor: f64,
+    /// Passes through critic networks (summed over the critics).
+    pub critic: f64,
+    /// Actor output width.
+    pub actor_out: usize,
+    /// Critic output width.
+    pub critic_out: usize,
+}
+
+/// The passes of one update of `spec`'s algorithm, as the agents compute it:
+/// the target (actor forward, n critics forward), the critic step (3n:
+/// forward, input and weight gradients), the actor step (actor forward and
+/// two gradient passes; m critics forward and input-gradient only, since they
+/// are frozen), and the regulariser (k extra actor batches, 3k passes).
+pub fn update_passes(spec: &RunSpec, act_dim: usize) -> UpdatePasses {
     // (actor outputs, critic outputs, critics trained, critics in the actor loss, actor steps per update)
-    let (actor_out, critic_out, critics, in_actor_loss, actor_rate) = match &spec.algorithm {
+    let (actor_out, critic_out, n, m, rate) = match &spec.algorithm {
         AlgorithmConfig::Sac(_) => (2 * act_dim, 1, 2.0, 2.0, 1.0),
         AlgorithmConfig::Td3(c) => (act_dim, 1, 2.0, 1.0, 1.0 / c.policy_delay.max(1) as f64),
         AlgorithmConfig::Ddpg(_) => (act_dim, 1, 1.0, 1.0, 1.0),
         AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 1.0, 1.0),
     };
-    let a = layers(obs_dim, actor_out);
-    let c = layers(obs_dim + act_dim, critic_out);
     let k = match spec.regulariser.kind() {
         crate::regularisers::RegulariserKind::Vanilla => 0.0,
         crate::regularisers::RegulariserKind::Caps => 2.0,
         crate::regularisers::RegulariserKind::GradCaps => 3.0,
     };
-    // Target (A + nC), critic step (3nC: forward, input and weight gradients),
-    // actor step (A forward + 2A backward, critics forward and input-gradient
-    // only: 2mC), regulariser (k extra actor batches, forward and backward: 3kA).
-    let per_sample = a + critics * c + 3.0 * critics * c + actor_rate * (3.0 * a + 2.0 * in_actor_loss * c + 3.0 * k * a);
+    UpdatePasses { actor: 1.0 + rate * (3.0 + 3.0 * k), critic: n + 3.0 * n + rate * 2.0 * m, actor_out, critic_out }
+}
+
+/// The layer shapes `(inputs, outputs)` of an MLP with `spec`'s hidden widths.
+pub fn layer_shapes(spec: &RunSpec, input: usize, output: usize) -> Vec<(usize, usize)> {
+    let mut sizes = vec![input];
+    sizes.extend(spec.algorithm.hidden().iter().map(|&h| h as usize));
+    sizes.push(output);
+    sizes.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
+/// FLOPs of one gradient update of `spec`'s algorithm.
+pub fn update_flops(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
+    let p = update_passes(spec, act_dim);
+    let flops = |shapes: Vec<(usize, usize)>| shapes.iter().map(|(i, o)| 2.0 * (*i * *o) as f64).sum::<f64>();
+    let per_sample = p.actor * flops(layer_shapes(spec, obs_dim, p.actor_out)) + p.critic * flops(layer_shapes(spec, obs_dim + act_dim, p.critic_out));
     spec.algorithm.batch_size() as f64 * per_sample
 }
 

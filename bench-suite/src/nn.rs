@@ -167,6 +167,11 @@ impl DeterministicActor {
     pub fn forward(&self, obs: &Tensor) -> Tensor {
         self.bounds.apply(&self.net.forward(obs).tanh())
     }
+
+    /// The action for one observation, without gradient.
+    pub fn act(&self, obs: &[f64], device: Device) -> Vec<f64> {
+        tch::no_grad(|| first_row(&self.forward(&obs_tensor(obs, device))))
+    }
 }
 
 /// A state-action value network `Q(s, a)` with `outputs` heads (1, or the

@@ -16,9 +16,9 @@
 use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
 
-use super::exploration::{Exploration, NoiseProcess};
+use super::exploration::{Exploration, NoisyPolicy};
 use super::{ActorParams, Agent, DistributedActing, UpdateStats};
-use crate::nn::{ActionScale, Critic, DeterministicActor, RunRng, WithTarget, first_row, obs_tensor};
+use crate::nn::{ActionScale, Critic, DeterministicActor, RunRng, WithTarget};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::{PriorityConfig, ReplayBuffer};
 
@@ -140,7 +140,7 @@ pub struct D4pg {
     critic: WithTarget<Critic>,
     critic_opt: nn::Optimizer,
     support: CategoricalSupport,
-    noise: NoiseProcess,
+    noise: NoisyPolicy,
     updates: u64,
 }
 
@@ -154,7 +154,7 @@ impl D4pg {
             actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
             critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
             support: CategoricalSupport::new(config.v_min, config.v_max, config.atoms, device),
-            noise: NoiseProcess::new(config.exploration.clone(), low.len()),
+            noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             obs_dim: o,
             low: low.to_vec(),
             high: high.to_vec(),
@@ -171,12 +171,11 @@ impl D4pg {
 impl Agent for D4pg {
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
         let a = self.exploit(obs);
-        let n = self.noise.sample(rng);
-        a.iter().zip(&n).zip(self.low.iter().zip(&self.high)).map(|((a, n), (l, h))| a + n * (h - l) / 2.0).collect()
+        self.noise.perturb(a, rng)
     }
 
     fn exploit(&self, obs: &[f64]) -> Vec<f64> {
-        tch::no_grad(|| first_row(&self.actor.online.forward(&obs_tensor(obs, self.device))))
+        self.actor.online.act(obs, self.device)
     }
 
     fn episode_start(&mut self) {

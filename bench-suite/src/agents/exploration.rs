@@ -59,6 +59,32 @@ impl NoiseProcess {
     }
 }
 
+/// A noise process applied to a deterministic policy's actions, scaled to
+/// each dimension's half-range. The environment loop clips the result.
+#[derive(Debug, Clone)]
+pub struct NoisyPolicy {
+    noise: NoiseProcess,
+    half_range: Vec<f64>,
+}
+
+impl NoisyPolicy {
+    /// Noise of `kind` for actions bounded by `[low, high]`.
+    pub fn new(kind: Exploration, low: &[f64], high: &[f64]) -> Self {
+        Self { noise: NoiseProcess::new(kind, low.len()), half_range: low.iter().zip(high).map(|(l, h)| (h - l) / 2.0).collect() }
+    }
+
+    /// `action + noise · half-range`.
+    pub fn perturb(&mut self, action: Vec<f64>, rng: &mut RunRng) -> Vec<f64> {
+        let n = self.noise.sample(rng);
+        action.iter().zip(&n).zip(&self.half_range).map(|((a, n), h)| a + n * h).collect()
+    }
+
+    /// Restarts the noise (at an episode start).
+    pub fn reset(&mut self) {
+        self.noise.reset();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

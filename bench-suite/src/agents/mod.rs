@@ -14,9 +14,9 @@ pub mod td3;
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
-use crate::nn::{ActionScale, DeterministicActor, RunRng, first_row, obs_tensor};
+use crate::nn::{ActionScale, DeterministicActor, RunRng};
 use crate::replay::ReplayBuffer;
-use exploration::{Exploration, NoiseProcess};
+use exploration::{Exploration, NoisyPolicy};
 
 pub use d4pg::{D4pg, D4pgConfig};
 pub use ddpg::{Ddpg, DdpgConfig};
@@ -58,10 +58,6 @@ impl AlgorithmKind {
         }
     }
 
-    /// Whether this suite can run the algorithm yet.
-    pub fn is_implemented(self) -> bool {
-        true
-    }
 }
 
 /// The resolved configuration of a run's algorithm.
@@ -218,8 +214,7 @@ impl ActorParams {
 pub struct ActorCopy {
     vs: nn::VarStore,
     actor: DeterministicActor,
-    noise: NoiseProcess,
-    half_range: Vec<f64>,
+    noise: NoisyPolicy,
 }
 
 impl ActorCopy {
@@ -228,12 +223,7 @@ impl ActorCopy {
         let vs = nn::VarStore::new(Device::Cpu);
         // The initial values are overwritten by `load` at once.
         let actor = DeterministicActor::new(&vs.root(), p.obs_dim, &p.hidden, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
-        let mut copy = Self {
-            vs,
-            actor,
-            noise: NoiseProcess::new(p.exploration.clone(), p.low.len()),
-            half_range: p.low.iter().zip(&p.high).map(|(l, h)| (h - l) / 2.0).collect(),
-        };
+        let mut copy = Self { vs, actor, noise: NoisyPolicy::new(p.exploration.clone(), &p.low, &p.high) };
         copy.load(p);
         copy
     }
@@ -251,9 +241,8 @@ impl ActorCopy {
 
     /// An exploration action.
     pub fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
-        let a = tch::no_grad(|| first_row(&self.actor.forward(&obs_tensor(obs, Device::Cpu))));
-        let n = self.noise.sample(rng);
-        a.iter().zip(&n).zip(&self.half_range).map(|((a, n), h)| a + n * h).collect()
+        let a = self.actor.act(obs, Device::Cpu);
+        self.noise.perturb(a, rng)
     }
 
     /// Restarts the exploration noise.

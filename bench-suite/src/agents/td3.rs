@@ -8,9 +8,9 @@
 use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
 
-use super::exploration::{Exploration, NoiseProcess};
+use super::exploration::{Exploration, NoisyPolicy};
 use super::{Agent, UpdateStats};
-use crate::nn::{ActionScale, DeterministicActor, RunRng, TwinCritic, WithTarget, first_row, mse, obs_tensor, standard_normal};
+use crate::nn::{ActionScale, DeterministicActor, RunRng, TwinCritic, WithTarget, mse, standard_normal};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
@@ -80,8 +80,7 @@ pub struct Td3 {
     actor_opt: nn::Optimizer,
     critic: WithTarget<TwinCritic>,
     critic_opt: nn::Optimizer,
-    noise: NoiseProcess,
-    half_range: Vec<f64>,
+    noise: NoisyPolicy,
     updates: u64,
 }
 
@@ -94,8 +93,7 @@ impl Td3 {
         Ok(Self {
             actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
             critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
-            noise: NoiseProcess::new(config.exploration.clone(), low.len()),
-            half_range: low.iter().zip(high).map(|(l, h)| (h - l) / 2.0).collect(),
+            noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             config,
             regulariser,
             device,
@@ -109,12 +107,11 @@ impl Td3 {
 impl Agent for Td3 {
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
         let a = self.exploit(obs);
-        let n = self.noise.sample(rng);
-        a.iter().zip(&n).zip(&self.half_range).map(|((a, n), h)| a + n * h).collect()
+        self.noise.perturb(a, rng)
     }
 
     fn exploit(&self, obs: &[f64]) -> Vec<f64> {
-        tch::no_grad(|| first_row(&self.actor.online.forward(&obs_tensor(obs, self.device))))
+        self.actor.online.act(obs, self.device)
     }
 
     fn episode_start(&mut self) {

@@ -132,7 +132,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &Has
     let single_alg = group.algorithms.len() == 1;
     let mut sections = Vec::new();
     for alg in &group.algorithms {
-        let alg = alg.value;
+        let alg = *alg;
         // Best per column, ours and paper's, to mark in bold.
         let mut best_ours: Vec<Option<f64>> = vec![None; group.tasks.len()];
         let mut best_paper: Vec<Option<f64>> = vec![None; group.tasks.len()];
