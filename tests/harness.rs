@@ -105,3 +105,21 @@ fn report_writes_tables_figures_and_readme_beside_the_paper() {
     let png = std::fs::read(d.join("out/figures/tiny_tracking.png")).unwrap();
     assert_eq!(&png[..4], b"\x89PNG");
 }
+
+#[test]
+fn rollout_replays_actions_and_records_the_initial_state() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("a.json"), "[[0.5], [2.0], [-0.25]]").unwrap();
+    run_ok(&["rollout", "--task", "wave_cosine", "--seed", "4", "--actions", "a.json", "--out", "o.jsonl"], dir.path());
+    let text = std::fs::read_to_string(dir.path().join("o.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 4);
+    assert_eq!(lines[0]["init"]["qpos"], serde_json::json!([0.0]));
+    assert!(lines[0]["init"]["extra"]["phase"].is_number());
+    // The position follows the (clipped) actions: 0.5, then 1.5 (2.0 clipped), then -0.25.
+    let pos: Vec<f64> = lines[1..].iter().map(|l| l["obs"][1].as_f64().unwrap()).collect();
+    assert_eq!(pos, vec![0.5, 1.5, -0.25]);
+    assert!(lines[1..].iter().all(|l| l["reward"].as_f64().unwrap() <= 0.0 && l["truncated"] == false));
+    let out = common::run(&["rollout", "--task", "wave_sine", "--seed", "0", "--actions", "a.json", "--out", "x"], dir.path());
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("unknown task `wave_sine`"));
+}

@@ -69,6 +69,24 @@ enum Command {
         #[arg(long, default_value = "reports/paper")]
         paper: PathBuf,
     },
+    /// Replay a JSON array of actions in one task and write what it observed (JSON lines):
+    /// first `{"init": {qpos, qvel, act, extra}, "obs": [...]}`, then one
+    /// `{"obs", "reward", "terminated", "truncated"}` per step, to the end of
+    /// the actions or of the episode.
+    Rollout {
+        /// Task name (as in YAML).
+        #[arg(long)]
+        task: String,
+        /// Reset seed.
+        #[arg(long)]
+        seed: u64,
+        /// JSON file: an array of action arrays.
+        #[arg(long)]
+        actions: PathBuf,
+        /// Output file (JSON lines).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Measure the suite's speed (see also `cargo bench`).
     Bench {
         #[command(subcommand)]
@@ -192,6 +210,25 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let paths = report::ReportPaths { results: results_dir(&profile, results), experiments, paper, out };
             let summary = report::make_report(&paths).context("making the report")?;
             println!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Rollout { task, seed, actions, out } => {
+            let task: envs::TaskId = serde_json::from_value(serde_json::Value::String(task.clone()))
+                .map_err(|_| anyhow::anyhow!("unknown task `{task}` (tasks: {})", envs::TaskId::ALL.map(|t| t.name()).join(", ")))?;
+            let text = std::fs::read_to_string(&actions).with_context(|| format!("reading {}", actions.display()))?;
+            let actions: Vec<Vec<f64>> = serde_json::from_str(&text).with_context(|| format!("{}: expected a JSON array of action arrays", actions.display()))?;
+            let mut env = envs::make(task, &envs::TaskParams::default())?;
+            let obs = env.reset(seed);
+            let mut lines = vec![serde_json::json!({"init": env.state(), "obs": obs}).to_string()];
+            for a in &actions {
+                let s = env.step(a);
+                lines.push(serde_json::json!({"obs": s.obs, "reward": s.reward, "terminated": s.terminated, "truncated": s.truncated}).to_string());
+                if s.terminated || s.truncated {
+                    break;
+                }
+            }
+            bench_suite::results::write_atomic(&out, (lines.join("\n") + "\n").as_bytes())?;
+            println!("{}: {} steps of {task} from seed {seed}", out.display(), lines.len() - 1);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Learner { updates, repeats, python, script, save } } => {

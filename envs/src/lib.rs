@@ -87,6 +87,22 @@ pub trait Env {
     fn step(&mut self, action: &[f64]) -> Step;
     /// Steps in one episode before `truncated` is set.
     fn time_limit(&self) -> usize;
+    /// The simulator state, for checking against a reference implementation.
+    fn state(&self) -> EnvState;
+}
+
+/// A task's full state: what a reference implementation needs to be put in
+/// the same situation.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct EnvState {
+    /// Generalised positions (MuJoCo `qpos`; the wave task: its position).
+    pub qpos: Vec<f64>,
+    /// Generalised velocities (MuJoCo `qvel`).
+    pub qvel: Vec<f64>,
+    /// Actuator activations (MuJoCo `act`).
+    pub act: Vec<f64>,
+    /// Task state outside the simulator (a target position, a phase, a step count).
+    pub extra: std::collections::BTreeMap<String, f64>,
 }
 
 /// The tasks of the paper, by the names the YAML uses. Those not yet ported

@@ -25,7 +25,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use crate::{BoxSpec, Env, Step};
+use crate::{BoxSpec, Env, EnvState, Step};
 
 /// Which reference trajectory to track.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -144,6 +144,11 @@ impl Env for WaveTracking {
 
     fn time_limit(&self) -> usize {
         self.params.episode_length
+    }
+
+    fn state(&self) -> EnvState {
+        let extra = [("phase", self.phase as f64), ("t", self.t as f64), ("target", self.target(self.t))];
+        EnvState { qpos: vec![self.pos], extra: extra.into_iter().map(|(k, v)| (k.to_owned(), v)).collect(), ..EnvState::default() }
     }
 }
 
