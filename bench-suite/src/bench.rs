@@ -3,9 +3,10 @@
 //! the matmul floor, all measured in one command.
 //!
 //! The shape is the SETUP-FACTS reference: observations 24, actions 6,
-//! 256×256 networks, batch 256. The floor is the update's FLOPs
-//! ([`crate::harness::update_flops`]) over the GEMM rate measured here on a
-//! 256×256×256 product.
+//! 256×256 networks, batch 256. Update rates are medians of repeats. The
+//! floor is the update's FLOPs ([`crate::harness::update_flops`]) over the
+//! best GEMM rate measured here on a 256×256×256 product; the shape floor
+//! times each layer's passes at the best rate of that layer's own shape.
 use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
@@ -97,13 +98,15 @@ fn time_updates(agent: &mut dyn Agent, replay: &mut ReplayBuffer, updates: usize
     rates[rates.len() / 2]
 }
 
-/// FLOP/s of a linear layer's GEMM `x[B, k]·W[n, k]ᵀ + b` on this thread (median of 5).
+/// FLOP/s of a linear layer's GEMM `x[B, k]·W[n, k]ᵀ + b` on this thread:
+/// the best of 7 repeats (a floor is the best the machine does; on a shared
+/// VM the median of such short loops swings by ±20 %).
 pub fn linear_rate(batch: i64, k: i64, n: i64) -> f64 {
     let x = Tensor::randn([batch, k], (Kind::Float, Device::Cpu));
     let w = Tensor::randn([n, k], (Kind::Float, Device::Cpu));
     let b = Tensor::randn([n], (Kind::Float, Device::Cpu));
-    let reps = (4e8 / (2 * batch * k * n) as f64).clamp(50.0, 20_000.0) as usize;
-    let mut rates: Vec<f64> = (0..5)
+    let reps = (2e9 / (2 * batch * k * n) as f64).clamp(50.0, 20_000.0) as usize;
+    let rates: Vec<f64> = (0..7)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..reps {
@@ -112,8 +115,7 @@ pub fn linear_rate(batch: i64, k: i64, n: i64) -> f64 {
             reps as f64 * 2.0 * (batch * k * n) as f64 / t.elapsed().as_secs_f64()
         })
         .collect();
-    rates.sort_by(f64::total_cmp);
-    rates[2]
+    rates.into_iter().fold(0.0, f64::max)
 }
 
 /// Seconds of one pass through the actor and through one critic, each layer
@@ -134,13 +136,13 @@ fn shape_floor_seconds(spec: &RunSpec) -> f64 {
     p.actor * actor + p.critic * critic
 }
 
-/// FLOP/s of a 256×256×256 single-precision matmul on this thread (median of 5).
+/// FLOP/s of a 256×256×256 single-precision matmul on this thread (best of 7).
 pub fn gemm_rate() -> f64 {
     let a = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
     let b = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
     let mut out = Tensor::zeros([256, 256], (Kind::Float, Device::Cpu));
     let n = 400;
-    let mut rates: Vec<f64> = (0..5)
+    let rates: Vec<f64> = (0..7)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..n {
@@ -149,8 +151,7 @@ pub fn gemm_rate() -> f64 {
             n as f64 * 2.0 * 256f64.powi(3) / t.elapsed().as_secs_f64()
         })
         .collect();
-    rates.sort_by(f64::total_cmp);
-    rates[2]
+    rates.into_iter().fold(0.0, f64::max)
 }
 
 fn spec_for(algorithm: AlgorithmConfig) -> RunSpec {
