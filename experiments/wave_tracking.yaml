@@ -86,6 +86,13 @@ tables:
     metric: fluctuation
     higher_is_better: false
     decimals: 3
+  - name: wave_lambda_reward
+    caption: "λ_T ablation, average reward (higher is better; the paper shows it as a figure)"
+    group: lambda_ablation
+    metric: score
+    higher_is_better: true
+    decimals: 2
+    by_lambda_t: true
 
 figures:
   - {name: wave_tracking, kind: tracking, group: main}

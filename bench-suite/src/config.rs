@@ -286,6 +286,10 @@ pub struct TableSpec {
     /// Decimal places.
     #[serde(default = "two")]
     pub decimals: usize,
+    /// One row per λ_T value (sections: regularisers) instead of per
+    /// algorithm × regulariser; for ablations, which the paper shows only as figures.
+    #[serde(default)]
+    pub by_lambda_t: bool,
 }
 
 fn one() -> f64 {

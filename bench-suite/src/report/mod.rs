@@ -116,6 +116,58 @@ fn metric_of(a: &Aggregate, m: Metric) -> Stat {
     }
 }
 
+/// Builds an ablation table: a section per regulariser, a row per λ_T, a
+/// column per task (ours only: the paper gives the ablation as a figure).
+pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &HashMap<Key, Aggregate>) -> Table {
+    let name = &exp.file.experiment;
+    let better = |a: f64, b: f64| if spec.higher_is_better { a > b } else { a < b };
+    let mut sections = Vec::new();
+    for alg in &group.algorithms {
+        for reg in group.regularisers.iter().filter(|r| **r != crate::regularisers::RegulariserKind::Vanilla) {
+            let mine: Vec<(&Key, Stat)> = aggs
+                .iter()
+                .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.algorithm == alg.name() && k.regulariser == reg.name())
+                .map(|(k, a)| (k, metric_of(a, spec.metric)))
+                .collect();
+            let mut lambdas: Vec<f64> = mine.iter().filter_map(|(k, _)| k.lambda_t.parse().ok()).collect();
+            lambdas.sort_by(f64::total_cmp);
+            lambdas.dedup();
+            let cell = |task: &str, l: f64| mine.iter().find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l)).map(|(_, s)| *s);
+            let best: Vec<Option<f64>> = group
+                .tasks
+                .iter()
+                .map(|t| lambdas.iter().filter_map(|&l| cell(t.value.name(), l)).map(|s| s.mean).fold(None, |b: Option<f64>, m| Some(b.map_or(m, |b| if better(m, b) { m } else { b }))))
+                .collect();
+            let rows = lambdas
+                .iter()
+                .map(|&l| {
+                    let cells = group
+                        .tasks
+                        .iter()
+                        .enumerate()
+                        .map(|(j, t)| match cell(t.value.name(), l) {
+                            Some(s) => Cell { text: format_stat(s.mean, Some(s.std), spec.scale, spec.decimals), bold: best[j] == Some(s.mean) },
+                            None => Cell::plain("–"),
+                        })
+                        .collect();
+                    (format!("{} λ_T = {l}", reg.paper_label()), cells)
+                })
+                .collect::<Vec<_>>();
+            if !rows.is_empty() {
+                sections.push(rows);
+            }
+        }
+    }
+    let arrow = if spec.higher_is_better { "↑" } else { "↓" };
+    Table {
+        caption: spec.caption.clone(),
+        label: format!("tab:{}", spec.name),
+        row_header: "Method".into(),
+        groups: group.tasks.iter().map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.value.name())), columns: vec!["ours".into()] }).collect(),
+        sections,
+    }
+}
+
 /// Builds one table of the paper's layout, ours beside the paper's numbers.
 pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &HashMap<Key, Aggregate>, paper: &[&PaperValue]) -> Table {
     let name = &exp.file.experiment;
@@ -227,7 +279,7 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             if !exp_runs.iter().any(|r| r.spec.group == spec.group) {
                 continue;
             }
-            let t = build_table(exp, spec, group, &aggs, &paper);
+            let t = if spec.by_lambda_t { build_lambda_table(exp, spec, group, &aggs) } else { build_table(exp, spec, group, &aggs, &paper) };
             let path = tables_dir.join(format!("{}.tex", spec.name));
             results::write_atomic(&path, table::render(&t, &table::Latex).as_bytes())?;
             summary.written.push(path);
@@ -266,4 +318,34 @@ fn settings_summary(runs: &[&RunResult]) -> String {
         s += &format!("| {g} | {n} | {} | {} |\n", join(&seeds), join(&steps));
     }
     s + "\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lambda_table_has_a_row_per_lambda_and_bolds_the_best() {
+        let yaml = "experiment: e\ngroups:\n  abl:\n    tasks: [wave_cosine]\n    algorithms: [sac]\n    regularisers: [caps, grad_caps]\n    lambda_t: [0.5, 2.0]\n    seeds: [0]\n\
+                    tables:\n  - {name: t, caption: c, group: abl, metric: score, higher_is_better: true, by_lambda_t: true}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        let stat = |mean| Stat { mean, std: 0.0, n: 1 };
+        let mut aggs = HashMap::new();
+        for (reg, l, m) in [("caps", "0.5", -7.0), ("caps", "2", -9.0), ("grad_caps", "0.5", -8.0), ("grad_caps", "2", -7.5)] {
+            let key = Key { experiment: "e".into(), group: "abl".into(), task: "wave_cosine".into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: l.into() };
+            aggs.insert(key, Aggregate { score: stat(m), fluctuation: stat(0.0), smoothness: stat(0.0) });
+        }
+        let spec = &exp.file.tables[0];
+        let t = build_lambda_table(&exp, spec, exp.file.groups.get("abl").unwrap(), &aggs);
+        let rows: Vec<(String, String, bool)> = t.sections.iter().flatten().map(|(l, c)| (l.clone(), c[0].text.clone(), c[0].bold)).collect();
+        assert_eq!(
+            rows,
+            vec![
+                ("CAPS λ_T = 0.5".into(), "-7.00 ± 0.00".into(), true),
+                ("CAPS λ_T = 2".into(), "-9.00 ± 0.00".into(), false),
+                ("Grad-CAPS λ_T = 0.5".into(), "-8.00 ± 0.00".into(), false),
+                ("Grad-CAPS λ_T = 2".into(), "-7.50 ± 0.00".into(), true),
+            ]
+        );
+    }
 }
