@@ -22,10 +22,11 @@ use crate::runner;
 /// machine kind: 23 ms for the 0.60 GFLOP update of SETUP-FACTS.md
 /// (obs 24, act 6, 256×256, batch 256).
 pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
-/// Fixed libtorch overhead per update (op dispatch, allocation). With it the
-/// model gives 2.6 ms for the wave task's Grad-CAPS update (64×64, batch
-/// 256), where the smoke profile measured about 2.4 ms (2 runs in parallel).
-pub const UPDATE_OVERHEAD_SECONDS: f64 = 0.5e-3;
+/// Fixed cost per update that does not scale with FLOPs (op dispatch,
+/// autograd bookkeeping, allocation, optimiser loops): a few hundred ops of a
+/// few µs each. Calibrated on the full wave run (64×64 networks, where FLOPs
+/// are small): 52 s median per run of 19k updates, 2 runs in parallel.
+pub const UPDATE_OVERHEAD_SECONDS: f64 = 1.8e-3;
 
 /// How many batch-sized passes (forward, or one gradient GEMM each) one
 /// update makes through the actor and through one critic network, and the
