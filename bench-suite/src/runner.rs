@@ -88,6 +88,36 @@ pub fn evaluate(agent: &dyn Agent, env: &mut dyn Env, seed: u64, episodes: usize
     (point, traces)
 }
 
+/// The evaluations of a run so far, and the best of them (the run's score).
+struct EvalLog {
+    curve: Vec<EvalPoint>,
+    best: Option<(EvalPoint, Vec<EpisodeTrace>)>,
+}
+
+impl EvalLog {
+    fn new() -> Self {
+        Self { curve: Vec::new(), best: None }
+    }
+
+    /// Evaluates `agent` after `step` training steps and keeps the best.
+    fn evaluate(&mut self, spec: &RunSpec, agent: &dyn Agent, env: &mut dyn Env, step: u64) {
+        let (point, traces) = evaluate(agent, env, spec.seed, spec.eval_episodes, spec.record_episodes, step);
+        if self.best.as_ref().is_none_or(|(b, _)| point.return_mean > b.return_mean) {
+            self.best = Some((point.clone(), traces));
+        }
+        self.curve.push(point);
+    }
+
+    /// The run's result; a run of zero steps is scored on its initial policy.
+    fn finish(mut self, spec: &RunSpec, agent: &dyn Agent, env: &mut dyn Env, train_returns: Vec<(u64, f64)>) -> RunResult {
+        if self.best.is_none() {
+            self.best = Some(evaluate(agent, env, spec.seed, spec.eval_episodes, spec.record_episodes, 0));
+        }
+        let (best, trajectories) = self.best.expect("set above");
+        RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve: self.curve, best, trajectories, train_returns }
+    }
+}
+
 /// Trains the run, calling `progress(steps_done)` now and then.
 pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
     let mut env = envs::make(spec.task, &spec.task_params)?;
@@ -108,8 +138,7 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
     let mut first = true;
     let mut episode_return = 0.0;
     let mut train_returns = Vec::new();
-    let mut curve = Vec::new();
-    let mut best: Option<(EvalPoint, Vec<EpisodeTrace>)> = None;
+    let mut log = EvalLog::new();
 
     for step in 0..spec.steps {
         let action = if step < spec.learning_starts {
@@ -142,19 +171,11 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
             agent.update(&mut replay, &mut learn_rng);
         }
         if (step + 1) % spec.eval_every.max(1) == 0 || step + 1 == spec.steps {
-            let (point, traces) = evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, step + 1);
-            if best.as_ref().is_none_or(|(b, _)| point.return_mean > b.return_mean) {
-                best = Some((point.clone(), traces));
-            }
-            curve.push(point);
+            log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1);
             progress(step + 1);
         }
     }
-    let (best, trajectories) = best.unwrap_or_else(|| {
-        // A run of zero steps: evaluate the initial policy.
-        evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, 0)
-    });
-    Ok(RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve, best, trajectories, train_returns })
+    Ok(log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns))
 }
 
 /// A transition an actor thread recorded.
@@ -232,9 +253,8 @@ fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, ou
 fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: ReplayBuffer, d: DistributedActing, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
-    let mut curve = Vec::new();
     let mut train_returns = Vec::new();
-    let mut best: Option<(EvalPoint, Vec<EpisodeTrace>)> = None;
+    let mut log = EvalLog::new();
     std::thread::scope(|scope| -> anyhow::Result<()> {
         let mut links = Vec::new();
         for a in 0..d.actors {
@@ -279,19 +299,14 @@ fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: Repl
                 while next_eval <= env_steps {
                     next_eval += spec.eval_every.max(1);
                 }
-                let (point, traces) = evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, env_steps);
-                if best.as_ref().is_none_or(|(b, _)| point.return_mean > b.return_mean) {
-                    best = Some((point.clone(), traces));
-                }
-                curve.push(point);
+                log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps);
                 progress(env_steps);
             }
         }
         Ok(())
         // Dropping the task senders ends the actor threads.
     })?;
-    let (best, trajectories) = best.unwrap_or_else(|| evaluate(agent.as_ref(), eval_env.as_mut(), spec.seed, spec.eval_episodes, spec.record_episodes, 0));
-    Ok(RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve, best, trajectories, train_returns })
+    Ok(log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns))
 }
 
 fn uniform_action(spec: &envs::BoxSpec, rng: &mut RunRng) -> Vec<f64> {
