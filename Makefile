@@ -1,9 +1,12 @@
 # The Grad-CAPS reproducibility suite.
 #   make setup       pinned native dependencies from PyPI into .deps/ (idempotent)
-#   make test        set-up + every Rust test + the smoke profile of every experiment  (what CI runs)
+#   make test        set-up + every Rust test + the smoke profile of every experiment
+#                    + parity with dm_control/gymnasium when .venv-parity exists  (what CI runs)
+#   make parity      the MuJoCo tasks step for step against the references (after `make parity-setup`)
 #   make reproduce   every experiment's full profile, then the report  (PROFILE=smoke for the quick one)
 #   make report      tables, figures and reports/README.md from existing results
-#   make bench       criterion benches + `bench-suite bench learner` (PyTorch beside it after `make bench-setup`)
+#   make bench       criterion benches + `bench-suite bench learner` and `bench env`
+#                    (PyTorch beside the learners after `make bench-setup`, Python envs after `make parity-setup`)
 SHELL := /bin/bash
 PROFILE ?=
 JOBS ?= $(shell nproc)
@@ -14,7 +17,9 @@ EXPERIMENTS := $(sort $(wildcard experiments/*.yaml))
 PROFILE_FLAG := $(if $(PROFILE),--profile $(PROFILE),)
 SMOKE_DIR := $(TARGET_DIR)/make-test-smoke
 
-.PHONY: setup build test unit-tests smoke reproduce report bench bench-setup
+.PHONY: setup build test unit-tests smoke reproduce report bench bench-setup parity parity-setup parity-if-present
+PARITY_PY := .venv-parity/bin/python
+PARITY_PINS := dm-control==1.0.50 mujoco==3.17.0 gymnasium[mujoco]==1.4.0
 
 setup:
 	@bash scripts/setup.sh
@@ -36,7 +41,23 @@ smoke: build
 	@test -s $(SMOKE_DIR)/reports/tables/wave_reward.tex && test -s $(SMOKE_DIR)/reports/figures/wave_tracking.png
 	@echo "smoke: tables and figures written under $(SMOKE_DIR)/reports"
 
-test: unit-tests smoke
+test: unit-tests smoke parity-if-present
+
+# The references the MuJoCo tasks are checked against, from PyPI (≈ 530 MB), in .venv-parity/.
+parity-setup:
+	@test -x $(PARITY_PY) || python3 -m venv .venv-parity
+	@if [ "$$(cat .venv-parity/.pins 2>/dev/null)" != "$(PARITY_PINS)" ]; then \
+	  $(PARITY_PY) -m pip install --disable-pip-version-check -q $(PARITY_PINS) && echo "$(PARITY_PINS)" > .venv-parity/.pins; \
+	else echo "parity-setup: .venv-parity is up to date"; fi
+
+# Every MuJoCo task step for step against dm_control / gymnasium (see scripts/parity.py).
+parity: build
+	@test -x $(PARITY_PY) || { echo "parity: run 'make parity-setup' first"; exit 1; }
+	$(PARITY_PY) scripts/parity.py --bin $(BIN)
+
+# `make test` checks parity where the reference venv exists (.ci/run makes it).
+parity-if-present: build
+	@if [ -x $(PARITY_PY) ]; then $(MAKE) --no-print-directory parity; else echo "parity: skipped (no .venv-parity; 'make parity-setup' makes it)"; fi
 
 reproduce: build
 	@for f in $(EXPERIMENTS); do \

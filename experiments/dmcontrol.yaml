@@ -9,8 +9,10 @@
 # TD3: Fujimoto et al. with CleanRL's 3e-4 learning rates; DDPG: the TD3
 # paper's re-tuned variant; D4PG: Acme's), 256×256 networks, λ_T = 1.
 #
-# The DMControl tasks are not ported to Rust yet: `bench-suite plan` works,
-# `bench-suite run` refuses them by name (see the MuJoCo-tasks issue).
+# The tasks are Rust ports checked step for step against dm_control 1.0.50
+# (`make parity`). The smoke profile runs all 48 combinations once, briefly:
+# it checks that everything runs, and SAC on cartpole-swingup must already
+# beat the zero action there (tests/learning.rs).
 experiment: dmcontrol
 description: >
   DMControl tasks with four off-policy algorithms, each without a smoothness

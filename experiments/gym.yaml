@@ -6,8 +6,8 @@
 # is 1M environment steps (SAC's own paper), evaluated every 10k steps on 10
 # episodes. SAC's defaults (256×256, lr 3e-4, autotuned α), λ_T = 1.
 #
-# The Gym tasks are not ported to Rust yet: `bench-suite plan` works,
-# `bench-suite run` refuses them by name (see the MuJoCo-tasks issue).
+# The tasks are Rust ports checked step for step against gymnasium 1.4.0
+# (`make parity`).
 experiment: gym
 description: >
   Gymnasium MuJoCo tasks with SAC without a smoothness term, with CAPS and

@@ -87,6 +87,20 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Reset one task with seeds `0..seeds` and write each initial state
+    /// (JSON lines `{"seed", "init", "obs"}`), for comparing initial-state
+    /// distributions with a reference.
+    InitStates {
+        /// Task name (as in YAML).
+        #[arg(long)]
+        task: String,
+        /// Number of resets (seeds 0, 1, ...).
+        #[arg(long, default_value_t = 1000)]
+        seeds: u64,
+        /// Output file (JSON lines).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Measure the suite's speed (see also `cargo bench`).
     Bench {
         #[command(subcommand)]
@@ -96,6 +110,21 @@ enum Command {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// µs per step of every task, beside raw `mj_step` × substeps and the Python references.
+    Env {
+        /// Agent steps per timed repeat.
+        #[arg(long, default_value_t = 2000)]
+        steps: usize,
+        /// Timed repeats (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        /// Python of the references (`make parity-setup` makes it).
+        #[arg(long, default_value = ".venv-parity/bin/python")]
+        python: PathBuf,
+        /// The reference script.
+        #[arg(long, default_value = "scripts/env_bench.py")]
+        script: PathBuf,
+    },
     /// Updates per second of every learner, beside PyTorch and the matmul floor.
     Learner {
         /// Updates per timed repeat.
@@ -116,6 +145,11 @@ enum BenchCommand {
     },
 }
 
+fn parse_task(name: &str) -> anyhow::Result<envs::TaskId> {
+    serde_json::from_value(serde_json::Value::String(name.to_owned()))
+        .map_err(|_| anyhow::anyhow!("unknown task `{name}` (tasks: {})", envs::TaskId::ALL.map(|t| t.name()).join(", ")))
+}
+
 fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
@@ -126,7 +160,7 @@ fn results_dir(profile: &Option<String>, explicit: Option<PathBuf>) -> PathBuf {
 
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into()))
+        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info,mujoco=warn".into()))
         .with_writer(std::io::stderr)
         .with_target(false)
         .init();
@@ -213,8 +247,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Rollout { task, seed, actions, out } => {
-            let task: envs::TaskId = serde_json::from_value(serde_json::Value::String(task.clone()))
-                .map_err(|_| anyhow::anyhow!("unknown task `{task}` (tasks: {})", envs::TaskId::ALL.map(|t| t.name()).join(", ")))?;
+            let task = parse_task(&task)?;
             let text = std::fs::read_to_string(&actions).with_context(|| format!("reading {}", actions.display()))?;
             let actions: Vec<Vec<f64>> = serde_json::from_str(&text).with_context(|| format!("{}: expected a JSON array of action arrays", actions.display()))?;
             let mut env = envs::make(task, &envs::TaskParams::default())?;
@@ -229,6 +262,23 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             bench_suite::results::write_atomic(&out, (lines.join("\n") + "\n").as_bytes())?;
             println!("{}: {} steps of {task} from seed {seed}", out.display(), lines.len() - 1);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::InitStates { task, seeds, out } => {
+            let task = parse_task(&task)?;
+            let mut env = envs::make(task, &envs::TaskParams::default())?;
+            let lines: Vec<String> = (0..seeds)
+                .map(|seed| {
+                    let obs = env.reset(seed);
+                    serde_json::json!({"seed": seed, "init": env.state(), "obs": obs}).to_string()
+                })
+                .collect();
+            bench_suite::results::write_atomic(&out, (lines.join("\n") + "\n").as_bytes())?;
+            println!("{}: {seeds} initial states of {task}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Env { steps, repeats, python, script } } => {
+            print!("{}", bench::env(steps, repeats, &python, &script)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Learner { updates, repeats, python, script, save } } => {

@@ -24,6 +24,10 @@
 //! **Invariant:** this crate knows nothing of agents, learning or the harness.
 #![deny(missing_docs)]
 
+pub mod dmc;
+pub mod gym;
+pub mod physics;
+pub mod rewards;
 pub mod wave;
 
 use serde::{Deserialize, Serialize};
@@ -79,7 +83,10 @@ pub struct Step {
 pub trait Env {
     /// Shape and bounds of observations.
     fn observation_spec(&self) -> &BoxSpec;
-    /// Shape and bounds of actions. Actions outside the bounds are clipped.
+    /// Shape and bounds of actions. What happens outside the bounds is the
+    /// reference's choice, documented per task: the wave task clips; the
+    /// MuJoCo tasks pass the action to `ctrl` unchanged, as dm_control and
+    /// gymnasium do.
     fn action_spec(&self) -> &BoxSpec;
     /// Starts a new episode; the seed fixes all of its randomness.
     fn reset(&mut self, seed: u64) -> Vec<f64>;
@@ -115,17 +122,17 @@ pub enum TaskId {
     WaveSquare,
     /// Tracking a cosine wave ([`WaveTracking`]).
     WaveCosine,
-    /// DMControl cartpole-swingup (not ported yet).
+    /// DMControl cartpole-swingup ([`dmc::cartpole`]).
     CartpoleSwingup,
-    /// DMControl reacher-easy (not ported yet).
+    /// DMControl reacher-easy ([`dmc::reacher`]).
     ReacherEasy,
-    /// DMControl ball_in_cup-catch (not ported yet).
+    /// DMControl ball_in_cup-catch ([`dmc::ball_in_cup`]).
     BallInCupCatch,
-    /// DMControl walker-run (not ported yet).
+    /// DMControl walker-run ([`dmc::walker`]).
     WalkerRun,
-    /// Gymnasium HalfCheetah-v5 (not ported yet).
+    /// Gymnasium HalfCheetah-v5 ([`gym::half_cheetah`]).
     HalfCheetah,
-    /// Gymnasium Humanoid-v5 (not ported yet).
+    /// Gymnasium Humanoid-v5 ([`gym::humanoid`]).
     Humanoid,
 }
 
@@ -138,9 +145,8 @@ pub struct TaskShape {
     pub act_dim: usize,
     /// Steps per episode.
     pub episode_length: usize,
-    /// Estimated microseconds per environment step on this project's
-    /// machine: measured for ported tasks; for the others, the raw
-    /// `mj_step` time of SETUP-FACTS.md times the physics substeps.
+    /// Microseconds per environment step on this project's machine
+    /// (`bench-suite bench env`), for the cost model of `plan`.
     pub step_micros: f64,
 }
 
@@ -171,25 +177,24 @@ impl TaskId {
         }
     }
 
-    /// Whether [`make`] can build it.
+    /// Whether [`make`] can build it (every task is ported; kept so that a
+    /// task added by name first can be planned before it runs).
     pub fn is_available(self) -> bool {
-        matches!(self, TaskId::WaveSquare | TaskId::WaveCosine)
+        true
     }
 
     /// Shape and estimated step cost.
     pub fn shape(self) -> TaskShape {
         let s = |obs_dim, act_dim, episode_length, step_micros| TaskShape { obs_dim, act_dim, episode_length, step_micros };
         match self {
-            // Measured: `cargo bench -p bench-suite --bench regularisers` (wave_cosine_step).
+            // Measured with `bench-suite bench env` on this project's 2-core machine.
             TaskId::WaveSquare | TaskId::WaveCosine => s(2, 1, 200, 0.05),
-            // dm_control: control timestep / physics timestep substeps × ≈8 µs (cartpole measured).
-            TaskId::CartpoleSwingup => s(5, 1, 1000, 8.0 * 10.0),
-            TaskId::ReacherEasy => s(6, 2, 1000, 8.0 * 2.0),
-            TaskId::BallInCupCatch => s(8, 2, 1000, 8.0 * 10.0),
-            TaskId::WalkerRun => s(24, 6, 1000, 10.0 * 10.0),
-            // gymnasium frame_skip 5 × ≈10 µs (half_cheetah measured); Humanoid ≈3× the model.
-            TaskId::HalfCheetah => s(17, 6, 1000, 10.0 * 5.0),
-            TaskId::Humanoid => s(348, 17, 1000, 30.0 * 5.0),
+            TaskId::CartpoleSwingup => s(5, 1, 1000, 4.1),
+            TaskId::ReacherEasy => s(6, 2, 1000, 1.2),
+            TaskId::BallInCupCatch => s(8, 2, 1000, 21.6),
+            TaskId::WalkerRun => s(24, 6, 1000, 67.3),
+            TaskId::HalfCheetah => s(17, 6, 1000, 24.6),
+            TaskId::Humanoid => s(348, 17, 1000, 171.5),
         }
     }
 }
@@ -198,8 +203,11 @@ impl TaskId {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum EnvError {
     /// The task is known but has no Rust implementation yet.
-    #[error("task `{0}` is not ported to Rust yet (tracked in the MuJoCo-tasks issue); it can be planned but not run")]
+    #[error("task `{0}` is not ported to Rust yet; it can be planned but not run")]
     NotPorted(TaskId),
+    /// A model file is missing or does not load.
+    #[error("MuJoCo model: {0}")]
+    Assets(String),
 }
 
 impl std::fmt::Display for TaskId {
@@ -221,6 +229,136 @@ pub fn make(task: TaskId, params: &TaskParams) -> Result<Box<dyn Env>, EnvError>
     Ok(match task {
         TaskId::WaveSquare => Box::new(WaveTracking::new(WaveShape::Square, params.wave.clone())),
         TaskId::WaveCosine => Box::new(WaveTracking::new(WaveShape::Cosine, params.wave.clone())),
-        other => return Err(EnvError::NotPorted(other)),
+        TaskId::CartpoleSwingup => Box::new(dmc::DmcEnv::new(dmc::cartpole::CartpoleSwingup::new)?),
+        TaskId::ReacherEasy => Box::new(dmc::DmcEnv::new(dmc::reacher::ReacherEasy::new)?),
+        TaskId::BallInCupCatch => Box::new(dmc::DmcEnv::new(dmc::ball_in_cup::BallInCupCatch::new)?),
+        TaskId::WalkerRun => Box::new(dmc::DmcEnv::new(dmc::walker::WalkerRun::new)?),
+        TaskId::HalfCheetah => Box::new(gym::half_cheetah::HalfCheetah::new()?),
+        TaskId::Humanoid => Box::new(gym::humanoid::Humanoid::new()?),
     })
+}
+
+/// The bare simulation behind a MuJoCo task, freshly loaded, and its physics
+/// steps per agent step: what `bench-suite bench env` times as the floor
+/// (`mj_step` × substeps, nothing else). `None` for tasks without MuJoCo.
+pub fn raw_simulation(task: TaskId) -> Result<Option<(physics::Physics, usize)>, EnvError> {
+    use dmc::DmcTask;
+    fn dmc<T: DmcTask>() -> Result<Option<(physics::Physics, usize)>, EnvError> {
+        let p = physics::Physics::load(T::XML)?;
+        let n = dmc::n_sub_steps::<T>(&p);
+        Ok(Some((p, n)))
+    }
+    let gym = |xml: &str, skip| Ok(Some((physics::Physics::load(&gym::asset_path(xml))?, skip)));
+    match task {
+        TaskId::WaveSquare | TaskId::WaveCosine => Ok(None),
+        TaskId::CartpoleSwingup => dmc::<dmc::cartpole::CartpoleSwingup>(),
+        TaskId::ReacherEasy => dmc::<dmc::reacher::ReacherEasy>(),
+        TaskId::BallInCupCatch => dmc::<dmc::ball_in_cup::BallInCupCatch>(),
+        TaskId::WalkerRun => dmc::<dmc::walker::WalkerRun>(),
+        TaskId::HalfCheetah => gym(gym::half_cheetah::XML, gym::half_cheetah::FRAME_SKIP),
+        TaskId::Humanoid => gym(gym::humanoid::XML, gym::humanoid::FRAME_SKIP),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_task_builds_with_the_shape_it_declares() {
+        for task in TaskId::ALL {
+            let mut env = make(task, &TaskParams::default()).unwrap();
+            let shape = task.shape();
+            let obs = env.reset(1);
+            assert_eq!(obs.len(), shape.obs_dim, "{task}");
+            assert_eq!(env.observation_spec().dim(), shape.obs_dim, "{task}");
+            assert_eq!(env.action_spec().dim(), shape.act_dim, "{task}");
+            assert_eq!(env.time_limit(), shape.episode_length, "{task}");
+        }
+    }
+
+    #[test]
+    fn same_seed_same_episode_and_seeds_differ() {
+        for task in TaskId::ALL {
+            let mut env = make(task, &TaskParams::default()).unwrap();
+            let a = env.reset(3);
+            let state = env.state();
+            let action: Vec<f64> = env.action_spec().high.iter().map(|h| 0.5 * h.min(1.0)).collect();
+            let sa = env.step(&action);
+            let b = env.reset(3);
+            assert_eq!(a, b, "{task}");
+            assert_eq!(state, env.state(), "{task}");
+            assert_eq!(sa, env.step(&action), "{task}");
+            assert!((4..12).any(|s| env.reset(s) != a), "{task}: every seed starts alike");
+        }
+    }
+
+    #[test]
+    fn dmc_tasks_truncate_at_1000_steps_and_never_terminate() {
+        for task in [TaskId::CartpoleSwingup, TaskId::ReacherEasy, TaskId::BallInCupCatch, TaskId::WalkerRun] {
+            let mut env = make(task, &TaskParams::default()).unwrap();
+            env.reset(0);
+            let zero = vec![0.0; env.action_spec().dim()];
+            for t in 1..=1000 {
+                let s = env.step(&zero);
+                assert!(!s.terminated, "{task}");
+                assert_eq!(s.truncated, t == 1000, "{task} step {t}");
+                assert!((0.0..=1.0).contains(&s.reward), "{task}: dm_control rewards lie in [0, 1], got {}", s.reward);
+            }
+        }
+    }
+
+    #[test]
+    fn cartpole_starts_hanging_down_and_scores_almost_nothing_there() {
+        let mut env = make(TaskId::CartpoleSwingup, &TaskParams::default()).unwrap();
+        let obs = env.reset(0);
+        // position: cart x ≈ 0, cos(angle) ≈ −1 (pole down), sin ≈ 0.
+        assert!(obs[0].abs() < 0.05 && obs[1] < -0.99 && obs[2].abs() < 0.1, "{obs:?}");
+        let s = env.step(&[0.0]);
+        assert!(s.reward < 1e-3, "upright = (cos + 1) / 2 ≈ 0: {}", s.reward);
+    }
+
+    #[test]
+    fn out_of_range_actions_are_clamped_by_mujoco_but_cost_in_the_reward() {
+        // The same state with ctrl 1 and ctrl 5 moves identically (MuJoCo
+        // clamps to ctrlrange), but the raw 5 stays in `ctrl`, where
+        // cartpole's small_control reads it.
+        let mut env = dmc::DmcEnv::new(dmc::cartpole::CartpoleSwingup::new).unwrap();
+        env.reset(0);
+        let a = env.step(&[1.0]);
+        env.reset(0);
+        let b = env.step(&[5.0]);
+        assert_eq!(a.obs, b.obs);
+        assert_eq!(env.physics().data().ctrl()[0], 5.0);
+        // gymnasium: the control cost is on the raw action too.
+        let mut env = make(TaskId::HalfCheetah, &TaskParams::default()).unwrap();
+        env.reset(0);
+        let a = env.step(&[1.0; 6]);
+        env.reset(0);
+        let b = env.step(&[3.0; 6]);
+        assert_eq!(a.obs, b.obs);
+        let ctrl = |s: &Step| s.info.iter().find(|(k, _)| *k == "reward_ctrl").unwrap().1;
+        assert!((ctrl(&a) - -0.6).abs() < 1e-12 && (ctrl(&b) - -5.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn humanoid_falls_and_terminates_when_unpowered() {
+        let mut env = make(TaskId::Humanoid, &TaskParams::default()).unwrap();
+        env.reset(0);
+        let zero = vec![0.0; 17];
+        let steps = (1..=1000).find(|_| env.step(&zero).terminated).expect("falls within an episode");
+        assert!((5..200).contains(&steps), "fell after {steps} steps");
+    }
+
+    #[test]
+    fn reacher_keeps_its_target_in_the_state_and_restores_it() {
+        let mut env = dmc::DmcEnv::new(dmc::reacher::ReacherEasy::new).unwrap();
+        let obs = env.reset(5);
+        let state = env.state();
+        let (x, y) = (state.extra["target_x"], state.extra["target_y"]);
+        let r = (x * x + y * y).sqrt();
+        assert!((0.05..=0.20).contains(&r), "target radius {r}");
+        env.reset(6);
+        assert_eq!(env.set_initial_state(&state), obs);
+    }
 }

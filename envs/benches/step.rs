@@ -1,0 +1,35 @@
+//! `Env::step` of every task, with fixed pseudo-random actions in the bounds.
+//! `bench-suite bench env` puts the same numbers beside the raw `mj_step`
+//! floor and the Python references.
+use criterion::{criterion_group, criterion_main, Criterion};
+use envs::{make, TaskId, TaskParams};
+
+fn step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("env_step");
+    for task in TaskId::ALL {
+        let mut env = make(task, &TaskParams::default()).expect("run `make setup` first");
+        let spec = env.action_spec().clone();
+        // A cheap deterministic sequence, so every iteration does real work.
+        let mut k = 0u64;
+        let mut action = vec![0.0; spec.dim()];
+        env.reset(0);
+        group.bench_function(task.name(), |b| {
+            b.iter(|| {
+                k = k.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                for (i, a) in action.iter_mut().enumerate() {
+                    let u = ((k >> (8 * (i % 7))) & 0xff) as f64 / 255.0;
+                    *a = spec.low[i].max(-1.0) + u * (spec.high[i].min(1.0) - spec.low[i].max(-1.0));
+                }
+                let s = env.step(&action);
+                if s.terminated || s.truncated {
+                    env.reset(k);
+                }
+                s.reward
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);

@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""Step-for-step parity of the suite's MuJoCo tasks with the references.
+
+For each task and seed this script draws random actions (a third of each
+action's values fall outside the actuator range), has `bench-suite rollout`
+play them, puts the reference environment (dm_control 1.0.50 or gymnasium
+1.4.0, on mujoco 3.17.0) into the initial state the rollout reports, replays
+the same actions there, and records the largest deviation of the observation
+and the reward, and any difference of the terminated/truncated flags.
+
+A task that terminates early gets more seeds until as many steps have been
+compared as `--seeds` x `--steps` (at most 50x the seeds).
+
+It then compares the initial-state distributions: `bench-suite init-states`
+and the reference each reset N times; the means and standard deviations of
+every qpos/qvel/extra coordinate must agree within sampling error:
+|mean_a - mean_b| <= 5 * sqrt((sd_a^2 + sd_b^2) / N) + 1e-12 and
+|sd_a - sd_b| <= 0.15 * max(sd_a, sd_b) + 1e-12 (for N = 1000, 5 standard
+errors of the mean difference and about 5 of the standard-deviation ratio).
+
+Run it from the venv `make parity-setup` creates; `make parity` runs it.
+Exit status 1 when any bound is exceeded.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+# No rendering here: keep dm_control from probing for an OpenGL display.
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+DMC = {
+    "cartpole_swingup": ("cartpole", "swingup"),
+    "reacher_easy": ("reacher", "easy"),
+    "ball_in_cup_catch": ("ball_in_cup", "catch"),
+    "walker_run": ("walker", "run"),
+}
+GYM = {"half_cheetah": "HalfCheetah-v5", "humanoid": "Humanoid-v5"}
+
+
+class DmcReference:
+    """A dm_control task that can be put into a given initial state."""
+
+    def __init__(self, task, seed):
+        from dm_control import suite
+
+        domain, name = DMC[task]
+        self.task = task
+        self.env = suite.load(domain, name, task_kwargs={"random": seed})
+        spec = self.env.action_spec()
+        self.low, self.high = spec.minimum.astype(float), spec.maximum.astype(float)
+
+    def _obs(self, observation):
+        return np.concatenate([np.asarray(v, dtype=float).ravel() for v in observation.values()])
+
+    def random_init(self):
+        ts = self.env.reset()
+        p = self.env.physics
+        extra = {}
+        if self.task == "reacher_easy":
+            extra = {"target_x": float(p.named.model.geom_pos["target", "x"]), "target_y": float(p.named.model.geom_pos["target", "y"])}
+        return p.data.qpos.copy(), p.data.qvel.copy(), extra
+
+    def set_initial_state(self, init):
+        self.env.reset()
+        p = self.env.physics
+        with p.reset_context():
+            p.data.qpos[:] = init["qpos"]
+            p.data.qvel[:] = init["qvel"]
+            p.data.act[:] = init["act"]
+            if self.task == "reacher_easy":
+                p.named.model.geom_pos["target", "x"] = init["extra"]["target_x"]
+                p.named.model.geom_pos["target", "y"] = init["extra"]["target_y"]
+        return self._obs(self.env.task.get_observation(p))
+
+    def step(self, action):
+        from dm_control.rl.control import PhysicsError
+
+        try:
+            ts = self.env.step(np.asarray(action, dtype=float))
+        except PhysicsError:
+            return None, None, False, True
+        terminated = ts.last() and ts.discount == 0.0
+        return self._obs(ts.observation), float(ts.reward), bool(terminated), bool(ts.last() and not terminated)
+
+
+class GymReference:
+    """A gymnasium task that can be put into a given initial state."""
+
+    def __init__(self, task, seed):
+        import gymnasium as gym
+
+        self.env = gym.make(GYM[task])
+        self.env.reset(seed=seed)
+        self.low, self.high = self.env.action_space.low.astype(float), self.env.action_space.high.astype(float)
+
+    def random_init(self):
+        self.env.reset()
+        u = self.env.unwrapped
+        return u.data.qpos.copy(), u.data.qvel.copy(), {}
+
+    def set_initial_state(self, init):
+        self.env.reset()
+        u = self.env.unwrapped
+        u.set_state(np.asarray(init["qpos"], dtype=float), np.asarray(init["qvel"], dtype=float))
+        return u._get_obs()
+
+    def step(self, action):
+        obs, reward, terminated, truncated, _ = self.env.step(np.asarray(action, dtype=float))
+        return obs, float(reward), bool(terminated), bool(truncated)
+
+
+def reference(task, seed):
+    return DmcReference(task, seed) if task in DMC else GymReference(task, seed)
+
+
+def random_actions(low, high, steps, seed):
+    """Uniform in the range widened by half its width on each side (so a third
+    of the values lie outside it); unbounded dimensions use [-1.5, 1.5]."""
+    rng = np.random.default_rng(10_000 + seed)
+    lo = np.where(np.abs(low) < 1e9, low, -1.0)
+    hi = np.where(np.abs(high) < 1e9, high, 1.0)
+    width = hi - lo
+    return rng.uniform(lo - width / 2, hi + width / 2, size=(steps, len(low))).tolist()
+
+
+def run(cmd):
+    # MuJoCo's compiler warnings about gymnasium's models are not news here.
+    env = dict(os.environ, RUST_LOG="warn,mujoco=error")
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
+
+
+def compare_rollout(binary, task, seed, steps, tmp):
+    ref = reference(task, seed)
+    actions = random_actions(ref.low, ref.high, steps, seed)
+    actions_path, out_path = os.path.join(tmp, "actions.json"), os.path.join(tmp, "out.jsonl")
+    with open(actions_path, "w") as f:
+        json.dump(actions, f)
+    run([binary, "rollout", "--task", task, "--seed", str(seed), "--actions", actions_path, "--out", out_path])
+    with open(out_path) as f:
+        lines = [json.loads(line) for line in f]
+    first, ours = lines[0], lines[1:]
+    obs = ref.set_initial_state(first["init"])
+    d_obs = float(np.max(np.abs(obs - np.asarray(first["obs"]))))
+    d_rew, flags, ref_steps = 0.0, 0, 0
+    for action, mine in zip(actions, ours):
+        obs, reward, terminated, truncated = ref.step(action)
+        ref_steps += 1
+        if obs is None:  # the reference raised PhysicsError
+            flags += int(not mine["truncated"])
+            break
+        d_obs = max(d_obs, float(np.max(np.abs(obs - np.asarray(mine["obs"])))))
+        d_rew = max(d_rew, abs(reward - mine["reward"]))
+        flags += int(terminated != mine["terminated"]) + int(truncated != mine["truncated"])
+        if terminated or truncated:
+            break
+    # Ours stopped early or late relative to the reference.
+    flags += int(ref_steps != len(ours))
+    return d_obs, d_rew, flags, len(ours)
+
+
+def compare_init_distribution(binary, task, n, tmp):
+    path = os.path.join(tmp, "init.jsonl")
+    run([binary, "init-states", "--task", task, "--seeds", str(n), "--out", path])
+    with open(path) as f:
+        ours = [json.loads(line)["init"] for line in f]
+    ref = reference(task, 0)
+    theirs = [ref.random_init() for _ in range(n)]
+
+    def table(states, get):
+        return np.asarray([get(s) for s in states], dtype=float)
+
+    keys = sorted(ours[0]["extra"])
+    a = np.hstack([table(ours, lambda s: s["qpos"]), table(ours, lambda s: s["qvel"]), table(ours, lambda s: [s["extra"][k] for k in keys]).reshape(n, -1)])
+    b = np.hstack([table(theirs, lambda s: s[0]), table(theirs, lambda s: s[1]), table(theirs, lambda s: [s[2][k] for k in keys]).reshape(n, -1)])
+    ma, mb, sa, sb = a.mean(0), b.mean(0), a.std(0), b.std(0)
+    mean_bound = 5 * np.sqrt((sa**2 + sb**2) / n) + 1e-12
+    sd_bound = 0.15 * np.maximum(sa, sb) + 1e-12
+    bad = np.flatnonzero((np.abs(ma - mb) > mean_bound) | (np.abs(sa - sb) > sd_bound))
+    worst_mean = float(np.max(np.abs(ma - mb) / mean_bound))
+    worst_sd = float(np.max(np.abs(sa - sb) / sd_bound))
+    return worst_mean, worst_sd, bad.tolist(), a.shape[1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--bin", default="target/release/bench-suite")
+    parser.add_argument("--tasks", nargs="*", default=list(DMC) + list(GYM))
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--steps", type=int, default=1000)
+    parser.add_argument("--resets", type=int, default=1000)
+    parser.add_argument("--tol", type=float, default=1e-8)
+    args = parser.parse_args()
+
+    failed = []
+    print(f"{'task':<18} {'seeds':>5} {'steps':>6} {'max|Δobs|':>10} {'max|Δrew|':>10} {'flag diffs':>10}   initial states ({args.resets} resets)")
+    with tempfile.TemporaryDirectory() as tmp:
+        for task in args.tasks:
+            d_obs = d_rew = 0.0
+            flags = steps = seed = 0
+            # A task that terminates early (Humanoid falls within ~20 random
+            # actions) gets more seeds, until as many steps are compared.
+            while seed < args.seeds or (steps < args.seeds * args.steps and seed < 50 * args.seeds):
+                o, r, fl, n = compare_rollout(args.bin, task, seed, args.steps, tmp)
+                d_obs, d_rew, flags, steps = max(d_obs, o), max(d_rew, r), flags + fl, steps + n
+                seed += 1
+            worst_mean, worst_sd, bad, dims = compare_init_distribution(args.bin, task, args.resets, tmp)
+            ok = d_obs <= args.tol and d_rew <= args.tol and flags == 0 and not bad
+            init_text = f"{dims} coords, worst mean {worst_mean:.2f} / sd {worst_sd:.2f} of bound" + (f", outside: {bad}" if bad else "")
+            print(f"{task:<18} {seed:>5} {steps:>6} {d_obs:>10.2e} {d_rew:>10.2e} {flags:>10}   {init_text}  {'ok' if ok else 'FAIL'}", flush=True)
+            if not ok:
+                failed.append(task)
+    if failed:
+        print(f"parity: FAILED for {', '.join(failed)} (bound {args.tol:g})")
+        return 1
+    print(f"parity: all {len(args.tasks)} tasks within {args.tol:g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
