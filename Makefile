@@ -35,10 +35,11 @@ smoke: build
 	rm -rf $(SMOKE_DIR)
 	@for f in $(EXPERIMENTS); do \
 	  echo "== smoke: $$f"; \
-	  $(BIN) run $$f --profile smoke --jobs $(JOBS) --results $(SMOKE_DIR)/results --quiet --skip-unavailable || exit 1; \
+	  $(BIN) run $$f --profile smoke --jobs $(JOBS) --results $(SMOKE_DIR)/results --quiet || exit 1; \
 	done
 	$(BIN) report --results $(SMOKE_DIR)/results --out $(SMOKE_DIR)/reports
-	@test -s $(SMOKE_DIR)/reports/tables/wave_reward.tex && test -s $(SMOKE_DIR)/reports/figures/wave_tracking.png
+	@for f in tables/wave_reward.tex figures/wave_tracking.png tables/dmc_reward.tex tables/dmc_fluctuation.tex tables/gym_reward.tex; do \
+	  test -s $(SMOKE_DIR)/reports/$$f || { echo "smoke: $$f was not written"; exit 1; }; done
 	@echo "smoke: tables and figures written under $(SMOKE_DIR)/reports"
 
 test: unit-tests smoke parity-if-present
@@ -62,7 +63,7 @@ parity-if-present: build
 reproduce: build
 	@for f in $(EXPERIMENTS); do \
 	  echo "== reproduce: $$f $(PROFILE_FLAG)"; \
-	  $(BIN) run $$f $(PROFILE_FLAG) --jobs $(JOBS) --skip-unavailable || exit 1; \
+	  $(BIN) run $$f $(PROFILE_FLAG) --jobs $(JOBS) || exit 1; \
 	done
 	$(BIN) report $(PROFILE_FLAG)
 
@@ -77,4 +78,6 @@ bench-setup:
 
 bench: build
 	$(BIN) bench learner --save
+	$(BIN) bench env
 	$(CARGO) bench -p bench-suite --bench regularisers
+	$(CARGO) bench -p envs --bench step

@@ -38,11 +38,14 @@ groups:
     seeds: [0, 1, 2, 3, 4]
 
 profiles:
+  # Every combination once, with 64×64 networks so that 10k steps take
+  # seconds: enough for SAC to start swinging the cartpole up.
   smoke:
-    steps: 3000
+    steps: 10000
     learning_starts: 1000
-    eval_every: 1000
+    eval_every: 2500
     eval_episodes: 2
+    hidden: [64, 64]
     seeds: [0]
 
 tables:

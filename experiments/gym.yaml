@@ -30,11 +30,13 @@ groups:
     seeds: [0, 1, 2, 3, 4]
 
 profiles:
+  # Every combination once, briefly, with 64×64 networks.
   smoke:
-    steps: 3000
+    steps: 10000
     learning_starts: 1000
-    eval_every: 1000
+    eval_every: 2500
     eval_episodes: 2
+    hidden: [64, 64]
     seeds: [0]
 
 tables:

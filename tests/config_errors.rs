@@ -115,23 +115,20 @@ fn cli_exits_non_zero_with_a_located_message() {
 }
 
 #[test]
-fn dmcontrol_and_gym_plan_every_run_but_refuse_to_run_unported_tasks() {
+fn dmcontrol_and_gym_plan_every_run() {
     let dmc = Experiment::load(Path::new("experiments/dmcontrol.yaml")).unwrap();
     let runs = dmc.expand(None).unwrap();
     // 4 tasks × 4 algorithms × 3 regularisers × 5 seeds.
     assert_eq!(runs.len(), 240);
     assert_eq!(runs.iter().filter(|r| r.algorithm.kind().name() == "d4pg").count(), 60);
-    let err = dmc.check_runnable().unwrap_err().to_string();
-    assert!(err.contains("experiments/dmcontrol.yaml:") && err.contains("`reacher_easy` is not ported"), "{err}");
-    assert!(err.contains("walker_run"), "every unported task is named: {err}");
+    assert!(runs.iter().all(|r| r.steps == 500_000));
     let gym = Experiment::load(Path::new("experiments/gym.yaml")).unwrap();
     assert_eq!(gym.expand(None).unwrap().len(), 30);
+    assert_eq!(dmc.expand(Some("smoke")).unwrap().len(), 48);
 
     let out = common::run(&["plan", "experiments/dmcontrol.yaml"], Path::new(env!("CARGO_MANIFEST_DIR")));
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("240 runs; estimated"), "{text}");
-    let out = common::run(&["run", "experiments/dmcontrol.yaml", "--profile", "smoke", "--results", "/nonexistent"], Path::new(env!("CARGO_MANIFEST_DIR")));
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--skip-unavailable"));
+    assert!(text.contains("learner rates measured in reports/bench/learner.json"), "{text}");
 }

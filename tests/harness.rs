@@ -123,3 +123,32 @@ fn rollout_replays_actions_and_records_the_initial_state() {
     let out = common::run(&["rollout", "--task", "wave_sine", "--seed", "0", "--actions", "a.json", "--out", "x"], dir.path());
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("unknown task `wave_sine`"));
 }
+
+#[test]
+fn rollout_of_a_mujoco_task_stops_at_termination_and_init_states_cover_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    // Reacher: the target is task state outside qpos, reported in `extra`.
+    std::fs::write(dir.path().join("a.json"), "[[0.1, -0.2], [3.0, 3.0]]").unwrap();
+    run_ok(&["rollout", "--task", "reacher_easy", "--seed", "1", "--actions", "a.json", "--out", "o.jsonl"], dir.path());
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(dir.path().join("o.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 3);
+    let init = &lines[0]["init"];
+    assert_eq!(init["qpos"].as_array().unwrap().len(), 2);
+    assert!(init["extra"]["target_x"].is_number() && init["extra"]["target_y"].is_number());
+    assert_eq!(lines[0]["obs"].as_array().unwrap().len(), 6);
+    // Humanoid with no actuation falls and terminates; the rollout stops there.
+    let zeros = serde_json::to_string(&vec![vec![0.0; 17]; 500]).unwrap();
+    std::fs::write(dir.path().join("z.json"), zeros).unwrap();
+    run_ok(&["rollout", "--task", "humanoid", "--seed", "0", "--actions", "z.json", "--out", "h.jsonl"], dir.path());
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(dir.path().join("h.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert!(lines.len() < 200, "{} lines", lines.len());
+    assert_eq!(lines.last().unwrap()["terminated"], true);
+    assert!(lines[1..lines.len() - 1].iter().all(|l| l["terminated"] == false));
+
+    run_ok(&["init-states", "--task", "cartpole_swingup", "--seeds", "20", "--out", "i.jsonl"], dir.path());
+    let states: Vec<serde_json::Value> = std::fs::read_to_string(dir.path().join("i.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(states.len(), 20);
+    assert_eq!(states[7]["seed"], 7);
+    // hinge = π + 0.01·N(0, 1): the pole hangs down in every initial state.
+    assert!(states.iter().all(|s| (s["init"]["qpos"][1].as_f64().unwrap() - std::f64::consts::PI).abs() < 0.06));
+}

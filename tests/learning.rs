@@ -70,3 +70,23 @@ fn td3_ddpg_and_d4pg_beat_the_zero_action_policy() {
     }
     eprintln!("{}", report.join("\n"));
 }
+
+/// The smoke profile of `experiments/dmcontrol.yaml` is what CI runs; SAC
+/// must already beat the zero action on cartpole-swingup there.
+#[test]
+fn sac_on_cartpole_swingup_in_the_smoke_profile_beats_the_zero_action() {
+    tch::set_num_threads(1);
+    let exp = Experiment::load(Path::new("experiments/dmcontrol.yaml")).unwrap();
+    let spec = exp
+        .expand(Some("smoke"))
+        .unwrap()
+        .into_iter()
+        .find(|s| s.task == envs::TaskId::CartpoleSwingup && s.algorithm.kind().name() == "sac" && s.regulariser.kind().name() == "vanilla")
+        .expect("the smoke profile has a SAC cartpole-swingup run");
+    let zero = runner::zero_action_return(&spec).unwrap();
+    let score = runner::train(&spec, &|_| {}).unwrap().best.return_mean;
+    eprintln!("{}: score {score:.1} vs zero-action {zero:.1}", spec.id);
+    // Hanging still scores ≈ 0 per 1000-step episode (upright = (cos + 1)/2 ≈ 0).
+    assert!(zero < 5.0, "zero-action return {zero}");
+    assert!(score > zero + 30.0, "not learning: score {score:.1} vs zero-action {zero:.1}");
+}

@@ -165,6 +165,9 @@ pub struct Overrides {
     pub buffer_size: Option<usize>,
     /// Device.
     pub device: Option<DeviceKind>,
+    /// Hidden layer widths of every algorithm's networks (smaller networks
+    /// let a smoke profile run more steps in the same time).
+    pub hidden: Option<Vec<i64>>,
 }
 
 impl Overrides {
@@ -186,6 +189,12 @@ impl Overrides {
         }
         if let Some(v) = self.device {
             s.device = v;
+        }
+        if let Some(h) = &self.hidden {
+            s.sac.hidden = h.clone();
+            s.td3.hidden = h.clone();
+            s.ddpg.hidden = h.clone();
+            s.d4pg.hidden = h.clone();
         }
     }
 }
@@ -399,33 +408,6 @@ impl Experiment {
             }
         }
         Ok(())
-    }
-
-    /// An error naming every task of the file that cannot run yet (not
-    /// ported), located at its first mention; `Ok` when all can run.
-    pub fn check_runnable(&self) -> Result<(), ConfigError> {
-        let mut first = None;
-        let mut names: Vec<&str> = Vec::new();
-        for (name, g) in self.file.groups.iter() {
-            for (i, t) in g.tasks.iter().enumerate() {
-                if !t.value.is_available() {
-                    first.get_or_insert((t.referenced, format!("groups.{name}.tasks[{i}]"), t.value));
-                    if !names.contains(&t.value.name()) {
-                        names.push(t.value.name());
-                    }
-                }
-            }
-        }
-        match first {
-            None => Ok(()),
-            Some((at, path, task)) => {
-                let mut message = envs::EnvError::NotPorted(task).to_string();
-                if names.len() > 1 {
-                    message += &format!("; not ported either: {}", names[1..].join(", "));
-                }
-                Err(self.invalid(Some(&at), path, message))
-            }
-        }
     }
 
     /// The runs of this experiment under `profile` (none: the full experiment).

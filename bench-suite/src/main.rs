@@ -47,9 +47,6 @@ enum Command {
         /// Hide the progress bar.
         #[arg(long)]
         quiet: bool,
-        /// Skip (and list) runs whose task is not ported yet, instead of refusing the file.
-        #[arg(long)]
-        skip_unavailable: bool,
     },
     /// Aggregate result files into tables, figures and a README.
     Report {
@@ -159,8 +156,11 @@ fn results_dir(profile: &Option<String>, explicit: Option<PathBuf>) -> PathBuf {
 }
 
 fn main() -> ExitCode {
+    // MuJoCo's log goes through `log` (envs installs the hook); its warnings at
+    // model load are deprecation notes about the references' own MJCF, repeated
+    // for every environment built. Physics trouble reaches `info` instead.
     tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info,mujoco=warn".into()))
+        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info,mujoco=error".into()))
         .with_writer(std::io::stderr)
         .with_target(false)
         .init();
@@ -203,22 +203,11 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 None => format!("built-in cost model ({} not found: run `bench-suite bench learner`)", rates.display()),
             };
             println!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
-            if let Err(e) = exp.check_runnable() {
-                println!("note: not every run can run yet: {e}");
-            }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run { file, profile, jobs, results, quiet, skip_unavailable } => {
+        Command::Run { file, profile, jobs, results, quiet } => {
             let exp = Experiment::load(&file)?;
-            let mut runs = exp.expand(profile.as_deref())?;
-            if let Err(e) = exp.check_runnable() {
-                if !skip_unavailable {
-                    return Err(anyhow::Error::from(e).context("refusing to run (pass --skip-unavailable to run the rest)"));
-                }
-                let before = runs.len();
-                runs.retain(|r| r.task.is_available());
-                eprintln!("warning: skipping {} of {before} runs of {}: {e}", before - runs.len(), file.display());
-            }
+            let runs = exp.expand(profile.as_deref())?;
             let dir = results_dir(&profile, results);
             let start = std::time::Instant::now();
             let summary = harness::run_sweep(&runs, &dir, jobs, !quiet)?;

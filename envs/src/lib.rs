@@ -112,9 +112,7 @@ pub struct EnvState {
     pub extra: std::collections::BTreeMap<String, f64>,
 }
 
-/// The tasks of the paper, by the names the YAML uses. Those not yet ported
-/// to Rust are known by name and shape (so experiments can be planned) but
-/// [`make`] refuses them.
+/// The tasks of the paper, by the names the YAML uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TaskId {
@@ -177,12 +175,6 @@ impl TaskId {
         }
     }
 
-    /// Whether [`make`] can build it (every task is ported; kept so that a
-    /// task added by name first can be planned before it runs).
-    pub fn is_available(self) -> bool {
-        true
-    }
-
     /// Shape and estimated step cost.
     pub fn shape(self) -> TaskShape {
         let s = |obs_dim, act_dim, episode_length, step_micros| TaskShape { obs_dim, act_dim, episode_length, step_micros };
@@ -202,9 +194,6 @@ impl TaskId {
 /// Why [`make`] could not build a task.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum EnvError {
-    /// The task is known but has no Rust implementation yet.
-    #[error("task `{0}` is not ported to Rust yet; it can be planned but not run")]
-    NotPorted(TaskId),
     /// A model file is missing or does not load.
     #[error("MuJoCo model: {0}")]
     Assets(String),
