@@ -1,9 +1,7 @@
 //! `HalfCheetah-v5` (gymnasium `half_cheetah_v5.py`, default arguments): run
 //! forward; reward `x_velocity − 0.1·|a|²`; never terminates.
 use rand::distr::{Distribution, Uniform};
-use rand::SeedableRng;
 use rand_distr::StandardNormal;
-use rand_pcg::Pcg64;
 
 use super::{sum_of_squares, GymMujoco};
 use crate::{BoxSpec, Env, EnvError, EnvState, Step};
@@ -40,8 +38,7 @@ impl HalfCheetah {
 
     /// Puts the task into `qpos`/`qvel` as a fresh episode.
     pub fn set_initial_state(&mut self, state: &EnvState) -> Vec<f64> {
-        self.sim.reset_data();
-        self.sim.set_state(&state.qpos, &state.qvel);
+        self.sim.restart(state);
         self.observation()
     }
 }
@@ -57,15 +54,11 @@ impl Env for HalfCheetah {
 
     /// `qpos = init + U(−0.1, 0.1)`, `qvel = init + 0.1·N(0, 1)`.
     fn reset(&mut self, seed: u64) -> Vec<f64> {
-        let mut rng = Pcg64::seed_from_u64(seed);
-        self.sim.reset_data();
-        let noise = Uniform::new(-RESET_NOISE_SCALE, RESET_NOISE_SCALE).expect("valid range");
-        let qpos: Vec<f64> = self.sim.init_qpos.iter().map(|q| q + noise.sample(&mut rng)).collect();
-        let qvel: Vec<f64> = self.sim.init_qvel.iter().map(|v| {
-            let z: f64 = StandardNormal.sample(&mut rng);
-            v + RESET_NOISE_SCALE * z
-        }).collect();
-        self.sim.set_state(&qpos, &qvel);
+        let uniform = Uniform::new(-RESET_NOISE_SCALE, RESET_NOISE_SCALE).expect("valid range");
+        self.sim.reset_with_noise(seed, |rng| uniform.sample(rng), |rng| {
+            let z: f64 = StandardNormal.sample(rng);
+            RESET_NOISE_SCALE * z
+        });
         self.observation()
     }
 

@@ -5,8 +5,6 @@
 //! `cinert`, `cvel`, `qfrc_actuator` (actuated dofs) and `cfrc_ext` of every
 //! body but the world.
 use rand::distr::{Distribution, Uniform};
-use rand::SeedableRng;
-use rand_pcg::Pcg64;
 
 use super::{sum_of_squares, GymMujoco};
 use crate::{BoxSpec, Env, EnvError, EnvState, Step};
@@ -74,8 +72,7 @@ impl Humanoid {
 
     /// Puts the task into `qpos`/`qvel` as a fresh episode.
     pub fn set_initial_state(&mut self, state: &EnvState) -> Vec<f64> {
-        self.sim.reset_data();
-        self.sim.set_state(&state.qpos, &state.qvel);
+        self.sim.restart(state);
         self.observation()
     }
 }
@@ -92,12 +89,8 @@ impl Env for Humanoid {
     /// `qpos = init + U(−0.01, 0.01)` (the quaternion too, unnormalised, as
     /// the reference does), `qvel = init + U(−0.01, 0.01)`.
     fn reset(&mut self, seed: u64) -> Vec<f64> {
-        let mut rng = Pcg64::seed_from_u64(seed);
-        self.sim.reset_data();
-        let noise = Uniform::new(-RESET_NOISE_SCALE, RESET_NOISE_SCALE).expect("valid range");
-        let qpos: Vec<f64> = self.sim.init_qpos.iter().map(|q| q + noise.sample(&mut rng)).collect();
-        let qvel: Vec<f64> = self.sim.init_qvel.iter().map(|v| v + noise.sample(&mut rng)).collect();
-        self.sim.set_state(&qpos, &qvel);
+        let uniform = Uniform::new(-RESET_NOISE_SCALE, RESET_NOISE_SCALE).expect("valid range");
+        self.sim.reset_with_noise(seed, |rng| uniform.sample(rng), |rng| uniform.sample(rng));
         self.observation()
     }
 

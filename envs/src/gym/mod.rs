@@ -14,6 +14,9 @@
 //! * **Divergence.** As in gymnasium: nothing is checked; MuJoCo resets a
 //!   state with bad accelerations itself and warns (the warning goes to the
 //!   log, not to `MUJOCO_LOG.TXT`).
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+
 use crate::physics::Physics;
 use crate::EnvState;
 
@@ -60,6 +63,22 @@ impl GymMujoco {
     pub fn reset_data(&mut self) {
         self.physics.reset_data();
         self.elapsed = 0;
+    }
+
+    /// `MujocoEnv.reset`: `mj_resetData`, then `reset_model`'s noise around
+    /// the initial state (each coordinate's draw from the seed's generator).
+    pub fn reset_with_noise(&mut self, seed: u64, qpos_noise: impl Fn(&mut Pcg64) -> f64, qvel_noise: impl Fn(&mut Pcg64) -> f64) {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        self.reset_data();
+        let qpos: Vec<f64> = self.init_qpos.iter().map(|q| q + qpos_noise(&mut rng)).collect();
+        let qvel: Vec<f64> = self.init_qvel.iter().map(|v| v + qvel_noise(&mut rng)).collect();
+        self.set_state(&qpos, &qvel);
+    }
+
+    /// A fresh episode from a given state (how parity checks start).
+    pub fn restart(&mut self, state: &EnvState) {
+        self.reset_data();
+        self.set_state(&state.qpos, &state.qvel);
     }
 
     /// `MujocoEnv.set_state`: qpos and qvel, then `mj_forward`.
