@@ -8,6 +8,10 @@ play them, puts the reference environment (dm_control 1.0.50 or gymnasium
 the same actions there, and records the largest deviation of the observation
 and the reward, and any difference of the terminated/truncated flags.
 
+For the dm_control tasks one more rollout puts a control MuJoCo rejects at
+step 6 (NaN, written as null): the reference raises PhysicsError there, and ours must end the
+episode (truncated) at the same step.
+
 A task that terminates early gets more seeds until as many steps have been
 compared as `--seeds` x `--steps` (at most 50x the seeds).
 
@@ -134,9 +138,12 @@ def run(cmd):
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
 
 
-def compare_rollout(binary, task, seed, steps, tmp):
+def compare_rollout(binary, task, seed, steps, tmp, diverge_at=None):
     ref = reference(task, seed)
     actions = random_actions(ref.low, ref.high, steps, seed)
+    if diverge_at is not None:
+        # A NaN control (null in JSON): MuJoCo warns, dm_control raises PhysicsError.
+        actions[diverge_at] = [None] * len(ref.low)
     actions_path, out_path = os.path.join(tmp, "actions.json"), os.path.join(tmp, "out.jsonl")
     with open(actions_path, "w") as f:
         json.dump(actions, f)
@@ -148,7 +155,7 @@ def compare_rollout(binary, task, seed, steps, tmp):
     d_obs = float(np.max(np.abs(obs - np.asarray(first["obs"]))))
     d_rew, flags, ref_steps = 0.0, 0, 0
     for action, mine in zip(actions, ours):
-        obs, reward, terminated, truncated = ref.step(action)
+        obs, reward, terminated, truncated = ref.step([np.nan if a is None else a for a in action])
         ref_steps += 1
         if obs is None:  # the reference raised PhysicsError
             flags += int(not mine["truncated"])
@@ -208,6 +215,10 @@ def main():
                 o, r, fl, n = compare_rollout(args.bin, task, seed, args.steps, tmp)
                 d_obs, d_rew, flags, steps = max(d_obs, o), max(d_rew, r), flags + fl, steps + n
                 seed += 1
+            if task in DMC:
+                # Divergence: the episode must end where the reference raises.
+                o, r, fl, n = compare_rollout(args.bin, task, 0, 20, tmp, diverge_at=5)
+                d_obs, d_rew, flags = max(d_obs, o), max(d_rew, r), flags + fl + int(n != 6)
             worst_mean, worst_sd, bad, dims = compare_init_distribution(args.bin, task, args.resets, tmp)
             ok = d_obs <= args.tol and d_rew <= args.tol and flags == 0 and not bad
             init_text = f"{dims} coords, worst mean {worst_mean:.2f} / sd {worst_sd:.2f} of bound" + (f", outside: {bad}" if bad else "")

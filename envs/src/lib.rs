@@ -351,3 +351,23 @@ mod tests {
         assert_eq!(env.set_initial_state(&state), obs);
     }
 }
+
+#[cfg(test)]
+mod divergence_tests {
+    use super::*;
+
+    #[test]
+    fn a_step_that_raises_a_mujoco_warning_ends_the_dmc_episode() {
+        // dm_control raises PhysicsError here; the suite truncates and says so.
+        let mut env = make(TaskId::CartpoleSwingup, &TaskParams::default()).unwrap();
+        env.reset(0);
+        assert!(env.step(&[0.3]).info.is_empty());
+        let s = env.step(&[f64::NAN]);
+        assert!(s.truncated && !s.terminated);
+        assert_eq!(s.info, vec![("physics_error", 1.0)]);
+        // The next episode starts clean.
+        env.reset(1);
+        let s = env.step(&[0.3]);
+        assert!(!s.truncated && s.info.is_empty());
+    }
+}
