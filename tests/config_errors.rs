@@ -4,6 +4,7 @@ mod common;
 
 use std::path::Path;
 
+use bench_suite::agents::AlgorithmConfig;
 use bench_suite::config::{ConfigError, Experiment};
 
 const GOOD: &str = include_str!("../experiments/wave_tracking.yaml");
@@ -124,7 +125,17 @@ fn dmcontrol_and_gym_plan_every_run() {
     assert!(runs.iter().all(|r| r.steps == 500_000));
     let gym = Experiment::load(Path::new("experiments/gym.yaml")).unwrap();
     assert_eq!(gym.expand(None).unwrap().len(), 30);
-    assert_eq!(dmc.expand(Some("smoke")).unwrap().len(), 48);
+    // The smoke profile's `hidden` reaches every algorithm's networks; the full runs keep 256×256.
+    let smoke = dmc.expand(Some("smoke")).unwrap();
+    assert_eq!(smoke.len(), 48);
+    let hidden = |a: &AlgorithmConfig| match a {
+        AlgorithmConfig::Sac(c) => c.hidden.clone(),
+        AlgorithmConfig::Td3(c) => c.hidden.clone(),
+        AlgorithmConfig::Ddpg(c) => c.hidden.clone(),
+        AlgorithmConfig::D4pg(c) => c.hidden.clone(),
+    };
+    assert!(smoke.iter().all(|r| hidden(&r.algorithm) == vec![64, 64] && r.steps == 10_000));
+    assert!(runs.iter().all(|r| hidden(&r.algorithm) == vec![256, 256]));
 
     let out = common::run(&["plan", "experiments/dmcontrol.yaml"], Path::new(env!("CARGO_MANIFEST_DIR")));
     assert!(out.status.success());
