@@ -34,7 +34,7 @@ profiles:
   smoke:
     steps: 10000
     learning_starts: 1000
-    eval_every: 2500
+    eval_every: 1000
     eval_episodes: 2
     hidden: [64, 64]
     seeds: [0]
