@@ -122,6 +122,10 @@ fn rollout_replays_actions_and_records_the_initial_state() {
     assert!(lines[1..].iter().all(|l| l["reward"].as_f64().unwrap() <= 0.0 && l["truncated"] == false));
     let out = common::run(&["rollout", "--task", "wave_sine", "--seed", "0", "--actions", "a.json", "--out", "x"], dir.path());
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("unknown task `wave_sine`"));
+    // A wrong action length is an error naming the action, not a panic.
+    let out = common::run(&["rollout", "--task", "half_cheetah", "--seed", "0", "--actions", "a.json", "--out", "x"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("action 0 has 1 values; half_cheetah takes 6") && !err.contains("panicked"), "{err}");
 }
 
 #[test]

@@ -242,6 +242,10 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let actions: Vec<Vec<Option<f64>>> = serde_json::from_str(&text).with_context(|| format!("{}: expected a JSON array of action arrays (numbers, or null for NaN)", actions.display()))?;
             let actions: Vec<Vec<f64>> = actions.into_iter().map(|a| a.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect()).collect();
             let mut env = envs::make(task, &envs::TaskParams::default())?;
+            let dim = env.action_spec().dim();
+            if let Some((i, a)) = actions.iter().enumerate().find(|(_, a)| a.len() != dim) {
+                anyhow::bail!("action {i} has {} values; {task} takes {dim}", a.len());
+            }
             let obs = env.reset(seed);
             let mut lines = vec![serde_json::json!({"init": env.state(), "obs": obs}).to_string()];
             for a in &actions {
