@@ -338,6 +338,8 @@ pub fn env(steps: usize, repeats: usize, python: &Path, script: &Path) -> anyhow
     for task in envs::TaskId::ALL {
         let mut env = envs::make(task, &envs::TaskParams::default())?;
         let mut raw = envs::raw_simulation(task)?;
+        // Replays our resets for the floor, untimed; built on the first reset.
+        let mut twin: Option<Box<dyn envs::Env>> = None;
         let spec = env.action_spec().clone();
         let mut rng = run_rng(0, 7);
         let (mut ours, mut floor) = (Vec::new(), Vec::new());
@@ -363,7 +365,10 @@ pub fn env(steps: usize, repeats: usize, python: &Path, script: &Path) -> anyhow
                 // start and after each reset (re-created untimed, same seeds).
                 let mut restarts = Vec::new();
                 if !reset_after.is_empty() {
-                    let mut twin = envs::make(task, &envs::TaskParams::default())?;
+                    let twin = match twin.as_mut() {
+                        Some(t) => t,
+                        None => twin.insert(envs::make(task, &envs::TaskParams::default())?),
+                    };
                     for k in 0..reset_after.len() {
                         twin.reset(episode - (reset_after.len() - 1 - k) as u64);
                         restarts.push(twin.state());

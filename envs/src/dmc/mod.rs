@@ -69,7 +69,6 @@ pub struct DmcEnv<T: DmcTask> {
     step_count: usize,
     obs_spec: BoxSpec,
     act_spec: BoxSpec,
-    obs: Vec<f64>,
 }
 
 /// Physics steps per agent step of task `T`, as [`DmcEnv`] computes them.
@@ -102,7 +101,7 @@ impl<T: DmcTask> DmcEnv<T> {
         let mut obs = Vec::new();
         task.observation(&physics, &mut obs);
         let obs_spec = BoxSpec::uniform(obs.len(), f64::NEG_INFINITY, f64::INFINITY);
-        Ok(Self { physics, task, n_sub_steps, step_limit, step_count: 0, obs_spec, act_spec, obs })
+        Ok(Self { physics, task, n_sub_steps, step_limit, step_count: 0, obs_spec, act_spec })
     }
 
     /// The physics, for tests and benchmarks.
@@ -115,10 +114,10 @@ impl<T: DmcTask> DmcEnv<T> {
         self.n_sub_steps
     }
 
-    fn observe(&mut self) -> Vec<f64> {
-        self.obs.clear();
-        self.task.observation(&self.physics, &mut self.obs);
-        self.obs.clone()
+    fn observe(&self) -> Vec<f64> {
+        let mut obs = Vec::with_capacity(self.obs_spec.dim());
+        self.task.observation(&self.physics, &mut obs);
+        obs
     }
 
     /// Puts the environment into `state` as a fresh episode (dm_control's
@@ -211,8 +210,8 @@ pub fn randomize_limited_and_rotational_joints(physics: &mut Physics, rng: &mut 
     let qpos = physics.data_mut().qpos_mut();
     for (kind, limited, [lo, hi], adr) in joints {
         match (kind, limited) {
-            (JointKind::Hinge | JointKind::Slide, true) => qpos[adr] = lo + (hi - lo) * unit.sample(rng),
-            (JointKind::Hinge, false) => qpos[adr] = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * unit.sample(rng),
+            (JointKind::Hinge | JointKind::Slide, true) => qpos[adr] = uniform(rng, lo, hi),
+            (JointKind::Hinge, false) => qpos[adr] = uniform(rng, -std::f64::consts::PI, std::f64::consts::PI),
             (JointKind::Ball, true) => {
                 let axis: [f64; 3] = std::array::from_fn(|_| StandardNormal.sample(rng));
                 let norm = axis.iter().map(|a| a * a).sum::<f64>().sqrt();

@@ -35,12 +35,6 @@ impl HalfCheetah {
         let d = self.sim.physics.data();
         d.qpos()[1..].iter().chain(d.qvel()).copied().collect()
     }
-
-    /// Puts the task into `qpos`/`qvel` as a fresh episode.
-    pub fn set_initial_state(&mut self, state: &EnvState) -> Vec<f64> {
-        self.sim.restart(state);
-        self.observation()
-    }
 }
 
 impl Env for HalfCheetah {

@@ -69,12 +69,6 @@ impl Humanoid {
         obs.extend(d.cfrc_ext()[1..].iter().flatten());
         obs
     }
-
-    /// Puts the task into `qpos`/`qvel` as a fresh episode.
-    pub fn set_initial_state(&mut self, state: &EnvState) -> Vec<f64> {
-        self.sim.restart(state);
-        self.observation()
-    }
 }
 
 impl Env for Humanoid {

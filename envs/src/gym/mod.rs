@@ -75,12 +75,6 @@ impl GymMujoco {
         self.set_state(&qpos, &qvel);
     }
 
-    /// A fresh episode from a given state (how parity checks start).
-    pub fn restart(&mut self, state: &EnvState) {
-        self.reset_data();
-        self.set_state(&state.qpos, &state.qvel);
-    }
-
     /// `MujocoEnv.set_state`: qpos and qvel, then `mj_forward`.
     pub fn set_state(&mut self, qpos: &[f64], qvel: &[f64]) {
         let d = self.physics.data_mut();
