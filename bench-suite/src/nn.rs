@@ -59,7 +59,7 @@ impl Mlp {
         Self { layers }
     }
 
-    /// The forward pass.
+    /// The forward pass, allocating its outputs (acting, tests).
     pub fn forward(&self, x: &Tensor) -> Tensor {
         let last = self.layers.len() - 1;
         let mut h = x.shallow_clone();
@@ -71,23 +71,251 @@ impl Mlp {
         }
         h
     }
+
+    /// The forward pass of a gradient step: `h_i = relu(h_{i−1}·W_iᵀ + b_i)`,
+    /// the last layer linear, every `h_i` kept in `tape` for [`Mlp::backward`].
+    ///
+    /// The returned output lives in `tape`'s buffer: it is valid until the
+    /// next pass recorded on the same tape.
+    pub fn forward_taped(&self, x: &Tensor, tape: &mut Tape) -> Tensor {
+        let last = self.layers.len() - 1;
+        let batch = x.size()[0];
+        tape.input = x.shallow_clone();
+        tape.outputs.resize_with(self.layers.len(), Tensor::new);
+        for (i, l) in self.layers.iter().enumerate() {
+            let out = reuse(&mut tape.outputs[i], [batch, l.ws.size()[0]], x);
+            let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
+            let bias = l.bs.as_ref().expect("Mlp layers have biases");
+            let _ = bias.addmm_out(&out, input, &l.ws.tr());
+            if i < last {
+                let mut out = out.shallow_clone();
+                let _ = out.relu_();
+            }
+        }
+        tape.outputs[last].shallow_clone()
+    }
+
+    /// Backpropagates `grad_output = ∂L/∂output` through the pass on `tape`:
+    /// `∂L/∂W_i = δ_iᵀ·h_{i−1}`, `∂L/∂b_i = Σ_batch δ_i`,
+    /// `δ_{i−1} = (δ_i·W_i) ⊙ [h_{i−1} > 0]`.
+    ///
+    /// Weight gradients go to their slots in `grads` (overwriting, or added
+    /// to what is there with [`GradWrite::Accumulate`]); `None` skips them,
+    /// as when an actor's loss goes through a critic it does not train.
+    /// Returns `∂L/∂input` when `input_grad` is set.
+    pub fn backward(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: bool) -> Option<Tensor> {
+        let n = self.layers.len();
+        tape.deltas.resize_with(n, Tensor::new);
+        let mut delta = grad_output.shallow_clone();
+        for i in (0..n).rev() {
+            let l = &self.layers[i];
+            let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
+            if let Some((flat, write)) = grads {
+                let (gw, gb) = (flat.grad_of(&l.ws), flat.grad_of(l.bs.as_ref().expect("Mlp layers have biases")));
+                match write {
+                    GradWrite::Overwrite => {
+                        let _ = delta.tr().mm_out(&gw, input);
+                        let _ = delta.sum_intlist_out(&gb, 0, false, Kind::Float);
+                    }
+                    GradWrite::Accumulate => {
+                        let (mut gw, mut gb) = (gw, gb);
+                        let _ = gw.addmm_(&delta.tr(), input);
+                        let _ = gb.g_add_(&delta.sum_dim_intlist(0, false, Kind::Float));
+                    }
+                }
+            }
+            if i == 0 && !input_grad {
+                return None;
+            }
+            let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1]], &delta);
+            let _ = delta.mm_out(&prev, &l.ws);
+            if i > 0 {
+                let _ = tape.outputs[i - 1].threshold_backward_grad_input(&prev, &prev, 0.0);
+            }
+            delta = prev;
+        }
+        Some(delta)
+    }
+
+    /// The layers, first to last.
+    pub fn layers(&self) -> &[nn::Linear] {
+        &self.layers
+    }
+}
+
+/// How [`Mlp::backward`] writes weight gradients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GradWrite {
+    /// Replace the gradient slots (the first pass of a step).
+    Overwrite,
+    /// Add to them (a second loss term through the same network).
+    Accumulate,
+}
+
+/// What a forward pass keeps for its backward pass. Its buffers are reused
+/// from one gradient step to the next: writing into warm memory rather than
+/// freshly allocated 256×256 outputs is what makes a ReLU cost what its
+/// arithmetic costs.
+#[derive(Debug)]
+pub struct Tape {
+    input: Tensor,
+    outputs: Vec<Tensor>,
+    deltas: Vec<Tensor>,
+}
+
+impl Default for Tape {
+    fn default() -> Self {
+        Self { input: Tensor::new(), outputs: Vec::new(), deltas: Vec::new() }
+    }
+}
+
+/// `slot`, if it already has `shape`; otherwise a new buffer like `like`.
+fn reuse(slot: &mut Tensor, shape: [i64; 2], like: &Tensor) -> Tensor {
+    if !slot.defined() || slot.size() != shape || slot.device() != like.device() {
+        *slot = Tensor::empty(shape, (Kind::Float, like.device()));
+    }
+    slot.shallow_clone()
+}
+
+/// A network's output cut loose from it, as a leaf autograd differentiates
+/// the loss to: the small tensor maths after a network (squashing, losses)
+/// runs through autograd, the network's own passes through [`Mlp::backward`].
+pub fn leaf(t: &Tensor) -> Tensor {
+    t.detach().set_requires_grad(true)
+}
+
+/// `∂output/∂input` applied to `grad_output` (a vector-Jacobian product
+/// through autograd).
+pub fn vjp(output: &Tensor, grad_output: &Tensor, input: &Tensor) -> Tensor {
+    let g = Tensor::run_backward(&[(output * grad_output.detach()).sum(Kind::Float)], &[input], false, false);
+    g.into_iter().next().expect("one input, one gradient")
+}
+
+/// The variables of a [`nn::VarStore`] moved into one flat buffer, with a
+/// gradient buffer of the same layout, so that an optimiser step or a target
+/// update is one pass over memory instead of one per tensor.
+///
+/// Every variable keeps its tensor (layers hold them) but now shares the
+/// flat buffer's storage; the variables are frozen, since gradients come
+/// from [`Mlp::backward`], not autograd.
+#[derive(Debug)]
+pub struct FlatParams {
+    /// All values, in the variables' name order.
+    pub values: Tensor,
+    /// All gradients, same layout.
+    pub grads: Tensor,
+}
+
+impl FlatParams {
+    /// Moves `vs`'s variables into one buffer.
+    pub fn adopt(vs: &mut nn::VarStore) -> Self {
+        let mut vars: Vec<(String, Tensor)> = vs.variables().into_iter().collect();
+        vars.sort_by(|a, b| a.0.cmp(&b.0));
+        let total: i64 = vars.iter().map(|(_, t)| t.numel() as i64).sum();
+        let values = Tensor::zeros([total], (Kind::Float, vs.device()));
+        tch::no_grad(|| {
+            let mut offset = 0;
+            for (_, t) in &mut vars {
+                let n = t.numel() as i64;
+                let view = values.narrow(0, offset, n).view(t.size().as_slice());
+                let _ = view.shallow_clone().copy_(t);
+                t.set_data(&view);
+                offset += n;
+            }
+        });
+        vs.freeze();
+        let grads = values.zeros_like();
+        Self { values, grads }
+    }
+
+    /// The gradient slot of `param`, one of the adopted variables.
+    pub fn grad_of(&self, param: &Tensor) -> Tensor {
+        let offset = (param.data_ptr() as usize - self.values.data_ptr() as usize) / std::mem::size_of::<f32>();
+        self.grads.narrow(0, offset as i64, param.numel() as i64).view(param.size().as_slice())
+    }
+}
+
+/// Adam (Kingma & Ba 2015) as PyTorch writes it, on a [`FlatParams`]:
+/// `m ← β₁m + (1−β₁)g`, `v ← β₂v + (1−β₂)g²`,
+/// `θ ← θ − lr/(1−β₁ᵗ) · m / (√v/√(1−β₂ᵗ) + ε)`, with optional L2 weight
+/// decay `g ← g + wd·θ`.
+#[derive(Debug)]
+pub struct Adam {
+    lr: f64,
+    beta1: f64,
+    beta2: f64,
+    eps: f64,
+    weight_decay: f64,
+    m: Tensor,
+    v: Tensor,
+    t: i32,
+}
+
+impl Adam {
+    /// Adam with PyTorch's defaults (β = (0.9, 0.999), ε = 1e-8) for `params`.
+    pub fn new(params: &FlatParams, lr: f64) -> Self {
+        Self { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, weight_decay: 0.0, m: params.values.zeros_like(), v: params.values.zeros_like(), t: 0 }
+    }
+
+    /// With L2 weight decay `wd` (PyTorch's `weight_decay`).
+    pub fn with_weight_decay(mut self, wd: f64) -> Self {
+        self.weight_decay = wd;
+        self
+    }
+
+    /// One step from the gradients in `params.grads`.
+    pub fn step(&mut self, params: &mut FlatParams) {
+        self.t += 1;
+        let bc1 = 1.0 - self.beta1.powi(self.t);
+        let bc2_sqrt = (1.0 - self.beta2.powi(self.t)).sqrt();
+        let step_size = self.lr / bc1;
+        tch::no_grad(|| {
+            if self.weight_decay != 0.0 {
+                let _ = params.grads.g_add_(&(&params.values * self.weight_decay));
+            }
+            if params.values.device() == Device::Cpu {
+                self.step_cpu(params, step_size, bc2_sqrt);
+            } else {
+                let _ = self.m.lerp_(&params.grads, 1.0 - self.beta1);
+                let _ = self.v.g_mul_scalar_(self.beta2).addcmul_(&(&params.grads * (1.0 - self.beta2)), &params.grads);
+                let denom = self.v.sqrt() / bc2_sqrt + self.eps;
+                let _ = params.values.addcdiv_(&(&self.m * -step_size), &denom);
+            }
+        });
+    }
+
+    /// The same update in one pass over the four buffers (a CPU's Adam is
+    /// bound by memory traffic; libtorch's takes six passes).
+    fn step_cpu(&mut self, params: &mut FlatParams, step_size: f64, bc2_sqrt: f64) {
+        let n = params.values.numel();
+        let buffers = [&params.values, &params.grads, &self.m, &self.v];
+        assert!(buffers.iter().all(|t| t.kind() == Kind::Float && t.is_contiguous() && t.numel() == n));
+        // SAFETY: the four tensors are distinct contiguous f32 CPU buffers of
+        // `n` elements that this optimiser and `params` own; nothing else
+        // reads or writes them during the loop.
+        let (p, g, m, v) = unsafe {
+            (
+                std::slice::from_raw_parts_mut(params.values.data_ptr() as *mut f32, n),
+                std::slice::from_raw_parts(params.grads.data_ptr() as *const f32, n),
+                std::slice::from_raw_parts_mut(self.m.data_ptr() as *mut f32, n),
+                std::slice::from_raw_parts_mut(self.v.data_ptr() as *mut f32, n),
+            )
+        };
+        let (b1, b2) = (self.beta1 as f32, self.beta2 as f32);
+        let (step_size, inv_bc2_sqrt, eps) = (step_size as f32, (1.0 / bc2_sqrt) as f32, self.eps as f32);
+        for i in 0..n {
+            let gi = g[i];
+            m[i] = b1 * m[i] + (1.0 - b1) * gi;
+            v[i] = b2 * v[i] + (1.0 - b2) * gi * gi;
+            p[i] -= step_size * m[i] / (v[i].sqrt() * inv_bc2_sqrt + eps);
+        }
+    }
 }
 
 fn uniform(shape: &[i64], bound: f64, rng: &mut RunRng) -> Tensor {
     let n: i64 = shape.iter().product();
     let v: Vec<f32> = (0..n).map(|_| rng.random_range(-bound..bound) as f32).collect();
     Tensor::from_slice(&v).reshape(shape)
-}
-
-/// Polyak averaging `target ← τ·online + (1 − τ)·target`, variable by name.
-pub fn soft_update(target: &mut nn::VarStore, online: &nn::VarStore, tau: f64) {
-    tch::no_grad(|| {
-        let online = online.variables();
-        for (name, mut t) in target.variables() {
-            let o = &online[&name];
-            t.copy_(&(o * tau + &t * (1.0 - tau)));
-        }
-    });
 }
 
 /// Standard-normal noise of `shape` from the run's RNG.
@@ -152,7 +380,8 @@ impl ActionScale {
 /// (TD3, DDPG, D4PG).
 #[derive(Debug)]
 pub struct DeterministicActor {
-    net: Mlp,
+    /// The network before the squashing head.
+    pub net: Mlp,
     /// The action bounds.
     pub bounds: ActionScale,
 }
@@ -165,7 +394,12 @@ impl DeterministicActor {
 
     /// The action in environment units.
     pub fn forward(&self, obs: &Tensor) -> Tensor {
-        self.bounds.apply(&self.net.forward(obs).tanh())
+        self.head(&self.net.forward(obs))
+    }
+
+    /// The squashing head: `tanh(pre)` scaled to the bounds.
+    pub fn head(&self, pre: &Tensor) -> Tensor {
+        self.bounds.apply(&pre.tanh())
     }
 
     /// The action for one observation, without gradient.
@@ -179,17 +413,36 @@ impl DeterministicActor {
 #[derive(Debug)]
 pub struct Critic {
     net: Mlp,
+    obs_dim: i64,
 }
 
 impl Critic {
     /// Builds the critic under `path`.
     pub fn new(path: &nn::Path<'_>, obs_dim: i64, act_dim: i64, hidden: &[i64], outputs: i64, rng: &mut RunRng) -> Self {
-        Self { net: Mlp::new(path, obs_dim + act_dim, hidden, outputs, rng) }
+        Self { net: Mlp::new(path, obs_dim + act_dim, hidden, outputs, rng), obs_dim }
     }
 
     /// `Q(s, a)`, `[B, outputs]`.
     pub fn forward(&self, obs: &Tensor, action: &Tensor) -> Tensor {
         self.net.forward(&Tensor::cat(&[obs, action], -1))
+    }
+
+    /// `Q(s, a)` recorded on `tape` for a backward pass.
+    pub fn forward_taped(&self, obs: &Tensor, action: &Tensor, tape: &mut Tape) -> Tensor {
+        self.net.forward_taped(&Tensor::cat(&[obs, action], -1), tape)
+    }
+
+    /// The critic step's backward pass: `∂L/∂θ` from `grad_q = ∂L/∂Q`.
+    pub fn backward_weights(&self, tape: &mut Tape, grad_q: &Tensor, grads: &FlatParams) {
+        self.net.backward(tape, grad_q, Some((grads, GradWrite::Overwrite)), false);
+    }
+
+    /// The actor step's backward pass: `∂L/∂a` from `grad_q`, computing no
+    /// weight gradients (the actor step does not train the critic).
+    pub fn backward_action(&self, tape: &mut Tape, grad_q: &Tensor) -> Tensor {
+        let dx = self.net.backward(tape, grad_q, None, true).expect("input gradient requested");
+        let width = dx.size()[1];
+        dx.narrow(1, self.obs_dim, width - self.obs_dim)
     }
 }
 
@@ -213,35 +466,73 @@ impl TwinCritic {
     pub fn forward(&self, obs: &Tensor, action: &Tensor) -> (Tensor, Tensor) {
         (self.q1.forward(obs, action), self.q2.forward(obs, action))
     }
+
+    /// Both, recorded on `tapes` for a backward pass.
+    pub fn forward_taped(&self, obs: &Tensor, action: &Tensor, tapes: &mut [Tape; 2]) -> (Tensor, Tensor) {
+        let [t1, t2] = tapes;
+        (self.q1.forward_taped(obs, action, t1), self.q2.forward_taped(obs, action, t2))
+    }
+
+    /// [`Critic::backward_weights`] of both, from `∂L/∂Q₁` and `∂L/∂Q₂`.
+    pub fn backward_weights(&self, tapes: &mut [Tape; 2], grad_q1: &Tensor, grad_q2: &Tensor, grads: &FlatParams) {
+        let [t1, t2] = tapes;
+        self.q1.backward_weights(t1, grad_q1, grads);
+        self.q2.backward_weights(t2, grad_q2, grads);
+    }
+
+    /// `∂L/∂a` through both ([`Critic::backward_action`]).
+    pub fn backward_action(&self, tapes: &mut [Tape; 2], grad_q1: &Tensor, grad_q2: &Tensor) -> Tensor {
+        let [t1, t2] = tapes;
+        self.q1.backward_action(t1, grad_q1) + self.q2.backward_action(t2, grad_q2)
+    }
 }
 
-/// A network and its target copy, each in its own variable store.
+/// A network and its target copy, each in its own variable store, both
+/// flattened ([`FlatParams`]) in the same layout.
 pub struct WithTarget<N> {
     /// The online network.
     pub online: N,
     /// Its variables.
     pub vs: nn::VarStore,
-    /// The target network (frozen; moved by [`WithTarget::soft_update`]).
+    /// The online network's values and gradients.
+    pub params: FlatParams,
+    /// The target network (moved only by [`WithTarget::soft_update`]).
     pub target: N,
     /// Its variables.
     pub target_vs: nn::VarStore,
+    target_params: FlatParams,
 }
 
 impl<N> WithTarget<N> {
-    /// Builds the online network and a target initialised to the same values.
+    /// Builds the online network and a target with the same values.
     pub fn new(device: Device, rng: &mut RunRng, build: impl Fn(&nn::VarStore, &mut RunRng) -> N) -> Result<Self, tch::TchError> {
-        let vs = nn::VarStore::new(device);
+        Self::new_adjusted(device, rng, build, |_, _| {})
+    }
+
+    /// [`WithTarget::new`], with `adjust` applied to the online variables
+    /// before the target copies them.
+    pub fn new_adjusted(
+        device: Device,
+        rng: &mut RunRng,
+        build: impl Fn(&nn::VarStore, &mut RunRng) -> N,
+        adjust: impl FnOnce(&nn::VarStore, &mut RunRng),
+    ) -> Result<Self, tch::TchError> {
+        let mut vs = nn::VarStore::new(device);
         let online = build(&vs, rng);
+        adjust(&vs, rng);
         let mut target_vs = nn::VarStore::new(device);
         let target = build(&target_vs, rng);
         target_vs.copy(&vs)?;
-        target_vs.freeze();
-        Ok(Self { online, vs, target, target_vs })
+        let params = FlatParams::adopt(&mut vs);
+        let target_params = FlatParams::adopt(&mut target_vs);
+        Ok(Self { online, vs, params, target, target_vs, target_params })
     }
 
-    /// `target ← τ·online + (1 − τ)·target`.
+    /// `target ← τ·online + (1 − τ)·target`, one pass over the flat buffers.
     pub fn soft_update(&mut self, tau: f64) {
-        soft_update(&mut self.target_vs, &self.vs, tau);
+        tch::no_grad(|| {
+            let _ = self.target_params.values.lerp_(&self.params.values, tau);
+        });
     }
 }
 
@@ -287,12 +578,99 @@ mod tests {
 
     #[test]
     fn soft_update_moves_by_tau() {
-        let online = nn::VarStore::new(Device::Cpu);
-        let mut target = nn::VarStore::new(Device::Cpu);
-        let _ = online.root().var("w", &[1], nn::Init::Const(1.0));
-        let _ = target.root().var("w", &[1], nn::Init::Const(0.0));
-        soft_update(&mut target, &online, 0.25);
-        let w = f64::try_from(&target.variables()["w"]).unwrap();
-        assert!((w - 0.25).abs() < 1e-7);
+        let mut net = WithTarget::new(Device::Cpu, &mut run_rng(0, 0), |vs, rng| Mlp::new(&vs.root(), 2, &[3], 1, rng)).unwrap();
+        let before = net.target_params.values.copy();
+        tch::no_grad(|| {
+            let _ = net.params.values.g_add_scalar_(1.0);
+        });
+        net.soft_update(0.25);
+        let moved = f64::try_from((&net.target_params.values - before - 0.25).abs().max()).unwrap();
+        assert!(moved < 1e-6, "{moved}");
+        // The layers see the flat buffer: the target's forward pass moved too.
+        let x = Tensor::ones([1, 2], (Kind::Float, Device::Cpu));
+        let (online, target) = (first_row(&net.online.forward(&x))[0], first_row(&net.target.forward(&x))[0]);
+        assert_ne!(online, target);
+    }
+
+    fn grad_of_var(vs: &nn::VarStore, name: &str) -> Vec<f32> {
+        Vec::<f32>::try_from(vs.variables()[name].grad().flatten(0, -1)).unwrap()
+    }
+
+    fn flat(t: &Tensor) -> Vec<f32> {
+        Vec::<f32>::try_from(t.flatten(0, -1)).unwrap()
+    }
+
+    fn assert_close(got: &[f32], want: &[f32], tol: f32) {
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= tol * (1.0 + w.abs()), "got {g}, want {w}");
+        }
+    }
+
+    #[test]
+    fn backward_matches_autograd() {
+        let mut vs = nn::VarStore::new(Device::Cpu);
+        let mlp = Mlp::new(&vs.root(), 3, &[5, 4], 2, &mut run_rng(7, 0));
+        let x = Tensor::randn([6, 3], (Kind::Float, Device::Cpu)).set_requires_grad(true);
+        let grad_out = Tensor::randn([6, 2], (Kind::Float, Device::Cpu));
+        (mlp.forward(&x) * &grad_out).sum(Kind::Float).backward();
+        let names = ["l0.weight", "l0.bias", "l1.weight", "l1.bias", "l2.weight", "l2.bias"];
+        let want: Vec<Vec<f32>> = names.iter().map(|n| grad_of_var(&vs, n)).collect();
+        let want_dx = flat(&x.grad());
+
+        let params = FlatParams::adopt(&mut vs);
+        let mut tape = Tape::default();
+        let x = x.detach();
+        let _ = mlp.forward_taped(&x, &mut tape);
+        let dx = mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), true).unwrap();
+        assert_close(&flat(&dx), &want_dx, 1e-5);
+        let vars = vs.variables();
+        for (n, w) in names.iter().zip(&want) {
+            assert_close(&flat(&params.grad_of(&vars[*n])), w, 1e-5);
+        }
+        // A second pass accumulates; an Overwrite pass starts again.
+        let _ = mlp.forward_taped(&x, &mut tape);
+        mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Accumulate)), false);
+        let doubled: Vec<f32> = want[2].iter().map(|g| 2.0 * g).collect();
+        assert_close(&flat(&params.grad_of(&vars["l1.weight"])), &doubled, 1e-5);
+        let _ = mlp.forward_taped(&x, &mut tape);
+        mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), false);
+        assert_close(&flat(&params.grad_of(&vars["l1.weight"])), &want[2], 1e-5);
+    }
+
+    #[test]
+    fn adam_matches_libtorch_adam() {
+        use tch::nn::OptimizerConfig;
+        for wd in [0.0, 0.1] {
+            let build = |seed| {
+                let vs = nn::VarStore::new(Device::Cpu);
+                let _ = Mlp::new(&vs.root(), 3, &[4], 2, &mut run_rng(seed, 0));
+                vs
+            };
+            let reference = build(1);
+            let mut ours_vs = build(1);
+            let mut opt = nn::Adam { wd, ..Default::default() }.build(&reference, 1e-2).unwrap();
+            let mut ours = FlatParams::adopt(&mut ours_vs);
+            let mut adam = Adam::new(&ours, 1e-2).with_weight_decay(wd);
+            let mut names: Vec<String> = reference.variables().into_keys().collect();
+            names.sort();
+            for step in 1..=20 {
+                // A gradient that changes sign and scale from step to step.
+                let grads: Vec<Tensor> = names
+                    .iter()
+                    .map(|n| (Tensor::arange(reference.variables()[n].numel() as i64, (Kind::Float, Device::Cpu)) * (0.3 * step as f64)).sin() * (step as f64))
+                    .collect();
+                opt.zero_grad();
+                let loss: Tensor = names.iter().zip(&grads).map(|(n, g)| (reference.variables()[n].flatten(0, -1) * g).sum(Kind::Float)).sum();
+                loss.backward();
+                opt.step();
+                tch::no_grad(|| {
+                    let _ = ours.grads.copy_(&Tensor::cat(&grads, 0));
+                });
+                adam.step(&mut ours);
+            }
+            let want: Vec<f32> = names.iter().flat_map(|n| flat(&reference.variables()[n])).collect();
+            assert_close(&flat(&ours.values), &want, 1e-5);
+        }
     }
 }

@@ -14,12 +14,12 @@
 //! steps, as in Acme's D4PG. The smoothness regulariser is added to the
 //! actor loss on the actor output.
 use serde::{Deserialize, Serialize};
-use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{ActorParams, Agent, DistributedActing, UpdateStats};
-use crate::nn::{ActionScale, Critic, DeterministicActor, RunRng, WithTarget};
-use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use super::{ActorParams, ActorStepTapes, Agent, DistributedActing, UpdateStats, deterministic_actor_step};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, leaf};
+use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::{PriorityConfig, ReplayBuffer};
 
 /// D4PG hyperparameters. Defaults: Acme's D4PG (learning rates 1e-4,
@@ -136,12 +136,15 @@ pub struct D4pg {
     low: Vec<f64>,
     high: Vec<f64>,
     actor: WithTarget<DeterministicActor>,
-    actor_opt: nn::Optimizer,
+    actor_opt: Adam,
     critic: WithTarget<Critic>,
-    critic_opt: nn::Optimizer,
+    critic_opt: Adam,
     support: CategoricalSupport,
     noise: NoisyPolicy,
     updates: u64,
+    critic_tape: Tape,
+    target_tape: Tape,
+    actor_tapes: ActorStepTapes,
 }
 
 impl D4pg {
@@ -151,8 +154,11 @@ impl D4pg {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
         Ok(Self {
-            actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
-            critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
+            actor_opt: Adam::new(&actor.params, config.actor_lr),
+            critic_opt: Adam::new(&critic.params, config.critic_lr),
+            critic_tape: Tape::default(),
+            target_tape: Tape::default(),
+            actor_tapes: ActorStepTapes::default(),
             support: CategoricalSupport::new(config.v_min, config.v_max, config.atoms, device),
             noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             obs_dim: o,
@@ -202,43 +208,45 @@ impl Agent for D4pg {
         let b = &nb.batch;
 
         // The projected n-step distributional target Φ(R + γ^m Z'(s_{t+m}, π'(s_{t+m}))).
+        let (actor, critic) = (&self.actor, &self.critic);
         let target = tch::no_grad(|| {
-            let next_action = self.actor.target.forward(&nb.bootstrap_obs);
-            let next_probs = self.critic.target.forward(&nb.bootstrap_obs, &next_action).softmax(-1, Kind::Float);
+            let next_action = actor.target.head(&actor.target.net.forward_taped(&nb.bootstrap_obs, &mut self.target_tape));
+            let next_probs = critic.target.forward_taped(&nb.bootstrap_obs, &next_action, &mut self.critic_tape).softmax(-1, Kind::Float);
             categorical_projection(&next_probs, &nb.returns, &nb.bootstrap_discount, &self.support)
         });
-        let log_probs = self.critic.online.forward(&b.obs, &b.actions).log_softmax(-1, Kind::Float);
-        let cross_entropy = -(target * log_probs).sum_dim_intlist(-1, true, Kind::Float);
+        let logits = leaf(&tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tape)));
+        let cross_entropy = -(target * logits.log_softmax(-1, Kind::Float)).sum_dim_intlist(-1, true, Kind::Float);
         let critic_loss = (&cross_entropy * &nb.weights).mean(Kind::Float);
-        self.critic_opt.backward_step(&critic_loss);
+        let grad_logits = Tensor::run_backward(&[&critic_loss], &[&logits], false, false).remove(0);
+        tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tape, &grad_logits, &critic.params));
+        self.critic_opt.step(&mut self.critic.params);
         if c.prioritized.is_some() {
             let priorities = Vec::<f64>::try_from(cross_entropy.detach().to_kind(Kind::Double).flatten(0, -1)).unwrap_or_default();
             replay.update_priorities(&nb.slots, &priorities);
         }
 
-        self.critic.vs.freeze();
-        let actor = &self.actor.online;
-        let probs = self.critic.online.forward(&b.obs, &actor.forward(&b.obs)).softmax(-1, Kind::Float);
-        let mut actor_loss = -self.support.mean(&probs).mean(Kind::Float);
+        // J = −E[mean of Z(s, π(s))].
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
-        let mut regulariser_loss = 0.0;
-        if let Some(r) = regularisers::loss(&self.regulariser, &|s: &Tensor| actor.forward(s), &window, rng) {
-            regulariser_loss = f64::try_from(&r).unwrap_or(f64::NAN);
-            actor_loss = actor_loss + r;
-        }
-        self.actor_opt.backward_step(&actor_loss);
-        self.critic.vs.unfreeze();
+        let support = &self.support;
+        let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
+        let (actor_loss, regulariser_loss) = deterministic_actor_step(
+            &self.actor.online,
+            &mut self.actor.params,
+            &mut self.actor_opt,
+            &self.critic.online,
+            &objective,
+            &self.regulariser,
+            &window,
+            rng,
+            &mut self.actor_tapes,
+        );
 
         self.updates += 1;
         if self.updates % c.target_update_period.max(1) == 0 {
             self.actor.soft_update(1.0);
             self.critic.soft_update(1.0);
         }
-        UpdateStats {
-            critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
-            actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
-            regulariser_loss,
-        }
+        UpdateStats { critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN), actor_loss, regulariser_loss }
     }
 }
 

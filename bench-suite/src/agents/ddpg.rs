@@ -12,12 +12,12 @@
 //!
 //! The smoothness regulariser is added to the actor loss on the actor output.
 use serde::{Deserialize, Serialize};
-use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{Agent, UpdateStats};
-use crate::nn::{ActionScale, Critic, DeterministicActor, RunRng, WithTarget, mse};
-use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use super::{ActorStepTapes, Agent, UpdateStats, deterministic_actor_step};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, leaf, mse};
+use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
 /// DDPG hyperparameters (see the module docs for the two variants).
@@ -84,29 +84,33 @@ pub struct Ddpg {
     regulariser: RegulariserConfig,
     device: Device,
     actor: WithTarget<DeterministicActor>,
-    actor_opt: nn::Optimizer,
+    actor_opt: Adam,
     critic: WithTarget<Critic>,
-    critic_opt: nn::Optimizer,
+    critic_opt: Adam,
     noise: NoisyPolicy,
+    critic_tape: Tape,
+    target_tape: Tape,
+    actor_tapes: ActorStepTapes,
 }
 
 impl Ddpg {
     /// A new agent for observations of `obs_dim` and actions in `[low, high]`.
     pub fn new(config: DdpgConfig, regulariser: RegulariserConfig, obs_dim: usize, low: &[f64], high: &[f64], device: Device, rng: &mut RunRng) -> Result<Self, tch::TchError> {
         let (o, a) = (obs_dim as i64, low.len() as i64);
-        let mut actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
-        let mut critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, 1, rng))?;
-        if let Some(bound) = config.final_layer_init {
-            let last = format!("l{}", config.hidden.len());
-            crate::nn::reinit_uniform(&actor.vs, &last, bound, rng);
-            crate::nn::reinit_uniform(&critic.vs, &last, bound, rng);
-            actor.target_vs.copy(&actor.vs)?;
-            critic.target_vs.copy(&critic.vs)?;
-        }
-        let critic_opt = nn::Adam { wd: config.critic_weight_decay, ..Default::default() }.build(&critic.vs, config.critic_lr)?;
+        let last = format!("l{}", config.hidden.len());
+        let final_layer = |vs: &tch::nn::VarStore, rng: &mut RunRng| {
+            if let Some(bound) = config.final_layer_init {
+                crate::nn::reinit_uniform(vs, &last, bound, rng);
+            }
+        };
+        let actor = WithTarget::new_adjusted(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng), final_layer)?;
+        let critic = WithTarget::new_adjusted(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, 1, rng), final_layer)?;
         Ok(Self {
-            actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
-            critic_opt,
+            actor_opt: Adam::new(&actor.params, config.actor_lr),
+            critic_opt: Adam::new(&critic.params, config.critic_lr).with_weight_decay(config.critic_weight_decay),
+            critic_tape: Tape::default(),
+            target_tape: Tape::default(),
+            actor_tapes: ActorStepTapes::default(),
             noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             config,
             regulariser,
@@ -136,31 +140,35 @@ impl Agent for Ddpg {
         let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
 
         // y = r + γ(1 − d)·Q'(s', π'(s')) (Lillicrap et al., Algorithm 1).
+        let (actor, critic) = (&self.actor, &self.critic);
         let y = tch::no_grad(|| {
-            let next_q = self.critic.target.forward(&b.next_obs, &self.actor.target.forward(&b.next_obs));
+            let next_action = actor.target.head(&actor.target.net.forward_taped(&b.next_obs, &mut self.target_tape));
+            let next_q = critic.target.forward_taped(&b.next_obs, &next_action, &mut self.critic_tape);
             &b.rewards + (1.0 - &b.terminated) * c.gamma * next_q
         });
-        let critic_loss = mse(&self.critic.online.forward(&b.obs, &b.actions), &y);
-        self.critic_opt.backward_step(&critic_loss);
+        let q = leaf(&tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tape)));
+        let critic_loss = mse(&q, &y);
+        let grad_q = Tensor::run_backward(&[&critic_loss], &[&q], false, false).remove(0);
+        tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tape, &grad_q, &critic.params));
+        self.critic_opt.step(&mut self.critic.params);
 
-        self.critic.vs.freeze();
-        let actor = &self.actor.online;
-        let mut actor_loss = -self.critic.online.forward(&b.obs, &actor.forward(&b.obs)).mean(Kind::Float);
+        // J = −E[Q(s, π(s))].
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
-        let mut regulariser_loss = 0.0;
-        if let Some(r) = regularisers::loss(&self.regulariser, &|s: &Tensor| actor.forward(s), &window, rng) {
-            regulariser_loss = f64::try_from(&r).unwrap_or(f64::NAN);
-            actor_loss = actor_loss + r;
-        }
-        self.actor_opt.backward_step(&actor_loss);
-        self.critic.vs.unfreeze();
+        let objective = |q: &Tensor| -q.mean(Kind::Float);
+        let (actor_loss, regulariser_loss) = deterministic_actor_step(
+            &self.actor.online,
+            &mut self.actor.params,
+            &mut self.actor_opt,
+            &self.critic.online,
+            &objective,
+            &self.regulariser,
+            &window,
+            rng,
+            &mut self.actor_tapes,
+        );
 
         self.actor.soft_update(c.tau);
         self.critic.soft_update(c.tau);
-        UpdateStats {
-            critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
-            actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
-            regulariser_loss,
-        }
+        UpdateStats { critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN), actor_loss, regulariser_loss }
     }
 }

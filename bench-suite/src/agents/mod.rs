@@ -11,10 +11,13 @@ pub mod exploration;
 pub mod sac;
 pub mod td3;
 
+use std::cell::RefCell;
+
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
-use crate::nn::{ActionScale, DeterministicActor, RunRng};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, leaf, vjp};
+use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 use exploration::{Exploration, NoisyPolicy};
 
@@ -139,6 +142,77 @@ pub trait Agent {
     fn actor_params(&self) -> Option<ActorParams> {
         None
     }
+}
+
+/// Adds the regulariser's gradient to the actor's (`params.grads`) and
+/// returns its value; 0 for Vanilla.
+///
+/// `head` maps the actor network's output to the deterministic action the
+/// regulariser sees. The regulariser evaluates the policy once, on its states
+/// concatenated; autograd differentiates it back to that pass's output, and
+/// [`Mlp::backward`] carries it into the weights.
+pub(crate) fn regulariser_step(
+    config: &RegulariserConfig,
+    net: &Mlp,
+    head: &dyn Fn(&Tensor) -> Tensor,
+    params: &FlatParams,
+    window: &StateWindow<'_>,
+    rng: &mut RunRng,
+    tape: &mut Tape,
+) -> f64 {
+    let recorded: RefCell<Option<Tensor>> = RefCell::new(None);
+    let tape = RefCell::new(tape);
+    let policy = |states: &Tensor| {
+        let out = leaf(&net.forward_taped(states, &mut tape.borrow_mut()));
+        let action = head(&out);
+        let earlier = recorded.replace(Some(out));
+        assert!(earlier.is_none(), "a regulariser evaluates the policy once per loss");
+        action
+    };
+    let Some(loss) = regularisers::loss(config, &policy, window, rng) else { return 0.0 };
+    let out = recorded.into_inner().expect("the regulariser evaluated the policy");
+    let grad = Tensor::run_backward(&[&loss], &[&out], false, false).remove(0);
+    tch::no_grad(|| net.backward(&mut tape.into_inner(), &grad, Some((params, GradWrite::Accumulate)), false));
+    f64::try_from(&loss).unwrap_or(f64::NAN)
+}
+
+/// Recorded passes of a deterministic actor step, kept to reuse their buffers.
+#[derive(Debug, Default)]
+pub(crate) struct ActorStepTapes {
+    actor: Tape,
+    critic: Tape,
+    regulariser: Tape,
+}
+
+/// The actor step of DDPG, TD3 and D4PG, the deterministic policy gradient
+/// (Silver et al. 2014) with the smoothness term:
+/// `J = objective(Q(s, π(s))) + regulariser(π)`, so
+/// `∇_θ J = ∂J/∂Q · ∇_a Q(s, a)|_{a = π(s)} · ∇_θ π(s)` plus the
+/// regulariser's gradient. The critic is differentiated for `∇_a Q` only;
+/// its weights are not the step's to train. Returns `(J, regulariser)`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn deterministic_actor_step(
+    actor: &DeterministicActor,
+    params: &mut FlatParams,
+    opt: &mut Adam,
+    critic: &Critic,
+    objective: &dyn Fn(&Tensor) -> Tensor,
+    regulariser: &RegulariserConfig,
+    window: &StateWindow<'_>,
+    rng: &mut RunRng,
+    tapes: &mut ActorStepTapes,
+) -> (f64, f64) {
+    let pre = leaf(&actor.net.forward_taped(window.current, &mut tapes.actor));
+    let action = actor.head(&pre);
+    let q = leaf(&tch::no_grad(|| critic.forward_taped(window.current, &action.detach(), &mut tapes.critic)));
+    let loss = objective(&q);
+    let grad_q = Tensor::run_backward(&[&loss], &[&q], false, false).remove(0);
+    let grad_action = tch::no_grad(|| critic.backward_action(&mut tapes.critic, &grad_q));
+    let grad_pre = vjp(&action, &grad_action, &pre);
+    tch::no_grad(|| actor.net.backward(&mut tapes.actor, &grad_pre, Some((params, GradWrite::Overwrite)), false));
+    let reg = regulariser_step(regulariser, &actor.net, &|p| actor.head(p), params, window, rng, &mut tapes.regulariser);
+    opt.step(params);
+    (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)
 }
 
 /// Wall time per named phase of an update, for the learner benchmark's

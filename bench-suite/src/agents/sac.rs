@@ -4,12 +4,16 @@
 //!
 //! The smoothness regulariser is added to the actor loss on the policy's
 //! deterministic action `tanh(μ(s))` (scaled to the environment's bounds).
+//!
+//! The networks' backward passes are [`Mlp::backward`]; autograd
+//! differentiates only the small maths between them (the squashed Gaussian,
+//! the minimum of the critics), from [`leaf`]s at the network outputs.
 use serde::{Deserialize, Serialize};
-use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+use tch::{Device, Kind, Tensor, nn};
 
-use super::{Agent, PhaseTimer, UpdateStats};
-use crate::nn::{ActionScale, Mlp, RunRng, TwinCritic, WithTarget, first_row, mse, obs_tensor, standard_normal};
-use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use super::{Agent, PhaseTimer, UpdateStats, regulariser_step};
+use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, leaf, mse, obs_tensor, standard_normal, vjp};
+use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
 const LOG_STD_MIN: f64 = -5.0;
@@ -65,9 +69,8 @@ struct Actor {
 }
 
 impl Actor {
-    /// `(μ, log σ)` of the pre-squash Gaussian.
-    fn gaussian(&self, obs: &Tensor) -> (Tensor, Tensor) {
-        let out = self.net.forward(obs);
+    /// `(μ, log σ)` of the pre-squash Gaussian, from the network's output.
+    fn gaussian(&self, out: &Tensor) -> (Tensor, Tensor) {
         let parts = out.split(self.act_dim, -1);
         let log_std = parts[1].tanh();
         let log_std = (log_std + 1.0) * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) + LOG_STD_MIN;
@@ -75,14 +78,14 @@ impl Actor {
     }
 
     /// The deterministic action `tanh(μ)` in environment units.
-    fn deterministic(&self, obs: &Tensor) -> Tensor {
-        let (mean, _) = self.gaussian(obs);
+    fn deterministic(&self, out: &Tensor) -> Tensor {
+        let (mean, _) = self.gaussian(out);
         self.bounds.apply(&mean.tanh())
     }
 
     /// A reparameterised sample and its log-probability (with the tanh correction).
-    fn sample(&self, obs: &Tensor, rng: &mut RunRng) -> (Tensor, Tensor) {
-        let (mean, log_std) = self.gaussian(obs);
+    fn sample(&self, out: &Tensor, rng: &mut RunRng) -> (Tensor, Tensor) {
+        let (mean, log_std) = self.gaussian(out);
         let std = log_std.exp();
         let eps = standard_normal(&mean.size(), rng, mean.device());
         let x = &mean + &std * &eps;
@@ -95,6 +98,14 @@ impl Actor {
     }
 }
 
+/// Recorded passes of one update, kept to reuse their buffers.
+#[derive(Default)]
+struct Tapes {
+    actor: Tape,
+    critics: [Tape; 2],
+    regulariser: Tape,
+}
+
 /// A SAC agent with a smoothness regulariser.
 pub struct Sac {
     config: SacConfig,
@@ -102,13 +113,15 @@ pub struct Sac {
     device: Device,
     actor: Actor,
     actor_vs: nn::VarStore,
-    actor_opt: nn::Optimizer,
+    actor_params: FlatParams,
+    actor_opt: Adam,
     critic: WithTarget<TwinCritic>,
-    critic_opt: nn::Optimizer,
-    log_alpha: Tensor,
-    alpha_opt: Option<nn::Optimizer>,
+    critic_opt: Adam,
+    log_alpha: FlatParams,
+    alpha_opt: Option<Adam>,
     _alpha_vs: nn::VarStore,
     target_entropy: f64,
+    tapes: Tapes,
     /// Per-phase timing for the learner benchmark (off by default).
     pub timer: PhaseTimer,
 }
@@ -127,36 +140,40 @@ impl Sac {
     ) -> Result<Self, tch::TchError> {
         let act_dim = low.len() as i64;
         let obs_dim = obs_dim as i64;
-        let actor_vs = nn::VarStore::new(device);
+        let mut actor_vs = nn::VarStore::new(device);
         let actor = Actor {
             net: Mlp::new(&actor_vs.root(), obs_dim, &config.hidden, 2 * act_dim, rng),
             act_dim,
             bounds: ActionScale::new(low, high, device),
         };
+        let actor_params = FlatParams::adopt(&mut actor_vs);
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, obs_dim, act_dim, &config.hidden, rng))?;
 
-        let alpha_vs = nn::VarStore::new(device);
-        let log_alpha = alpha_vs.root().var("log_alpha", &[1], nn::Init::Const(config.alpha.ln()));
-        let alpha_opt = if config.autotune { Some(nn::Adam::default().build(&alpha_vs, config.alpha_lr)?) } else { None };
+        let mut alpha_vs = nn::VarStore::new(device);
+        let _ = alpha_vs.root().var("log_alpha", &[1], nn::Init::Const(config.alpha.ln()));
+        let log_alpha = FlatParams::adopt(&mut alpha_vs);
+        let alpha_opt = config.autotune.then(|| Adam::new(&log_alpha, config.alpha_lr));
         Ok(Self {
-            actor_opt: nn::Adam::default().build(&actor_vs, config.actor_lr)?,
-            critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
+            actor_opt: Adam::new(&actor_params, config.actor_lr),
+            critic_opt: Adam::new(&critic.params, config.critic_lr),
             target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)),
             config,
             regulariser,
             device,
             actor,
             actor_vs,
+            actor_params,
             critic,
             log_alpha,
             alpha_opt,
             _alpha_vs: alpha_vs,
+            tapes: Tapes::default(),
             timer: PhaseTimer::default(),
         })
     }
 
     fn alpha(&self) -> Tensor {
-        self.log_alpha.exp().detach()
+        self.log_alpha.values.exp()
     }
 
     /// The actor's variables (for checkpoints and tests).
@@ -167,11 +184,11 @@ impl Sac {
 
 impl Agent for Sac {
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
-        tch::no_grad(|| first_row(&self.actor.sample(&obs_tensor(obs, self.device), rng).0))
+        tch::no_grad(|| first_row(&self.actor.sample(&self.actor.net.forward(&obs_tensor(obs, self.device)), rng).0))
     }
 
     fn exploit(&self, obs: &[f64]) -> Vec<f64> {
-        tch::no_grad(|| first_row(&self.actor.deterministic(&obs_tensor(obs, self.device))))
+        tch::no_grad(|| first_row(&self.actor.deterministic(&self.actor.net.forward(&obs_tensor(obs, self.device)))))
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
@@ -179,53 +196,62 @@ impl Agent for Sac {
         let c = &self.config;
         let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
         let alpha = self.alpha();
+                let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
         self.timer.lap("sample batch");
 
         // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
         let next_q_value = tch::no_grad(|| {
-            let (next_action, next_log_prob) = self.actor.sample(&b.next_obs, rng);
-            let (q1_next_target, q2_next_target) = self.critic.target.forward(&b.next_obs, &next_action);
+            let (next_action, next_log_prob) = actor.sample(&actor.net.forward_taped(&b.next_obs, &mut tapes.actor), rng);
+            let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next_action, &mut tapes.critics);
             let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next_log_prob;
             &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
         });
         self.timer.lap("Bellman target (no grad)");
-        let (q1, q2) = self.critic.online.forward(&b.obs, &b.actions);
+
+        // Critic step: J_Q = mse(Q₁, y) + mse(Q₂, y).
+        let (q1, q2) = tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut tapes.critics));
+        let (q1, q2) = (leaf(&q1), leaf(&q2));
         let qf_loss = mse(&q1, &next_q_value) + mse(&q2, &next_q_value);
-        self.critic_opt.backward_step(&qf_loss);
+        let g = Tensor::run_backward(&[&qf_loss], &[&q1, &q2], false, false);
+        tch::no_grad(|| critic.online.backward_weights(&mut tapes.critics, &g[0], &g[1], &critic.params));
+        self.critic_opt.step(&mut self.critic.params);
         self.timer.lap("critic step");
 
-        // Policy step. The critics are frozen so that backward computes no
-        // weight gradients for them: the actor step does not update them.
-        self.critic.vs.freeze();
-        let (pi, log_pi) = self.actor.sample(&b.obs, rng);
-        let (q1_pi, q2_pi) = self.critic.online.forward(&b.obs, &pi);
+        // Policy step: J_π = E[α·log π(a|s) − min_k Q_k(s, a)], a = tanh(μ + σε).
+        // Autograd runs from the actor's output to the loss; the critics'
+        // backward pass gives ∂J/∂a (no weight gradients: the step does not
+        // train them), and a vector-Jacobian product carries it to the output.
+        let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
+        let out = leaf(&actor.net.forward_taped(&b.obs, &mut tapes.actor));
+        let (pi, log_pi) = actor.sample(&out, rng);
+        let (q1_pi, q2_pi) = tch::no_grad(|| critic.online.forward_taped(&b.obs, &pi.detach(), &mut tapes.critics));
+        let (q1_pi, q2_pi) = (leaf(&q1_pi), leaf(&q2_pi));
         let min_q_pi = q1_pi.minimum(&q2_pi);
-        let mut actor_loss = (&alpha * &log_pi - min_q_pi).mean(Kind::Float);
-        let actor = &self.actor;
-        let policy = |s: &Tensor| actor.deterministic(s);
+        let policy_loss = (&alpha * &log_pi - min_q_pi).mean(Kind::Float);
+        let g = Tensor::run_backward(&[&policy_loss], &[&out, &q1_pi, &q2_pi], true, false);
+        let grad_pi = tch::no_grad(|| critic.online.backward_action(&mut tapes.critics, &g[1], &g[2]));
+        let grad_out = &g[0] + vjp(&pi, &grad_pi, &out);
+        tch::no_grad(|| actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), false));
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
-        let reg = regularisers::loss(&self.regulariser, &policy, &window, rng);
-        let regulariser_loss = reg.as_ref().map_or(0.0, |r| f64::try_from(r).unwrap_or(f64::NAN));
-        if let Some(r) = reg {
-            actor_loss = actor_loss + r;
-        }
-        self.actor_opt.backward_step(&actor_loss);
-        self.critic.vs.unfreeze();
+        let regulariser_loss = regulariser_step(&self.regulariser, &actor.net, &|o| actor.deterministic(o), &self.actor_params, &window, rng, &mut tapes.regulariser);
+        self.actor_opt.step(&mut self.actor_params);
         self.timer.lap("actor step (regulariser included)");
 
+        // Temperature: J(α) = E[−α(log π + H̄)]; with α = exp(log α),
+        // ∂J/∂log α = −α·E[log π + H̄].
         if let Some(opt) = &mut self.alpha_opt {
-            let alpha_loss = (-self.log_alpha.exp() * (log_pi.detach() + self.target_entropy)).mean(Kind::Float);
-            opt.backward_step(&alpha_loss);
+            tch::no_grad(|| {
+                let grad = -&alpha * (log_pi.detach() + self.target_entropy).mean(Kind::Float);
+                let _ = self.log_alpha.grads.copy_(&grad);
+            });
+            opt.step(&mut self.log_alpha);
         }
         self.timer.lap("temperature step");
 
         self.critic.soft_update(c.tau);
         self.timer.lap("target update");
-        let stats = UpdateStats {
-            critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN),
-            actor_loss: f64::try_from(&actor_loss).unwrap_or(f64::NAN),
-            regulariser_loss,
-        };
+        let policy_loss = f64::try_from(&policy_loss).unwrap_or(f64::NAN);
+        let stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), actor_loss: policy_loss + regulariser_loss, regulariser_loss };
         self.timer.lap("loss read-back");
         stats
     }

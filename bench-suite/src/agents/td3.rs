@@ -6,12 +6,12 @@
 //! The smoothness regulariser is added to the (delayed) actor loss on the
 //! deterministic actor output.
 use serde::{Deserialize, Serialize};
-use tch::{Device, Kind, Tensor, nn, nn::OptimizerConfig};
+use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{Agent, UpdateStats};
-use crate::nn::{ActionScale, DeterministicActor, RunRng, TwinCritic, WithTarget, mse, standard_normal};
-use crate::regularisers::{self, RegulariserConfig, StateWindow};
+use super::{ActorStepTapes, Agent, UpdateStats, deterministic_actor_step};
+use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, leaf, mse, standard_normal};
+use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
 /// TD3 hyperparameters. Defaults: the paper's, except learning rates and
@@ -77,11 +77,14 @@ pub struct Td3 {
     regulariser: RegulariserConfig,
     device: Device,
     actor: WithTarget<DeterministicActor>,
-    actor_opt: nn::Optimizer,
+    actor_opt: Adam,
     critic: WithTarget<TwinCritic>,
-    critic_opt: nn::Optimizer,
+    critic_opt: Adam,
     noise: NoisyPolicy,
     updates: u64,
+    critic_tapes: [Tape; 2],
+    target_tape: Tape,
+    actor_tapes: ActorStepTapes,
 }
 
 impl Td3 {
@@ -91,8 +94,8 @@ impl Td3 {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, o, a, &config.hidden, rng))?;
         Ok(Self {
-            actor_opt: nn::Adam::default().build(&actor.vs, config.actor_lr)?,
-            critic_opt: nn::Adam::default().build(&critic.vs, config.critic_lr)?,
+            actor_opt: Adam::new(&actor.params, config.actor_lr),
+            critic_opt: Adam::new(&critic.params, config.critic_lr),
             noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             config,
             regulariser,
@@ -100,6 +103,9 @@ impl Td3 {
             actor,
             critic,
             updates: 0,
+            critic_tapes: Default::default(),
+            target_tape: Tape::default(),
+            actor_tapes: ActorStepTapes::default(),
         })
     }
 }
@@ -122,32 +128,40 @@ impl Agent for Td3 {
         let c = &self.config;
         let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
 
+        let (actor, critic) = (&self.actor, &self.critic);
         let next_q_value = tch::no_grad(|| {
-            let target_action = self.actor.target.forward(&b.next_obs);
+            let target_action = actor.target.head(&actor.target.net.forward_taped(&b.next_obs, &mut self.target_tape));
             let unit_noise = standard_normal(&target_action.size(), rng, self.device);
-            let next_action = smoothed_target_action(&target_action, &unit_noise, c.policy_noise, c.noise_clip, &self.actor.target.bounds);
-            let (q1_next_target, q2_next_target) = self.critic.target.forward(&b.next_obs, &next_action);
+            let next_action = smoothed_target_action(&target_action, &unit_noise, c.policy_noise, c.noise_clip, &actor.target.bounds);
+            let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next_action, &mut self.critic_tapes);
             clipped_double_q_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, c.gamma)
         });
-        let (q1, q2) = self.critic.online.forward(&b.obs, &b.actions);
+        let (q1, q2) = tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tapes));
+        let (q1, q2) = (leaf(&q1), leaf(&q2));
         let qf_loss = mse(&q1, &next_q_value) + mse(&q2, &next_q_value);
-        self.critic_opt.backward_step(&qf_loss);
+        let g = Tensor::run_backward(&[&qf_loss], &[&q1, &q2], false, false);
+        tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tapes, &g[0], &g[1], &critic.params));
+        self.critic_opt.step(&mut self.critic.params);
         self.updates += 1;
 
         let mut stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), ..Default::default() };
         if self.updates % c.policy_delay.max(1) == 0 {
-            // Only Q₁ drives the actor (TD3 §4.2). Critics frozen: no weight gradients.
-            self.critic.vs.freeze();
-            let actor = &self.actor.online;
-            let mut actor_loss = -self.critic.online.q1.forward(&b.obs, &actor.forward(&b.obs)).mean(Kind::Float);
+            // Only Q₁ drives the actor (TD3 §4.2): J = −E[Q₁(s, π(s))].
             let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
-            if let Some(r) = regularisers::loss(&self.regulariser, &|s| actor.forward(s), &window, rng) {
-                stats.regulariser_loss = f64::try_from(&r).unwrap_or(f64::NAN);
-                actor_loss = actor_loss + r;
-            }
-            self.actor_opt.backward_step(&actor_loss);
-            self.critic.vs.unfreeze();
-            stats.actor_loss = f64::try_from(&actor_loss).unwrap_or(f64::NAN);
+            let objective = |q: &Tensor| -q.mean(Kind::Float);
+            let (actor_loss, regulariser_loss) = deterministic_actor_step(
+                &self.actor.online,
+                &mut self.actor.params,
+                &mut self.actor_opt,
+                &self.critic.online.q1,
+                &objective,
+                &self.regulariser,
+                &window,
+                rng,
+                &mut self.actor_tapes,
+            );
+            stats.actor_loss = actor_loss;
+            stats.regulariser_loss = regulariser_loss;
             self.actor.soft_update(c.tau);
             self.critic.soft_update(c.tau);
         }
