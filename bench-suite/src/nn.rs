@@ -137,6 +137,21 @@ impl Mlp {
         Some(delta)
     }
 
+    /// `∂L/∂input` of the samples `rows` of the pass on `tape`, from their
+    /// `grad_output` (`[rows, out]`), without weight gradients: the other
+    /// rows' gradients are zero and cost nothing.
+    pub fn backward_rows(&self, tape: &mut Tape, rows: &Tensor, grad_output: &Tensor) -> Tensor {
+        let mut delta = grad_output.shallow_clone();
+        for i in (0..self.layers.len()).rev() {
+            delta = delta.mm(&self.layers[i].ws);
+            if i > 0 {
+                let h = tape.outputs[i - 1].index_select(0, rows);
+                delta = h.threshold_backward(&delta, 0.0);
+            }
+        }
+        delta
+    }
+
     /// The layers, first to last.
     pub fn layers(&self) -> &[nn::Linear] {
         &self.layers
@@ -446,6 +461,17 @@ impl Critic {
     }
 }
 
+impl Critic {
+    /// [`Critic::backward_action`] for the samples `rows` only, each with
+    /// `∂L/∂Q = grad_scale` (a scalar-output critic); `[rows, |A|]`.
+    pub fn backward_action_rows(&self, tape: &mut Tape, rows: &Tensor, grad_scale: f64) -> Tensor {
+        let grad_q = Tensor::full([rows.size()[0], 1], grad_scale, (Kind::Float, rows.device()));
+        let dx = self.net.backward_rows(tape, rows, &grad_q);
+        let width = dx.size()[1];
+        dx.narrow(1, self.obs_dim, width - self.obs_dim)
+    }
+}
+
 /// Two critics, as SAC and TD3 use against overestimation.
 #[derive(Debug)]
 pub struct TwinCritic {
@@ -478,6 +504,22 @@ impl TwinCritic {
         let [t1, t2] = tapes;
         self.q1.backward_weights(t1, grad_q1, grads);
         self.q2.backward_weights(t2, grad_q2, grads);
+    }
+
+    /// `∂L/∂a` for a loss on `min(Q₁, Q₂)` with `∂L/∂min = grad_scale` for
+    /// every sample: each sample's gradient goes through the critic that gave
+    /// the minimum (`q1_smaller`, `[B, 1]` booleans), and only that critic's
+    /// rows are backpropagated, half the work of both critics on all rows.
+    pub fn backward_action_of_min(&self, tapes: &mut [Tape; 2], q1_smaller: &Tensor, grad_scale: f64) -> Tensor {
+        let [t1, t2] = tapes;
+        let rows1 = q1_smaller.flatten(0, -1).nonzero().flatten(0, -1);
+        let rows2 = q1_smaller.logical_not().flatten(0, -1).nonzero().flatten(0, -1);
+        let g1 = self.q1.backward_action_rows(t1, &rows1, grad_scale);
+        let g2 = self.q2.backward_action_rows(t2, &rows2, grad_scale);
+        let mut grad = g1.new_zeros([q1_smaller.size()[0], g1.size()[1]], (Kind::Float, g1.device()));
+        let _ = grad.index_copy_(0, &rows1, &g1);
+        let _ = grad.index_copy_(0, &rows2, &g2);
+        grad
     }
 
     /// `∂L/∂a` through both ([`Critic::backward_action`]).

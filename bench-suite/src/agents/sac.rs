@@ -5,14 +5,15 @@
 //! The smoothness regulariser is added to the actor loss on the policy's
 //! deterministic action `tanh(μ(s))` (scaled to the environment's bounds).
 //!
-//! The networks' backward passes are [`Mlp::backward`]; autograd
-//! differentiates only the small maths between them (the squashed Gaussian,
-//! the minimum of the critics), from [`leaf`]s at the network outputs.
+//! The networks' backward passes are [`Mlp::backward`]. The policy step's
+//! derivative through the squashed Gaussian is written out
+//! (`Actor::policy_gradient`); autograd differentiates only the critic loss
+//! and the regulariser, from [`leaf`]s at the network outputs.
 use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn};
 
 use super::{Agent, PhaseTimer, UpdateStats, regulariser_step};
-use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, leaf, mse, obs_tensor, standard_normal, vjp};
+use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, leaf, mse, obs_tensor, standard_normal};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
@@ -68,33 +69,67 @@ struct Actor {
     bounds: ActionScale,
 }
 
+/// A reparameterised draw `a = tanh(μ + σ·ε)` (scaled to the bounds) and the
+/// intermediate values its gradient needs.
+struct SquashedSample {
+    /// `a` in environment units, `[B, |A|]`.
+    action: Tensor,
+    /// `log π(a|s)` with the tanh correction, `[B, 1]`.
+    log_prob: Tensor,
+    /// `tanh` of the raw log-std output, `ℓ`.
+    log_std_unit: Tensor,
+    std: Tensor,
+    eps: Tensor,
+    /// `y = tanh(μ + σε)`.
+    y: Tensor,
+}
+
 impl Actor {
-    /// `(μ, log σ)` of the pre-squash Gaussian, from the network's output.
-    fn gaussian(&self, out: &Tensor) -> (Tensor, Tensor) {
+    /// `(μ, ℓ = tanh(raw log σ))` from the network's output.
+    fn split_output(&self, out: &Tensor) -> (Tensor, Tensor) {
         let parts = out.split(self.act_dim, -1);
-        let log_std = parts[1].tanh();
-        let log_std = (log_std + 1.0) * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) + LOG_STD_MIN;
-        (parts[0].shallow_clone(), log_std)
+        (parts[0].shallow_clone(), parts[1].tanh())
+    }
+
+    /// `log σ = LOG_STD_MIN + (ℓ + 1)·k`, `k = (LOG_STD_MAX − LOG_STD_MIN)/2`.
+    fn log_std(log_std_unit: &Tensor) -> Tensor {
+        (log_std_unit + 1.0) * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) + LOG_STD_MIN
     }
 
     /// The deterministic action `tanh(μ)` in environment units.
     fn deterministic(&self, out: &Tensor) -> Tensor {
-        let (mean, _) = self.gaussian(out);
+        let (mean, _) = self.split_output(out);
         self.bounds.apply(&mean.tanh())
     }
 
-    /// A reparameterised sample and its log-probability (with the tanh correction).
-    fn sample(&self, out: &Tensor, rng: &mut RunRng) -> (Tensor, Tensor) {
-        let (mean, log_std) = self.gaussian(out);
+    /// A reparameterised sample and its log-probability:
+    /// `log π = Σ_j [−ε²/2 − log σ − log(2π)/2 − log((1 − y²)·scale + 10⁻⁶)]`.
+    fn sample(&self, out: &Tensor, rng: &mut RunRng) -> SquashedSample {
+        let (mean, log_std_unit) = self.split_output(out);
+        let log_std = Self::log_std(&log_std_unit);
         let std = log_std.exp();
         let eps = standard_normal(&mean.size(), rng, mean.device());
-        let x = &mean + &std * &eps;
-        let y = x.tanh();
+        let y = (&mean + &std * &eps).tanh();
         let action = self.bounds.apply(&y);
         let log_normal = eps.square() * -0.5 - &log_std - 0.5 * (2.0 * std::f64::consts::PI).ln();
         let squash_jacobian: Tensor = (y.square() * -1.0 + 1.0) * &self.bounds.scale + 1e-6;
-        let log_prob = log_normal - squash_jacobian.log();
-        (action, log_prob.sum_dim_intlist(-1, true, Kind::Float))
+        let log_prob = (log_normal - squash_jacobian.log()).sum_dim_intlist(-1, true, Kind::Float);
+        SquashedSample { action, log_prob, log_std_unit, std, eps, y }
+    }
+
+    /// `∂J/∂out` for `J = mean_B[α·log π − Q]`, given `grad_action = ∂J/∂a`
+    /// (the critics' part) and `alpha_over_b = α/B`. With `D = (1 − y²)·scale + 10⁻⁶`:
+    /// `∂J/∂y = ∂J/∂a·scale + (α/B)·2y·scale/D`, `∂J/∂μ = ∂J/∂y·(1 − y²)`,
+    /// `∂J/∂log σ = ∂J/∂μ·σε − α/B`, `∂J/∂raw = ∂J/∂log σ·k·(1 − ℓ²)`.
+    fn policy_gradient(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: &Tensor) -> Tensor {
+        let scale = &self.bounds.scale;
+        let one_minus_y2 = s.y.square() * -1.0 + 1.0;
+        let d = &one_minus_y2 * scale + 1e-6;
+        let grad_y = grad_action * scale + alpha_over_b * 2.0 * &s.y * scale / d;
+        let grad_mean = grad_y * one_minus_y2;
+        let grad_log_std = &grad_mean * &s.std * &s.eps - alpha_over_b;
+        let grad_raw = grad_log_std * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) * (s.log_std_unit.square() * -1.0 + 1.0);
+        Tensor::cat(&[grad_mean, grad_raw], -1)
     }
 }
 
@@ -184,7 +219,7 @@ impl Sac {
 
 impl Agent for Sac {
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
-        tch::no_grad(|| first_row(&self.actor.sample(&self.actor.net.forward(&obs_tensor(obs, self.device)), rng).0))
+        tch::no_grad(|| first_row(&self.actor.sample(&self.actor.net.forward(&obs_tensor(obs, self.device)), rng).action))
     }
 
     fn exploit(&self, obs: &[f64]) -> Vec<f64> {
@@ -201,9 +236,9 @@ impl Agent for Sac {
 
         // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
         let next_q_value = tch::no_grad(|| {
-            let (next_action, next_log_prob) = actor.sample(&actor.net.forward_taped(&b.next_obs, &mut tapes.actor), rng);
-            let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next_action, &mut tapes.critics);
-            let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next_log_prob;
+            let next = actor.sample(&actor.net.forward_taped(&b.next_obs, &mut tapes.actor), rng);
+            let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next.action, &mut tapes.critics);
+            let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next.log_prob;
             &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
         });
         self.timer.lap("Bellman target (no grad)");
@@ -218,20 +253,22 @@ impl Agent for Sac {
         self.timer.lap("critic step");
 
         // Policy step: J_π = E[α·log π(a|s) − min_k Q_k(s, a)], a = tanh(μ + σε).
-        // Autograd runs from the actor's output to the loss; the critics'
-        // backward pass gives ∂J/∂a (no weight gradients: the step does not
-        // train them), and a vector-Jacobian product carries it to the output.
+        // The critics give ∂J/∂a (no weight gradients: the step does not
+        // train them), each sample through the smaller critic only, which is
+        // all the minimum's gradient reaches; the squashed Gaussian's
+        // derivative is written out in `policy_gradient`.
         let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
-        let out = leaf(&actor.net.forward_taped(&b.obs, &mut tapes.actor));
-        let (pi, log_pi) = actor.sample(&out, rng);
-        let (q1_pi, q2_pi) = tch::no_grad(|| critic.online.forward_taped(&b.obs, &pi.detach(), &mut tapes.critics));
-        let (q1_pi, q2_pi) = (leaf(&q1_pi), leaf(&q2_pi));
-        let min_q_pi = q1_pi.minimum(&q2_pi);
-        let policy_loss = (&alpha * &log_pi - min_q_pi).mean(Kind::Float);
-        let g = Tensor::run_backward(&[&policy_loss], &[&out, &q1_pi, &q2_pi], true, false);
-        let grad_pi = tch::no_grad(|| critic.online.backward_action(&mut tapes.critics, &g[1], &g[2]));
-        let grad_out = &g[0] + vjp(&pi, &grad_pi, &out);
-        tch::no_grad(|| actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), false));
+        let batch = b.obs.size()[0] as f64;
+        let (policy_loss, log_pi) = tch::no_grad(|| {
+            let out = actor.net.forward_taped(&b.obs, &mut tapes.actor);
+            let pi = actor.sample(&out, rng);
+            let (q1_pi, q2_pi) = critic.online.forward_taped(&b.obs, &pi.action, &mut tapes.critics);
+            let policy_loss = (&alpha * &pi.log_prob - q1_pi.minimum(&q2_pi)).mean(Kind::Float);
+            let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &q1_pi.le_tensor(&q2_pi), -1.0 / batch);
+            let grad_out = actor.policy_gradient(&pi, &grad_action, &(&alpha / batch));
+            actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), false);
+            (policy_loss, pi.log_prob)
+        });
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
         let regulariser_loss = regulariser_step(&self.regulariser, &actor.net, &|o| actor.deterministic(o), &self.actor_params, &window, rng, &mut tapes.regulariser);
         self.actor_opt.step(&mut self.actor_params);
@@ -260,12 +297,48 @@ impl Agent for Sac {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nn::run_rng;
+    use crate::nn::{leaf, run_rng};
     use crate::replay::Transition;
 
     fn agent(seed: u64) -> Sac {
         let cfg = SacConfig { hidden: vec![16, 16], batch_size: 8, ..SacConfig::default() };
         Sac::new(cfg, RegulariserConfig::Vanilla, 2, &[-1.5], &[1.5], Device::Cpu, &mut run_rng(seed, 1)).unwrap()
+    }
+
+    #[test]
+    fn policy_gradient_matches_autograd() {
+        // Two action dimensions with different bounds; the gradient written
+        // out (squashed Gaussian, each sample through its smaller critic)
+        // against autograd through the same sample.
+        let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };
+        let a = Sac::new(cfg, RegulariserConfig::Vanilla, 3, &[-1.5, -0.5], &[1.5, 2.0], Device::Cpu, &mut run_rng(5, 1)).unwrap();
+        let obs = Tensor::randn([32, 3], (Kind::Float, Device::Cpu));
+        let out = a.actor.net.forward(&obs);
+        let (alpha, batch) = (0.3, 32.0);
+        // Shift Q₂ so that each critic is the smaller one for about half the batch.
+        let (q1, q2) = a.critic.online.forward(&obs, &a.actor.deterministic(&out));
+        let shift = f64::try_from((q1 - q2).median()).unwrap();
+        tch::no_grad(|| {
+            let _ = a.critic.vs.variables()["q2.l2.bias"].shallow_clone().g_add_scalar_(shift);
+        });
+
+        let mut tapes = Tapes::default();
+        let pi = a.actor.sample(&out, &mut run_rng(1, 1));
+        let (q1, q2) = a.critic.online.forward_taped(&obs, &pi.action, &mut tapes.critics);
+        let smaller = q1.le_tensor(&q2);
+        let grad_action = a.critic.online.backward_action_of_min(&mut tapes.critics, &smaller, -1.0 / batch);
+        let ours = a.actor.policy_gradient(&pi, &grad_action, &Tensor::from(alpha / batch));
+        let n_smaller = i64::try_from(smaller.sum(Kind::Int64)).unwrap();
+        assert!(0 < n_smaller && n_smaller < 32, "both critics should be the minimum somewhere: {n_smaller}");
+
+        let out = leaf(&out);
+        let pi = a.actor.sample(&out, &mut run_rng(1, 1));
+        let (q1, q2) = a.critic.online.forward(&obs, &pi.action);
+        let loss = (pi.log_prob * alpha - q1.minimum(&q2)).mean(Kind::Float);
+        let want = Tensor::run_backward(&[&loss], &[&out], false, false).remove(0);
+        let err = f64::try_from((&ours - &want).abs().max()).unwrap();
+        let scale = f64::try_from(want.abs().max()).unwrap();
+        assert!(err < 1e-5 * scale.max(1.0), "max |Δ| {err} (gradient scale {scale})");
     }
 
     #[test]
