@@ -203,12 +203,12 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
     for _ in 0..n_profiled {
         sac.update(&mut replay, &mut prng);
     }
-    // Passes per phase (see harness::update_passes): target A + 2C, critic step 6C, actor step 3A + 4C.
+    // Passes per phase (see harness::update_passes): target A + 2C, critic step 6C, actor step 3A + 3C.
     let (ta, tc) = pass_seconds(&spec_for(AlgorithmConfig::Sac(SacConfig::default())));
     let phase_floor = |p: &str| match p {
         "Bellman target (no grad)" => Some(ta + 2.0 * tc),
         "critic step" => Some(6.0 * tc),
-        "actor step (regulariser included)" => Some(3.0 * ta + 4.0 * tc),
+        "actor step (regulariser included)" => Some(3.0 * ta + 3.0 * tc),
         _ => None,
     };
     let sac_phases = sac.timer.totals().iter().map(|(p, t)| (*p, t / n_profiled as f64, phase_floor(p))).collect();

@@ -46,22 +46,25 @@ pub struct UpdatePasses {
 /// The passes of one update of `spec`'s algorithm, as the agents compute it:
 /// the target (actor forward, n critics forward), the critic step (3n:
 /// forward, input and weight gradients), the actor step (actor forward and
-/// two gradient passes; m critics forward and input-gradient only, since they
-/// are frozen), and the regulariser (k extra actor batches, 3k passes).
+/// two gradient passes; m critics forward, and their input gradients only,
+/// since the step does not train them: one critic's worth for SAC, whose
+/// minimum sends each sample's gradient through one of its two critics), and
+/// the regulariser (k extra actor batches, 3k passes).
 pub fn update_passes(spec: &RunSpec, act_dim: usize) -> UpdatePasses {
-    // (actor outputs, critic outputs, critics trained, critics in the actor loss, actor steps per update)
+    // (actor outputs, critic outputs, critics trained, critic passes of the
+    // actor step: forward and input gradient, actor steps per update)
     let (actor_out, critic_out, n, m, rate) = match &spec.algorithm {
-        AlgorithmConfig::Sac(_) => (2 * act_dim, 1, 2.0, 2.0, 1.0),
-        AlgorithmConfig::Td3(c) => (act_dim, 1, 2.0, 1.0, 1.0 / c.policy_delay.max(1) as f64),
-        AlgorithmConfig::Ddpg(_) => (act_dim, 1, 1.0, 1.0, 1.0),
-        AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 1.0, 1.0),
+        AlgorithmConfig::Sac(_) => (2 * act_dim, 1, 2.0, 2.0 + 1.0, 1.0),
+        AlgorithmConfig::Td3(c) => (act_dim, 1, 2.0, 2.0, 1.0 / c.policy_delay.max(1) as f64),
+        AlgorithmConfig::Ddpg(_) => (act_dim, 1, 1.0, 2.0, 1.0),
+        AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 2.0, 1.0),
     };
     let k = match spec.regulariser.kind() {
         crate::regularisers::RegulariserKind::Vanilla => 0.0,
         crate::regularisers::RegulariserKind::Caps => 2.0,
         crate::regularisers::RegulariserKind::GradCaps => 3.0,
     };
-    UpdatePasses { actor: 1.0 + rate * (3.0 + 3.0 * k), critic: n + 3.0 * n + rate * 2.0 * m, actor_out, critic_out }
+    UpdatePasses { actor: 1.0 + rate * (3.0 + 3.0 * k), critic: n + 3.0 * n + rate * m, actor_out, critic_out }
 }
 
 /// The layer shapes `(inputs, outputs)` of an MLP with `spec`'s hidden widths.

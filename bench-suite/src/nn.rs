@@ -316,15 +316,40 @@ impl Adam {
                 std::slice::from_raw_parts_mut(self.v.data_ptr() as *mut f32, n),
             )
         };
-        let (b1, b2) = (self.beta1 as f32, self.beta2 as f32);
-        let (step_size, inv_bc2_sqrt, eps) = (step_size as f32, (1.0 / bc2_sqrt) as f32, self.eps as f32);
-        for i in 0..n {
-            let gi = g[i];
-            m[i] = b1 * m[i] + (1.0 - b1) * gi;
-            v[i] = b2 * v[i] + (1.0 - b2) * gi * gi;
-            p[i] -= step_size * m[i] / (v[i].sqrt() * inv_bc2_sqrt + eps);
+        let k = AdamConstants { b1: self.beta1 as f32, b2: self.beta2 as f32, step_size: step_size as f32, inv_bc2_sqrt: (1.0 / bc2_sqrt) as f32, eps: self.eps as f32 };
+        // The loop is bound by its square roots and divisions: built for the
+        // baseline x86-64 it runs them 4 wide, with AVX-512 16 wide.
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            return unsafe { adam_loop_avx512(p, g, m, v, k) };
         }
+        adam_loop(p, g, m, v, k);
     }
+}
+
+#[derive(Clone, Copy)]
+struct AdamConstants {
+    b1: f32,
+    b2: f32,
+    step_size: f32,
+    inv_bc2_sqrt: f32,
+    eps: f32,
+}
+
+#[inline(always)]
+fn adam_loop(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants) {
+    for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+        *m = k.b1 * *m + (1.0 - k.b1) * g;
+        *v = k.b2 * *v + (1.0 - k.b2) * g * g;
+        *p -= k.step_size * *m / (v.sqrt() * k.inv_bc2_sqrt + k.eps);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn adam_loop_avx512(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants) {
+    adam_loop(p, g, m, v, k);
 }
 
 fn uniform(shape: &[i64], bound: f64, rng: &mut RunRng) -> Tensor {
