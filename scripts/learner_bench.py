@@ -124,16 +124,20 @@ def td3():
     return update
 
 
-def rate(update, updates, repeats):
-    for _ in range(10):
-        update()
-    rates = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for _ in range(updates):
+def rates(updates_by_name, updates, repeats):
+    """Median updates/s of each; the repeats go round the learners in turn,
+    so that a burst of load on a shared machine slows them alike."""
+    for update in updates_by_name.values():
+        for _ in range(10):
             update()
-        rates.append(updates / (time.perf_counter() - t))
-    return sorted(rates)[len(rates) // 2]
+    timings = {name: [] for name in updates_by_name}
+    for _ in range(repeats):
+        for name, update in updates_by_name.items():
+            t = time.perf_counter()
+            for _ in range(updates):
+                update()
+            timings[name].append(updates / (time.perf_counter() - t))
+    return {name: sorted(r)[len(r) // 2] for name, r in timings.items()}
 
 
 def main():
@@ -143,12 +147,8 @@ def main():
     args = p.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    out = {
-        "torch": torch.__version__,
-        "sac": rate(sac(False), args.updates, args.repeats),
-        "sac_frozen_critics": rate(sac(True), args.updates, args.repeats),
-        "td3": rate(td3(), args.updates, args.repeats),
-    }
+    out = {"torch": torch.__version__}
+    out.update(rates({"sac": sac(False), "sac_frozen_critics": sac(True), "td3": td3()}, args.updates, args.repeats))
     print(json.dumps(out))
 
 

@@ -79,23 +79,34 @@ fn filled_replay() -> ReplayBuffer {
     rb
 }
 
-/// Median of `repeats` timings of `updates` updates, as updates per second.
-fn time_updates(agent: &mut dyn Agent, replay: &mut ReplayBuffer, updates: usize, repeats: usize) -> f64 {
-    let mut rng = run_rng(1, 1);
-    for _ in 0..10 {
-        agent.update(replay, &mut rng);
+/// Per agent, the median of `repeats` timings of `updates` updates, as
+/// updates per second. The repeats go round the agents in turn, so that a
+/// burst of load on a shared machine slows every agent's timings alike
+/// instead of one agent's whole window.
+fn time_updates(agents: &mut [&mut dyn Agent], replay: &mut ReplayBuffer, updates: usize, repeats: usize) -> Vec<f64> {
+    let mut rngs: Vec<_> = (0..agents.len()).map(|i| run_rng(1, i as u64)).collect();
+    for (agent, rng) in agents.iter_mut().zip(&mut rngs) {
+        for _ in 0..10 {
+            agent.update(replay, rng);
+        }
     }
-    let mut rates: Vec<f64> = (0..repeats)
-        .map(|_| {
+    let mut rates = vec![Vec::with_capacity(repeats); agents.len()];
+    for _ in 0..repeats {
+        for ((agent, rng), rates) in agents.iter_mut().zip(&mut rngs).zip(&mut rates) {
             let t = Instant::now();
             for _ in 0..updates {
-                agent.update(replay, &mut rng);
+                agent.update(replay, rng);
             }
-            updates as f64 / t.elapsed().as_secs_f64()
+            rates.push(updates as f64 / t.elapsed().as_secs_f64());
+        }
+    }
+    rates
+        .into_iter()
+        .map(|mut r| {
+            r.sort_by(f64::total_cmp);
+            r[r.len() / 2]
         })
-        .collect();
-    rates.sort_by(f64::total_cmp);
-    rates[rates.len() / 2]
+        .collect()
 }
 
 /// FLOP/s of a linear layer's GEMM `x[B, k]·W[n, k]ᵀ + b` on this thread:
@@ -193,10 +204,16 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
     let mut rng = run_rng(0, 0);
     let reg = RegulariserConfig::Vanilla;
     let dev = Device::Cpu;
-    let gemm = gemm_rate();
+    let gemm_before = gemm_rate();
 
     let mut sac = Sac::new(SacConfig::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
-    let sac_rate = time_updates(&mut sac, &mut replay, updates, repeats);
+    let mut td3 = Td3::new(Td3Config::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
+    let mut ddpg = Ddpg::new(DdpgConfig::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
+    let d4pg_cfg = D4pgConfig { actors: 1, ..D4pgConfig::default() };
+    let mut d4pg = D4pg::new(d4pg_cfg.clone(), reg, OBS_DIM, &low, &high, dev, &mut rng)?;
+    let rates = time_updates(&mut [&mut sac, &mut td3, &mut ddpg, &mut d4pg], &mut replay, updates, repeats);
+    let [sac_rate, td3_rate, ddpg_rate, d4pg_rate] = rates[..] else { unreachable!("four agents, four rates") };
+
     sac.timer.enable();
     let n_profiled = updates * 2;
     let mut prng = run_rng(2, 2);
@@ -212,14 +229,9 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
         _ => None,
     };
     let sac_phases = sac.timer.totals().iter().map(|(p, t)| (*p, t / n_profiled as f64, phase_floor(p))).collect();
-
-    let mut td3 = Td3::new(Td3Config::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
-    let td3_rate = time_updates(&mut td3, &mut replay, updates, repeats);
-    let mut ddpg = Ddpg::new(DdpgConfig::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
-    let ddpg_rate = time_updates(&mut ddpg, &mut replay, updates, repeats);
-    let d4pg_cfg = D4pgConfig { actors: 1, ..D4pgConfig::default() };
-    let mut d4pg = D4pg::new(d4pg_cfg.clone(), reg, OBS_DIM, &low, &high, dev, &mut rng)?;
-    let d4pg_rate = time_updates(&mut d4pg, &mut replay, updates, repeats);
+    // The floor is the best the machine does: the better of the rates
+    // measured before and after the learners.
+    let gemm = gemm_before.max(gemm_rate());
 
     let (reference, note) = if python.exists() {
         match pytorch_reference(python, script, updates, repeats) {
