@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{ActorParams, ActorStepTapes, Agent, DistributedActing, UpdateStats, deterministic_actor_step};
+use super::{ActorParams, Agent, DistributedActing, UpdateStats, DeterministicActorStep};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, leaf};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::{PriorityConfig, ReplayBuffer};
@@ -136,7 +136,7 @@ pub struct D4pg {
     low: Vec<f64>,
     high: Vec<f64>,
     actor: WithTarget<DeterministicActor>,
-    actor_opt: Adam,
+    actor_step: DeterministicActorStep,
     critic: WithTarget<Critic>,
     critic_opt: Adam,
     support: CategoricalSupport,
@@ -144,7 +144,6 @@ pub struct D4pg {
     updates: u64,
     critic_tape: Tape,
     target_tape: Tape,
-    actor_tapes: ActorStepTapes,
 }
 
 impl D4pg {
@@ -154,11 +153,10 @@ impl D4pg {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
         Ok(Self {
-            actor_opt: Adam::new(&actor.params, config.actor_lr),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr),
             critic_opt: Adam::new(&critic.params, config.critic_lr),
             critic_tape: Tape::default(),
             target_tape: Tape::default(),
-            actor_tapes: ActorStepTapes::default(),
             support: CategoricalSupport::new(config.v_min, config.v_max, config.atoms, device),
             noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             obs_dim: o,
@@ -229,17 +227,7 @@ impl Agent for D4pg {
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
         let support = &self.support;
         let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
-        let (actor_loss, regulariser_loss) = deterministic_actor_step(
-            &self.actor.online,
-            &mut self.actor.params,
-            &mut self.actor_opt,
-            &self.critic.online,
-            &objective,
-            &self.regulariser,
-            &window,
-            rng,
-            &mut self.actor_tapes,
-        );
+        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &self.regulariser, &window, rng);
 
         self.updates += 1;
         if self.updates % c.target_update_period.max(1) == 0 {

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{ActorStepTapes, Agent, UpdateStats, deterministic_actor_step};
+use super::{Agent, UpdateStats, DeterministicActorStep};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, leaf, mse};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
@@ -84,13 +84,12 @@ pub struct Ddpg {
     regulariser: RegulariserConfig,
     device: Device,
     actor: WithTarget<DeterministicActor>,
-    actor_opt: Adam,
+    actor_step: DeterministicActorStep,
     critic: WithTarget<Critic>,
     critic_opt: Adam,
     noise: NoisyPolicy,
     critic_tape: Tape,
     target_tape: Tape,
-    actor_tapes: ActorStepTapes,
 }
 
 impl Ddpg {
@@ -106,11 +105,10 @@ impl Ddpg {
         let actor = WithTarget::new_adjusted(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng), final_layer)?;
         let critic = WithTarget::new_adjusted(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, 1, rng), final_layer)?;
         Ok(Self {
-            actor_opt: Adam::new(&actor.params, config.actor_lr),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr),
             critic_opt: Adam::new(&critic.params, config.critic_lr).with_weight_decay(config.critic_weight_decay),
             critic_tape: Tape::default(),
             target_tape: Tape::default(),
-            actor_tapes: ActorStepTapes::default(),
             noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             config,
             regulariser,
@@ -155,17 +153,7 @@ impl Agent for Ddpg {
         // J = −E[Q(s, π(s))].
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
         let objective = |q: &Tensor| -q.mean(Kind::Float);
-        let (actor_loss, regulariser_loss) = deterministic_actor_step(
-            &self.actor.online,
-            &mut self.actor.params,
-            &mut self.actor_opt,
-            &self.critic.online,
-            &objective,
-            &self.regulariser,
-            &window,
-            rng,
-            &mut self.actor_tapes,
-        );
+        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &self.regulariser, &window, rng);
 
         self.actor.soft_update(c.tau);
         self.critic.soft_update(c.tau);

@@ -16,7 +16,7 @@ use std::cell::RefCell;
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, leaf, vjp};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 use exploration::{Exploration, NoisyPolicy};
@@ -176,43 +176,49 @@ pub(crate) fn regulariser_step(
     f64::try_from(&loss).unwrap_or(f64::NAN)
 }
 
-/// Recorded passes of a deterministic actor step, kept to reuse their buffers.
-#[derive(Debug, Default)]
-pub(crate) struct ActorStepTapes {
-    actor: Tape,
-    critic: Tape,
-    regulariser: Tape,
-}
-
 /// The actor step of DDPG, TD3 and D4PG, the deterministic policy gradient
 /// (Silver et al. 2014) with the smoothness term:
 /// `J = objective(Q(s, π(s))) + regulariser(π)`, so
 /// `∇_θ J = ∂J/∂Q · ∇_a Q(s, a)|_{a = π(s)} · ∇_θ π(s)` plus the
 /// regulariser's gradient. The critic is differentiated for `∇_a Q` only;
-/// its weights are not the step's to train. Returns `(J, regulariser)`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn deterministic_actor_step(
-    actor: &DeterministicActor,
-    params: &mut FlatParams,
-    opt: &mut Adam,
-    critic: &Critic,
-    objective: &dyn Fn(&Tensor) -> Tensor,
-    regulariser: &RegulariserConfig,
-    window: &StateWindow<'_>,
-    rng: &mut RunRng,
-    tapes: &mut ActorStepTapes,
-) -> (f64, f64) {
-    let pre = leaf(&actor.net.forward_taped(window.current, &mut tapes.actor));
-    let action = actor.head(&pre);
-    let q = leaf(&tch::no_grad(|| critic.forward_taped(window.current, &action.detach(), &mut tapes.critic)));
-    let loss = objective(&q);
-    let grad_q = Tensor::run_backward(&[&loss], &[&q], false, false).remove(0);
-    let grad_action = tch::no_grad(|| critic.backward_action(&mut tapes.critic, &grad_q));
-    let grad_pre = vjp(&action, &grad_action, &pre);
-    tch::no_grad(|| actor.net.backward(&mut tapes.actor, &grad_pre, Some((params, GradWrite::Overwrite)), false));
-    let reg = regulariser_step(regulariser, &actor.net, &|p| actor.head(p), params, window, rng, &mut tapes.regulariser);
-    opt.step(params);
-    (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)
+/// its weights are not the step's to train.
+#[derive(Debug)]
+pub(crate) struct DeterministicActorStep {
+    opt: Adam,
+    actor: Tape,
+    critic: Tape,
+    regulariser: Tape,
+}
+
+impl DeterministicActorStep {
+    /// The step for `actor`, with Adam at learning rate `lr`.
+    pub(crate) fn new(actor: &WithTarget<DeterministicActor>, lr: f64) -> Self {
+        Self { opt: Adam::new(&actor.params, lr), actor: Tape::default(), critic: Tape::default(), regulariser: Tape::default() }
+    }
+
+    /// One step on the states of `window`; returns `(J, regulariser)`.
+    pub(crate) fn run(
+        &mut self,
+        actor: &mut WithTarget<DeterministicActor>,
+        critic: &Critic,
+        objective: &dyn Fn(&Tensor) -> Tensor,
+        regulariser: &RegulariserConfig,
+        window: &StateWindow<'_>,
+        rng: &mut RunRng,
+    ) -> (f64, f64) {
+        let policy = &actor.online;
+        let pre = leaf(&policy.net.forward_taped(window.current, &mut self.actor));
+        let action = policy.head(&pre);
+        let q = leaf(&tch::no_grad(|| critic.forward_taped(window.current, &action.detach(), &mut self.critic)));
+        let loss = objective(&q);
+        let grad_q = Tensor::run_backward(&[&loss], &[&q], false, false).remove(0);
+        let grad_action = tch::no_grad(|| critic.backward_action(&mut self.critic, &grad_q));
+        let grad_pre = vjp(&action, &grad_action, &pre);
+        tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), false));
+        let reg = regulariser_step(regulariser, &policy.net, &|p| policy.head(p), &actor.params, window, rng, &mut self.regulariser);
+        self.opt.step(&mut actor.params);
+        (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)
+    }
 }
 
 /// Wall time per named phase of an update, for the learner benchmark's

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{ActorStepTapes, Agent, UpdateStats, deterministic_actor_step};
+use super::{Agent, UpdateStats, DeterministicActorStep};
 use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, leaf, mse, standard_normal};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
@@ -77,14 +77,13 @@ pub struct Td3 {
     regulariser: RegulariserConfig,
     device: Device,
     actor: WithTarget<DeterministicActor>,
-    actor_opt: Adam,
+    actor_step: DeterministicActorStep,
     critic: WithTarget<TwinCritic>,
     critic_opt: Adam,
     noise: NoisyPolicy,
     updates: u64,
     critic_tapes: [Tape; 2],
     target_tape: Tape,
-    actor_tapes: ActorStepTapes,
 }
 
 impl Td3 {
@@ -94,7 +93,7 @@ impl Td3 {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, o, a, &config.hidden, rng))?;
         Ok(Self {
-            actor_opt: Adam::new(&actor.params, config.actor_lr),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr),
             critic_opt: Adam::new(&critic.params, config.critic_lr),
             noise: NoisyPolicy::new(config.exploration.clone(), low, high),
             config,
@@ -105,7 +104,6 @@ impl Td3 {
             updates: 0,
             critic_tapes: Default::default(),
             target_tape: Tape::default(),
-            actor_tapes: ActorStepTapes::default(),
         })
     }
 }
@@ -149,17 +147,7 @@ impl Agent for Td3 {
             // Only Q₁ drives the actor (TD3 §4.2): J = −E[Q₁(s, π(s))].
             let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
             let objective = |q: &Tensor| -q.mean(Kind::Float);
-            let (actor_loss, regulariser_loss) = deterministic_actor_step(
-                &self.actor.online,
-                &mut self.actor.params,
-                &mut self.actor_opt,
-                &self.critic.online.q1,
-                &objective,
-                &self.regulariser,
-                &window,
-                rng,
-                &mut self.actor_tapes,
-            );
+            let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online.q1, &objective, &self.regulariser, &window, rng);
             stats.actor_loss = actor_loss;
             stats.regulariser_loss = regulariser_loss;
             self.actor.soft_update(c.tau);
