@@ -477,6 +477,16 @@ impl Critic {
         self.net.backward(tape, grad_q, Some((grads, GradWrite::Overwrite)), false);
     }
 
+    /// A regression step's gradient: `J = mse(Q(s, a), target)` through
+    /// autograd to `Q`, then through the critic into `grads`. Returns `J`.
+    pub fn mse_backward(&self, tape: &mut Tape, obs: &Tensor, action: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
+        let q = leaf(&tch::no_grad(|| self.forward_taped(obs, action, tape)));
+        let loss = mse(&q, target);
+        let grad_q = Tensor::run_backward(&[&loss], &[&q], false, false).remove(0);
+        tch::no_grad(|| self.backward_weights(tape, &grad_q, grads));
+        loss
+    }
+
     /// The actor step's backward pass: `∂L/∂a` from `grad_q`, computing no
     /// weight gradients (the actor step does not train the critic).
     pub fn backward_action(&self, tape: &mut Tape, grad_q: &Tensor) -> Tensor {
@@ -524,11 +534,12 @@ impl TwinCritic {
         (self.q1.forward_taped(obs, action, t1), self.q2.forward_taped(obs, action, t2))
     }
 
-    /// [`Critic::backward_weights`] of both, from `∂L/∂Q₁` and `∂L/∂Q₂`.
-    pub fn backward_weights(&self, tapes: &mut [Tape; 2], grad_q1: &Tensor, grad_q2: &Tensor, grads: &FlatParams) {
-        let [t1, t2] = tapes;
-        self.q1.backward_weights(t1, grad_q1, grads);
-        self.q2.backward_weights(t2, grad_q2, grads);
+    /// The critic step of SAC and TD3, `J = mse(Q₁, y) + mse(Q₂, y)`
+    /// ([`Critic::mse_backward`] of each). One critic's forward and backward
+    /// pass run before the other's, on the same tape: its activations are
+    /// still in cache when its backward pass reads them.
+    pub fn mse_backward(&self, tape: &mut Tape, obs: &Tensor, action: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
+        self.q1.mse_backward(tape, obs, action, target, grads) + self.q2.mse_backward(tape, obs, action, target, grads)
     }
 
     /// `∂L/∂a` for a loss on `min(Q₁, Q₂)` with `∂L/∂min = grad_scale` for

@@ -16,7 +16,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
 use super::{Agent, UpdateStats, DeterministicActorStep};
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, leaf, mse};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
@@ -144,10 +144,7 @@ impl Agent for Ddpg {
             let next_q = critic.target.forward_taped(&b.next_obs, &next_action, &mut self.critic_tape);
             &b.rewards + (1.0 - &b.terminated) * c.gamma * next_q
         });
-        let q = leaf(&tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tape)));
-        let critic_loss = mse(&q, &y);
-        let grad_q = Tensor::run_backward(&[&critic_loss], &[&q], false, false).remove(0);
-        tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tape, &grad_q, &critic.params));
+        let critic_loss = critic.online.mse_backward(&mut self.critic_tape, &b.obs, &b.actions, &y, &critic.params);
         self.critic_opt.step(&mut self.critic.params);
 
         // J = −E[Q(s, π(s))].

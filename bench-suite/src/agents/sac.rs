@@ -8,12 +8,12 @@
 //! The networks' backward passes are [`Mlp::backward`]. The policy step's
 //! derivative through the squashed Gaussian is written out
 //! (`Actor::policy_gradient`); autograd differentiates only the critic loss
-//! and the regulariser, from [`leaf`]s at the network outputs.
+//! and the regulariser, from [`leaf`](crate::nn::leaf)s at the network outputs.
 use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn};
 
 use super::{Agent, PhaseTimer, UpdateStats, regulariser_step};
-use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, leaf, mse, obs_tensor, standard_normal};
+use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, obs_tensor, standard_normal};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
@@ -244,11 +244,7 @@ impl Agent for Sac {
         self.timer.lap("Bellman target (no grad)");
 
         // Critic step: J_Q = mse(Q₁, y) + mse(Q₂, y).
-        let (q1, q2) = tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut tapes.critics));
-        let (q1, q2) = (leaf(&q1), leaf(&q2));
-        let qf_loss = mse(&q1, &next_q_value) + mse(&q2, &next_q_value);
-        let g = Tensor::run_backward(&[&qf_loss], &[&q1, &q2], false, false);
-        tch::no_grad(|| critic.online.backward_weights(&mut tapes.critics, &g[0], &g[1], &critic.params));
+        let qf_loss = critic.online.mse_backward(&mut tapes.critics[0], &b.obs, &b.actions, &next_q_value, &critic.params);
         self.critic_opt.step(&mut self.critic.params);
         self.timer.lap("critic step");
 

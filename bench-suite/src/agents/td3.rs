@@ -10,7 +10,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
 use super::{Agent, UpdateStats, DeterministicActorStep};
-use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, leaf, mse, standard_normal};
+use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, standard_normal};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
@@ -134,11 +134,7 @@ impl Agent for Td3 {
             let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next_action, &mut self.critic_tapes);
             clipped_double_q_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, c.gamma)
         });
-        let (q1, q2) = tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tapes));
-        let (q1, q2) = (leaf(&q1), leaf(&q2));
-        let qf_loss = mse(&q1, &next_q_value) + mse(&q2, &next_q_value);
-        let g = Tensor::run_backward(&[&qf_loss], &[&q1, &q2], false, false);
-        tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tapes, &g[0], &g[1], &critic.params));
+        let qf_loss = critic.online.mse_backward(&mut self.critic_tapes[0], &b.obs, &b.actions, &next_q_value, &critic.params);
         self.critic_opt.step(&mut self.critic.params);
         self.updates += 1;
 
