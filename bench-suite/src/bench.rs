@@ -151,13 +151,13 @@ fn shape_floor_seconds(spec: &RunSpec) -> f64 {
 pub fn gemm_rate() -> f64 {
     let a = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
     let b = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
-    let mut out = Tensor::zeros([256, 256], (Kind::Float, Device::Cpu));
+    let out = Tensor::zeros([256, 256], (Kind::Float, Device::Cpu));
     let n = 400;
     let rates: Vec<f64> = (0..7)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..n {
-                let _ = a.matmul_out(&mut out, &b);
+                let _ = a.matmul_out(&out, &b);
             }
             n as f64 * 2.0 * 256f64.powi(3) / t.elapsed().as_secs_f64()
         })

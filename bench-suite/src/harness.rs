@@ -155,7 +155,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     tch::set_num_threads(1);
     let (done, pending): (Vec<_>, Vec<_>) = specs.iter().partition(|s| results::is_complete(results_dir, s));
     let mut summary = SweepSummary { skipped: done.len(), ..Default::default() };
-    if done.len() > 0 {
+    if !done.is_empty() {
         tracing::info!("{} of {} runs already complete in {}; skipping them", done.len(), specs.len(), results_dir.display());
     }
     let total_steps: u64 = pending.iter().map(|s| s.steps).sum();

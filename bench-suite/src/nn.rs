@@ -233,7 +233,7 @@ impl FlatParams {
             for (_, t) in &mut vars {
                 let n = t.numel() as i64;
                 let view = values.narrow(0, offset, n).view(t.size().as_slice());
-                let _ = view.shallow_clone().copy_(t);
+                view.shallow_clone().copy_(t);
                 t.set_data(&view);
                 offset += n;
             }
@@ -743,7 +743,7 @@ mod tests {
                 loss.backward();
                 opt.step();
                 tch::no_grad(|| {
-                    let _ = ours.grads.copy_(&Tensor::cat(&grads, 0));
+                    ours.grads.copy_(&Tensor::cat(&grads, 0));
                 });
                 adam.step(&mut ours);
             }

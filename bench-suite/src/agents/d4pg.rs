@@ -230,7 +230,7 @@ impl Agent for D4pg {
         let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &self.regulariser, &window, rng);
 
         self.updates += 1;
-        if self.updates % c.target_update_period.max(1) == 0 {
+        if self.updates.is_multiple_of(c.target_update_period.max(1)) {
             self.actor.soft_update(1.0);
             self.critic.soft_update(1.0);
         }

@@ -172,7 +172,7 @@ pub(crate) fn regulariser_step(
     let Some(loss) = regularisers::loss(config, &policy, window, rng) else { return 0.0 };
     let out = recorded.into_inner().expect("the regulariser evaluated the policy");
     let grad = Tensor::run_backward(&[&loss], &[&out], false, false).remove(0);
-    tch::no_grad(|| net.backward(&mut tape.into_inner(), &grad, Some((params, GradWrite::Accumulate)), false));
+    tch::no_grad(|| net.backward(tape.into_inner(), &grad, Some((params, GradWrite::Accumulate)), false));
     f64::try_from(&loss).unwrap_or(f64::NAN)
 }
 

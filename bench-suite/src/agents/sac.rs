@@ -275,7 +275,7 @@ impl Agent for Sac {
         if let Some(opt) = &mut self.alpha_opt {
             tch::no_grad(|| {
                 let grad = -&alpha * (log_pi.detach() + self.target_entropy).mean(Kind::Float);
-                let _ = self.log_alpha.grads.copy_(&grad);
+                self.log_alpha.grads.copy_(&grad);
             });
             opt.step(&mut self.log_alpha);
         }

@@ -139,7 +139,7 @@ impl Agent for Td3 {
         self.updates += 1;
 
         let mut stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), ..Default::default() };
-        if self.updates % c.policy_delay.max(1) == 0 {
+        if self.updates.is_multiple_of(c.policy_delay.max(1)) {
             // Only Q₁ drives the actor (TD3 §4.2): J = −E[Q₁(s, π(s))].
             let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
             let objective = |q: &Tensor| -q.mean(Kind::Float);

@@ -190,15 +190,15 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &Has
         let mut best_paper: Vec<Option<f64>> = vec![None; group.tasks.len()];
         for reg in &group.regularisers {
             for (j, t) in group.tasks.iter().map(|t| &t.value).enumerate() {
-                if let Some(s) = find(t.name(), alg.name(), reg.name()) {
-                    if best_ours[j].is_none_or(|b| better(s.mean, b)) {
-                        best_ours[j] = Some(s.mean);
-                    }
+                if let Some(s) = find(t.name(), alg.name(), reg.name())
+                    && best_ours[j].is_none_or(|b| better(s.mean, b))
+                {
+                    best_ours[j] = Some(s.mean);
                 }
-                if let Some(p) = find_paper(t.name(), alg.name(), reg.name()) {
-                    if best_paper[j].is_none_or(|b| better(p.mean, b)) {
-                        best_paper[j] = Some(p.mean);
-                    }
+                if let Some(p) = find_paper(t.name(), alg.name(), reg.name())
+                    && best_paper[j].is_none_or(|b| better(p.mean, b))
+                {
+                    best_paper[j] = Some(p.mean);
                 }
             }
         }
