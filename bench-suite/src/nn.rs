@@ -141,13 +141,21 @@ impl Mlp {
     /// `grad_output` (`[rows, out]`), without weight gradients: the other
     /// rows' gradients are zero and cost nothing.
     pub fn backward_rows(&self, tape: &mut Tape, rows: &Tensor, grad_output: &Tensor) -> Tensor {
+        let (n, batch) = (rows.size()[0], tape.input.size()[0]);
+        tape.deltas.resize_with(self.layers.len(), Tensor::new);
+        tape.gathered.resize_with(self.layers.len(), Tensor::new);
         let mut delta = grad_output.shallow_clone();
         for i in (0..self.layers.len()).rev() {
-            delta = delta.mm(&self.layers[i].ws);
+            let w = &self.layers[i].ws;
+            // The first `n` rows of batch-sized buffers, kept warm like the tape's outputs.
+            let prev = reuse(&mut tape.deltas[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
+            let _ = delta.mm_out(&prev, w);
             if i > 0 {
-                let h = tape.outputs[i - 1].index_select(0, rows);
-                delta = h.threshold_backward(&delta, 0.0);
+                let h = reuse(&mut tape.gathered[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
+                let _ = tape.outputs[i - 1].index_select_out(&h, 0, rows);
+                let _ = h.threshold_backward_grad_input(&prev, &prev, 0.0);
             }
+            delta = prev;
         }
         delta
     }
@@ -176,11 +184,12 @@ pub struct Tape {
     input: Tensor,
     outputs: Vec<Tensor>,
     deltas: Vec<Tensor>,
+    gathered: Vec<Tensor>,
 }
 
 impl Default for Tape {
     fn default() -> Self {
-        Self { input: Tensor::new(), outputs: Vec::new(), deltas: Vec::new() }
+        Self { input: Tensor::new(), outputs: Vec::new(), deltas: Vec::new(), gathered: Vec::new() }
     }
 }
 
