@@ -159,11 +159,6 @@ impl Mlp {
         }
         delta
     }
-
-    /// The layers, first to last.
-    pub fn layers(&self) -> &[nn::Linear] {
-        &self.layers
-    }
 }
 
 /// How [`Mlp::backward`] writes weight gradients.
@@ -208,11 +203,16 @@ pub fn leaf(t: &Tensor) -> Tensor {
     t.detach().set_requires_grad(true)
 }
 
+/// `∂loss/∂input` of a scalar `loss`, through autograd (typically to a
+/// [`leaf`]).
+pub fn grad(loss: &Tensor, input: &Tensor) -> Tensor {
+    Tensor::run_backward(&[loss], &[input], false, false).remove(0)
+}
+
 /// `∂output/∂input` applied to `grad_output` (a vector-Jacobian product
 /// through autograd).
 pub fn vjp(output: &Tensor, grad_output: &Tensor, input: &Tensor) -> Tensor {
-    let g = Tensor::run_backward(&[(output * grad_output.detach()).sum(Kind::Float)], &[input], false, false);
-    g.into_iter().next().expect("one input, one gradient")
+    grad(&(output * grad_output.detach()).sum(Kind::Float), input)
 }
 
 /// The variables of a [`nn::VarStore`] moved into one flat buffer, with a
@@ -491,7 +491,7 @@ impl Critic {
     pub fn mse_backward(&self, tape: &mut Tape, obs: &Tensor, action: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
         let q = leaf(&tch::no_grad(|| self.forward_taped(obs, action, tape)));
         let loss = mse(&q, target);
-        let grad_q = Tensor::run_backward(&[&loss], &[&q], false, false).remove(0);
+        let grad_q = grad(&loss, &q);
         tch::no_grad(|| self.backward_weights(tape, &grad_q, grads));
         loss
     }
@@ -565,12 +565,6 @@ impl TwinCritic {
         let _ = grad.index_copy_(0, &rows1, &g1);
         let _ = grad.index_copy_(0, &rows2, &g2);
         grad
-    }
-
-    /// `∂L/∂a` through both ([`Critic::backward_action`]).
-    pub fn backward_action(&self, tapes: &mut [Tape; 2], grad_q1: &Tensor, grad_q2: &Tensor) -> Tensor {
-        let [t1, t2] = tapes;
-        self.q1.backward_action(t1, grad_q1) + self.q2.backward_action(t2, grad_q2)
     }
 }
 

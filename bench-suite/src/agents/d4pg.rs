@@ -18,7 +18,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
 use super::{ActorParams, Agent, DistributedActing, UpdateStats, DeterministicActorStep};
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, leaf};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, grad, leaf};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::{PriorityConfig, ReplayBuffer};
 
@@ -215,7 +215,7 @@ impl Agent for D4pg {
         let logits = leaf(&tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tape)));
         let cross_entropy = -(target * logits.log_softmax(-1, Kind::Float)).sum_dim_intlist(-1, true, Kind::Float);
         let critic_loss = (&cross_entropy * &nb.weights).mean(Kind::Float);
-        let grad_logits = Tensor::run_backward(&[&critic_loss], &[&logits], false, false).remove(0);
+        let grad_logits = grad(&critic_loss, &logits);
         tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tape, &grad_logits, &critic.params));
         self.critic_opt.step(&mut self.critic.params);
         if c.prioritized.is_some() {

@@ -16,7 +16,7 @@ use std::cell::RefCell;
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, leaf, vjp};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 use exploration::{Exploration, NoisyPolicy};
@@ -171,8 +171,8 @@ pub(crate) fn regulariser_step(
     };
     let Some(loss) = regularisers::loss(config, &policy, window, rng) else { return 0.0 };
     let out = recorded.into_inner().expect("the regulariser evaluated the policy");
-    let grad = Tensor::run_backward(&[&loss], &[&out], false, false).remove(0);
-    tch::no_grad(|| net.backward(tape.into_inner(), &grad, Some((params, GradWrite::Accumulate)), false));
+    let grad_out = grad(&loss, &out);
+    tch::no_grad(|| net.backward(tape.into_inner(), &grad_out, Some((params, GradWrite::Accumulate)), false));
     f64::try_from(&loss).unwrap_or(f64::NAN)
 }
 
@@ -211,7 +211,7 @@ impl DeterministicActorStep {
         let action = policy.head(&pre);
         let q = leaf(&tch::no_grad(|| critic.forward_taped(window.current, &action.detach(), &mut self.critic)));
         let loss = objective(&q);
-        let grad_q = Tensor::run_backward(&[&loss], &[&q], false, false).remove(0);
+        let grad_q = grad(&loss, &q);
         let grad_action = tch::no_grad(|| critic.backward_action(&mut self.critic, &grad_q));
         let grad_pre = vjp(&action, &grad_action, &pre);
         tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), false));
