@@ -28,6 +28,7 @@ pub mod agents;
 pub mod bench;
 pub mod config;
 pub mod harness;
+pub mod kernels;
 pub mod metrics;
 pub mod nn;
 pub mod regularisers;

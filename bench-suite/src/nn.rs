@@ -8,6 +8,8 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use tch::{Device, Kind, Tensor, nn};
 
+use crate::kernels::{self, Mat};
+
 /// The per-run random number generator (PCG-64, seeded from the run's seed).
 pub type RunRng = Pcg64;
 
@@ -80,12 +82,18 @@ impl Mlp {
     pub fn forward_taped(&self, x: &Tensor, tape: &mut Tape) -> Tensor {
         let last = self.layers.len() - 1;
         let batch = x.size()[0];
-        tape.input = x.shallow_clone();
+        let raw = kernels::applies(x);
+        tape.input = if raw { x.contiguous() } else { x.shallow_clone() };
         tape.outputs.resize_with(self.layers.len(), Tensor::new);
         for (i, l) in self.layers.iter().enumerate() {
             let out = reuse(&mut tape.outputs[i], [batch, l.ws.size()[0]], x);
             let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
             let bias = l.bs.as_ref().expect("Mlp layers have biases");
+            if raw {
+                kernels::gemm(1.0, Mat::of(input), false, Mat::of(&l.ws), true, 0.0, Mat::of(&out));
+                kernels::add_bias(Mat::of(&out), bias, i < last);
+                continue;
+            }
             let _ = bias.addmm_out(&out, input, &l.ws.tr());
             if i < last {
                 let mut out = out.shallow_clone();
@@ -106,21 +114,32 @@ impl Mlp {
     pub fn backward(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: bool) -> Option<Tensor> {
         let n = self.layers.len();
         tape.deltas.resize_with(n, Tensor::new);
-        let mut delta = grad_output.shallow_clone();
+        let raw = kernels::applies(grad_output);
+        let mut delta = if raw { grad_output.contiguous() } else { grad_output.shallow_clone() };
         for i in (0..n).rev() {
             let l = &self.layers[i];
+            let bias = l.bs.as_ref().expect("Mlp layers have biases");
             let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
             if let Some((flat, write)) = grads {
-                let (gw, gb) = (flat.grad_of(&l.ws), flat.grad_of(l.bs.as_ref().expect("Mlp layers have biases")));
-                match write {
-                    GradWrite::Overwrite => {
-                        let _ = delta.tr().mm_out(&gw, input);
-                        let _ = delta.sum_intlist_out(&gb, 0, false, Kind::Float);
-                    }
-                    GradWrite::Accumulate => {
-                        let (mut gw, mut gb) = (gw, gb);
-                        let _ = gw.addmm_(&delta.tr(), input);
-                        let _ = gb.g_add_(&delta.sum_dim_intlist(0, false, Kind::Float));
+                if raw {
+                    let accumulate = write == GradWrite::Accumulate;
+                    let (rows, cols) = (l.ws.size()[0] as usize, l.ws.size()[1] as usize);
+                    let gw = Mat::slot(&flat.grads, flat.offset_of(&l.ws), rows, cols);
+                    let gb = Mat::slot(&flat.grads, flat.offset_of(bias), 1, rows);
+                    kernels::gemm(1.0, Mat::of(&delta), true, Mat::of(input), false, if accumulate { 1.0 } else { 0.0 }, gw);
+                    kernels::column_sums(Mat::of(&delta), gb, accumulate);
+                } else {
+                    let (gw, gb) = (flat.grad_of(&l.ws), flat.grad_of(bias));
+                    match write {
+                        GradWrite::Overwrite => {
+                            let _ = delta.tr().mm_out(&gw, input);
+                            let _ = delta.sum_intlist_out(&gb, 0, false, Kind::Float);
+                        }
+                        GradWrite::Accumulate => {
+                            let (mut gw, mut gb) = (gw, gb);
+                            let _ = gw.addmm_(&delta.tr(), input);
+                            let _ = gb.g_add_(&delta.sum_dim_intlist(0, false, Kind::Float));
+                        }
                     }
                 }
             }
@@ -128,9 +147,16 @@ impl Mlp {
                 return None;
             }
             let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1]], &delta);
-            let _ = delta.mm_out(&prev, &l.ws);
-            if i > 0 {
-                let _ = tape.outputs[i - 1].threshold_backward_grad_input(&prev, &prev, 0.0);
+            if raw {
+                kernels::gemm(1.0, Mat::of(&delta), false, Mat::of(&l.ws), false, 0.0, Mat::of(&prev));
+                if i > 0 {
+                    kernels::relu_mask(Mat::of(&prev), Mat::of(&tape.outputs[i - 1]), None);
+                }
+            } else {
+                let _ = delta.mm_out(&prev, &l.ws);
+                if i > 0 {
+                    let _ = tape.outputs[i - 1].threshold_backward_grad_input(&prev, &prev, 0.0);
+                }
             }
             delta = prev;
         }
@@ -140,20 +166,29 @@ impl Mlp {
     /// `∂L/∂input` of the samples `rows` of the pass on `tape`, from their
     /// `grad_output` (`[rows, out]`), without weight gradients: the other
     /// rows' gradients are zero and cost nothing.
-    pub fn backward_rows(&self, tape: &mut Tape, rows: &Tensor, grad_output: &Tensor) -> Tensor {
-        let (n, batch) = (rows.size()[0], tape.input.size()[0]);
+    pub fn backward_rows(&self, tape: &mut Tape, rows: &[i64], grad_output: &Tensor) -> Tensor {
+        let (n, batch) = (rows.len() as i64, tape.input.size()[0]);
         tape.deltas.resize_with(self.layers.len(), Tensor::new);
         tape.gathered.resize_with(self.layers.len(), Tensor::new);
-        let mut delta = grad_output.shallow_clone();
+        let raw = kernels::applies(grad_output);
+        let index = (!raw).then(|| Tensor::from_slice(rows).to_device(grad_output.device()));
+        let mut delta = if raw { grad_output.contiguous() } else { grad_output.shallow_clone() };
         for i in (0..self.layers.len()).rev() {
             let w = &self.layers[i].ws;
             // The first `n` rows of batch-sized buffers, kept warm like the tape's outputs.
             let prev = reuse(&mut tape.deltas[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
-            let _ = delta.mm_out(&prev, w);
-            if i > 0 {
-                let h = reuse(&mut tape.gathered[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
-                let _ = tape.outputs[i - 1].index_select_out(&h, 0, rows);
-                let _ = h.threshold_backward_grad_input(&prev, &prev, 0.0);
+            if raw {
+                kernels::gemm(1.0, Mat::of(&delta), false, Mat::of(w), false, 0.0, Mat::of(&prev));
+                if i > 0 {
+                    kernels::relu_mask(Mat::of(&prev), Mat::of(&tape.outputs[i - 1]), Some(rows));
+                }
+            } else {
+                let _ = delta.mm_out(&prev, w);
+                if i > 0 {
+                    let h = reuse(&mut tape.gathered[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
+                    let _ = tape.outputs[i - 1].index_select_out(&h, 0, index.as_ref().expect("the tensor path's index"));
+                    let _ = h.threshold_backward_grad_input(&prev, &prev, 0.0);
+                }
             }
             delta = prev;
         }
@@ -252,11 +287,19 @@ impl FlatParams {
         Self { values, grads }
     }
 
+    /// Where `param`, one of the adopted variables, starts in the flat
+    /// buffers, in floats.
+    pub fn offset_of(&self, param: &Tensor) -> usize {
+        let offset = (param.data_ptr() as usize - self.values.data_ptr() as usize) / std::mem::size_of::<f32>();
+        assert!(offset + param.numel() <= self.values.numel(), "not one of the adopted variables");
+        offset
+    }
+
     /// The gradient slot of `param`, one of the adopted variables.
     pub fn grad_of(&self, param: &Tensor) -> Tensor {
-        let offset = (param.data_ptr() as usize - self.values.data_ptr() as usize) / std::mem::size_of::<f32>();
-        self.grads.narrow(0, offset as i64, param.numel() as i64).view(param.size().as_slice())
+        self.grads.narrow(0, self.offset_of(param) as i64, param.numel() as i64).view(param.size().as_slice())
     }
+
 }
 
 /// Adam (Kingma & Ba 2015) as PyTorch writes it, on a [`FlatParams`]:
@@ -486,14 +529,22 @@ impl Critic {
         self.net.backward(tape, grad_q, Some((grads, GradWrite::Overwrite)), false);
     }
 
-    /// A regression step's gradient: `J = mse(Q(s, a), target)` through
-    /// autograd to `Q`, then through the critic into `grads`. Returns `J`.
+    /// A regression step's gradient: `J = mse(Q(s, a), y)`, so
+    /// `∂J/∂Q = 2(Q − y)/N` over the `N` outputs, then through the critic into
+    /// `grads`. Returns `J`.
     pub fn mse_backward(&self, tape: &mut Tape, obs: &Tensor, action: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
-        let q = leaf(&tch::no_grad(|| self.forward_taped(obs, action, tape)));
-        let loss = mse(&q, target);
-        let grad_q = grad(&loss, &q);
-        tch::no_grad(|| self.backward_weights(tape, &grad_q, grads));
-        loss
+        self.mse_backward_of_input(tape, &Tensor::cat(&[obs, action], -1), target, grads)
+    }
+
+    /// [`Critic::mse_backward`] of the input `[s, a]`.
+    fn mse_backward_of_input(&self, tape: &mut Tape, input: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
+        tch::no_grad(|| {
+            let error = self.net.forward_taped(input, tape) - target;
+            let loss = error.square().mean(Kind::Float);
+            let grad_q = error * (2.0 / target.numel() as f64);
+            self.backward_weights(tape, &grad_q, grads);
+            loss
+        })
     }
 
     /// The actor step's backward pass: `∂L/∂a` from `grad_q`, computing no
@@ -503,13 +554,11 @@ impl Critic {
         let width = dx.size()[1];
         dx.narrow(1, self.obs_dim, width - self.obs_dim)
     }
-}
 
-impl Critic {
     /// [`Critic::backward_action`] for the samples `rows` only, each with
     /// `∂L/∂Q = grad_scale` (a scalar-output critic); `[rows, |A|]`.
-    pub fn backward_action_rows(&self, tape: &mut Tape, rows: &Tensor, grad_scale: f64) -> Tensor {
-        let grad_q = Tensor::full([rows.size()[0], 1], grad_scale, (Kind::Float, rows.device()));
+    pub fn backward_action_rows(&self, tape: &mut Tape, rows: &[i64], grad_scale: f64) -> Tensor {
+        let grad_q = Tensor::full([rows.len() as i64, 1], grad_scale, (Kind::Float, tape.input.device()));
         let dx = self.net.backward_rows(tape, rows, &grad_q);
         let width = dx.size()[1];
         dx.narrow(1, self.obs_dim, width - self.obs_dim)
@@ -540,7 +589,8 @@ impl TwinCritic {
     /// Both, recorded on `tapes` for a backward pass.
     pub fn forward_taped(&self, obs: &Tensor, action: &Tensor, tapes: &mut [Tape; 2]) -> (Tensor, Tensor) {
         let [t1, t2] = tapes;
-        (self.q1.forward_taped(obs, action, t1), self.q2.forward_taped(obs, action, t2))
+        let input = Tensor::cat(&[obs, action], -1);
+        (self.q1.net.forward_taped(&input, t1), self.q2.net.forward_taped(&input, t2))
     }
 
     /// The critic step of SAC and TD3, `J = mse(Q₁, y) + mse(Q₂, y)`
@@ -548,7 +598,8 @@ impl TwinCritic {
     /// pass run before the other's, on the same tape: its activations are
     /// still in cache when its backward pass reads them.
     pub fn mse_backward(&self, tape: &mut Tape, obs: &Tensor, action: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
-        self.q1.mse_backward(tape, obs, action, target, grads) + self.q2.mse_backward(tape, obs, action, target, grads)
+        let input = Tensor::cat(&[obs, action], -1);
+        self.q1.mse_backward_of_input(tape, &input, target, grads) + self.q2.mse_backward_of_input(tape, &input, target, grads)
     }
 
     /// `∂L/∂a` for a loss on `min(Q₁, Q₂)` with `∂L/∂min = grad_scale` for
@@ -557,13 +608,20 @@ impl TwinCritic {
     /// rows are backpropagated, half the work of both critics on all rows.
     pub fn backward_action_of_min(&self, tapes: &mut [Tape; 2], q1_smaller: &Tensor, grad_scale: f64) -> Tensor {
         let [t1, t2] = tapes;
-        let rows1 = q1_smaller.flatten(0, -1).nonzero().flatten(0, -1);
-        let rows2 = q1_smaller.logical_not().flatten(0, -1).nonzero().flatten(0, -1);
+        let smaller = Vec::<bool>::try_from(q1_smaller.flatten(0, -1).to_device(Device::Cpu)).expect("a boolean tensor");
+        let (rows1, rows2): (Vec<i64>, Vec<i64>) = (0..smaller.len() as i64).partition(|&r| smaller[r as usize]);
         let g1 = self.q1.backward_action_rows(t1, &rows1, grad_scale);
         let g2 = self.q2.backward_action_rows(t2, &rows2, grad_scale);
-        let mut grad = g1.new_zeros([q1_smaller.size()[0], g1.size()[1]], (Kind::Float, g1.device()));
-        let _ = grad.index_copy_(0, &rows1, &g1);
-        let _ = grad.index_copy_(0, &rows2, &g2);
+        let grad = g1.new_zeros([smaller.len() as i64, g1.size()[1]], (Kind::Float, g1.device()));
+        if kernels::applies(&grad) {
+            kernels::scatter_rows(Mat::of(&grad), &rows1, Mat::of(&g1));
+            kernels::scatter_rows(Mat::of(&grad), &rows2, Mat::of(&g2));
+        } else {
+            let mut grad = grad.shallow_clone();
+            for (rows, g) in [(&rows1, &g1), (&rows2, &g2)] {
+                let _ = grad.index_copy_(0, &Tensor::from_slice(rows).to_device(g.device()), g);
+            }
+        }
         grad
     }
 }
@@ -717,6 +775,37 @@ mod tests {
         let _ = mlp.forward_taped(&x, &mut tape);
         mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), false);
         assert_close(&flat(&params.grad_of(&vars["l1.weight"])), &want[2], 1e-5);
+    }
+
+    #[test]
+    fn cpu_kernels_match_tensor_ops() {
+        // The same passes through BLAS and the loops of `kernels`, and through
+        // libtorch's operators (the path CUDA takes): outputs, weight
+        // gradients (overwritten, then accumulated) and input gradients,
+        // whole-batch and row-subset, for a vector and a scalar head.
+        for outputs in [3, 1] {
+            let run = || {
+                let mut vs = nn::VarStore::new(Device::Cpu);
+                let mlp = Mlp::new(&vs.root(), 5, &[8, 7], outputs, &mut run_rng(3, 0));
+                let params = FlatParams::adopt(&mut vs);
+                let mut rng = run_rng(4, 0);
+                let x = standard_normal(&[6, 5], &mut rng, Device::Cpu) * 2.0;
+                let g = standard_normal(&[6, outputs], &mut rng, Device::Cpu);
+                let mut tape = Tape::default();
+                let y = mlp.forward_taped(&x, &mut tape).copy();
+                let dx = mlp.backward(&mut tape, &g, Some((&params, GradWrite::Overwrite)), true).unwrap().copy();
+                mlp.backward(&mut tape, &(&g * 0.5), Some((&params, GradWrite::Accumulate)), false);
+                let rows = [4i64, 0, 2];
+                let dx_rows = mlp.backward_rows(&mut tape, &rows, &g.narrow(0, 0, 3)).copy();
+                [y, dx, params.grads.copy(), dx_rows]
+            };
+            let ours = run();
+            let reference = kernels::with_tensor_ops(run);
+            for (a, b) in ours.iter().zip(&reference) {
+                assert_eq!(a.size(), b.size());
+                assert_close(&flat(a), &flat(b), 1e-5);
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,230 @@
+//! The CPU learners' inner loops, on tensors' memory: matrix products
+//! straight through BLAS `sgemm` (the MKL that libtorch carries), and the
+//! elementwise passes beside them (bias, ReLU and its mask, bias gradients)
+//! as plain loops.
+//!
+//! Why: a learner's update is a few dozen small GEMMs, and going through
+//! libtorch's operators costs each product and each elementwise pass a
+//! dispatch, a view or two and often an allocation — a few microseconds
+//! apiece that, cold between GEMMs, came to over a third of a SAC update on
+//! one core. [`crate::nn`] uses these when its tensors are contiguous `f32`
+//! on the CPU and libtorch's operators otherwise (CUDA), with the same maths;
+//! the tests hold the two paths to each other.
+use std::cell::Cell;
+
+use tch::{Device, Kind, Tensor};
+
+unsafe extern "C" {
+    /// Fortran BLAS single-precision GEMM, column-major:
+    /// `C ← α·op(A)·op(B) + β·C`. libtorch_cpu exports MKL's.
+    fn sgemm_(
+        transa: *const u8,
+        transb: *const u8,
+        m: *const i32,
+        n: *const i32,
+        k: *const i32,
+        alpha: *const f32,
+        a: *const f32,
+        lda: *const i32,
+        b: *const f32,
+        ldb: *const i32,
+        beta: *const f32,
+        c: *mut f32,
+        ldc: *const i32,
+    );
+}
+
+thread_local! {
+    static TENSOR_OPS_ONLY: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Runs `f` with these kernels switched off on this thread, so that the
+/// libtorch path (the one CUDA takes) can be checked against them on a CPU.
+pub fn with_tensor_ops<R>(f: impl FnOnce() -> R) -> R {
+    let before = TENSOR_OPS_ONLY.with(|c| c.replace(true));
+    let out = f();
+    TENSOR_OPS_ONLY.with(|c| c.set(before));
+    out
+}
+
+/// Whether `t` is the kind of tensor these kernels work on: `f32` on the CPU.
+pub fn applies(t: &Tensor) -> bool {
+    t.device() == Device::Cpu && t.kind() == Kind::Float && !TENSOR_OPS_ONLY.with(Cell::get)
+}
+
+/// A row-major matrix in a tensor's memory: `rows × cols`, `ld` floats
+/// from one row to the next (a narrowed view keeps its parent's `ld`).
+#[derive(Debug, Clone, Copy)]
+pub struct Mat {
+    ptr: *mut f32,
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    ld: usize,
+}
+
+impl Mat {
+    /// The 2-D `f32` CPU tensor `t`, whose rows may be strided but whose
+    /// columns must be contiguous.
+    pub fn of(t: &Tensor) -> Mat {
+        let (size, stride) = (t.size(), t.stride());
+        assert!(size.len() == 2 && t.kind() == Kind::Float && t.device() == Device::Cpu, "a 2-D f32 CPU tensor, got {size:?} {:?}", t.kind());
+        assert!(stride[1] == 1 || size[1] == 1, "columns must be contiguous: strides {stride:?}");
+        Mat { ptr: t.data_ptr() as *mut f32, rows: size[0] as usize, cols: size[1] as usize, ld: stride[0].max(size[1]) as usize }
+    }
+
+    /// `rows × cols` floats of the flat `f32` CPU buffer `t` from `offset` on.
+    pub fn slot(t: &Tensor, offset: usize, rows: usize, cols: usize) -> Mat {
+        assert!(t.kind() == Kind::Float && t.device() == Device::Cpu && t.is_contiguous() && offset + rows * cols <= t.numel());
+        // SAFETY: in bounds, checked just above.
+        Mat { ptr: unsafe { (t.data_ptr() as *mut f32).add(offset) }, rows, cols, ld: cols }
+    }
+
+    /// Columns `start..start + n`.
+    pub fn columns(self, start: usize, n: usize) -> Mat {
+        assert!(start + n <= self.cols);
+        // SAFETY: the offset stays inside the first row of the matrix.
+        Mat { ptr: unsafe { self.ptr.add(start) }, cols: n, ..self }
+    }
+
+    /// The first `n` rows.
+    pub fn top(self, n: usize) -> Mat {
+        assert!(n <= self.rows);
+        Mat { rows: n, ..self }
+    }
+
+    /// Row `r`.
+    ///
+    /// # Safety
+    /// The tensor the matrix views must outlive the slice, and nothing else
+    /// may write that row meanwhile.
+    unsafe fn row<'a>(self, r: usize) -> &'a [f32] {
+        debug_assert!(r < self.rows);
+        // SAFETY: in bounds by the matrix's shape; lifetime by the caller.
+        unsafe { std::slice::from_raw_parts(self.ptr.add(r * self.ld), self.cols) }
+    }
+
+    /// Row `r`, mutably (same contract as [`Mat::row`]).
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn row_mut<'a>(self, r: usize) -> &'a mut [f32] {
+        debug_assert!(r < self.rows);
+        // SAFETY: as for `row`.
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(r * self.ld), self.cols) }
+    }
+}
+
+/// `c ← α·op(a)·op(b) + β·c`, row-major; `op(x)` is `xᵀ` when its flag is set.
+pub fn gemm(alpha: f32, a: Mat, trans_a: bool, b: Mat, trans_b: bool, beta: f32, c: Mat) {
+    let (m, k) = if trans_a { (a.cols, a.rows) } else { (a.rows, a.cols) };
+    let (kb, n) = if trans_b { (b.cols, b.rows) } else { (b.rows, b.cols) };
+    assert!(k == kb && c.rows == m && c.cols == n, "gemm shapes: {m}×{k} · {kb}×{n} → {}×{}", c.rows, c.cols);
+    if m == 0 || n == 0 {
+        return;
+    }
+    // Row-major C = op(A)·op(B) is column-major Cᵀ = op(B)ᵀ·op(A)ᵀ, and a
+    // row-major matrix read column-major is its transpose: so B goes first,
+    // each operand transposed exactly when its row-major op says so.
+    let flag = |t: bool| if t { b'T' } else { b'N' };
+    let (ta, tb) = (flag(trans_a), flag(trans_b));
+    let dims = [n as i32, m as i32, k as i32, b.ld as i32, a.ld as i32, c.ld as i32];
+    // SAFETY: the shapes and leading dimensions describe memory inside the
+    // three tensors (checked above and in `Mat`); BLAS reads a and b and
+    // writes only c's m×n block.
+    unsafe { sgemm_(&tb, &ta, &dims[0], &dims[1], &dims[2], &alpha, b.ptr, &dims[3], a.ptr, &dims[4], &beta, c.ptr, &dims[5]) }
+}
+
+/// `x ← x + bias` on every row, then `max(x, 0)` when `relu`.
+pub fn add_bias(x: Mat, bias: &Tensor, relu: bool) {
+    assert_eq!(bias.numel(), x.cols);
+    let b = Mat::slot(bias, 0, 1, x.cols);
+    // SAFETY: one row of `bias`, rows of `x`, distinct tensors.
+    let b = unsafe { b.row(0) };
+    for r in 0..x.rows {
+        let row = unsafe { x.row_mut(r) };
+        if relu {
+            row.iter_mut().zip(b).for_each(|(v, b)| *v = (*v + b).max(0.0));
+        } else {
+            row.iter_mut().zip(b).for_each(|(v, b)| *v += b);
+        }
+    }
+}
+
+/// `δ ← δ ⊙ [h > 0]`, with `h`'s row `rows[r]` masking `δ`'s row `r`
+/// (`rows` `None`: row `r`), the derivative of a ReLU whose output was `h`.
+pub fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
+    assert_eq!(delta.cols, h.cols);
+    for r in 0..delta.rows {
+        let src = rows.map_or(r, |rows| rows[r] as usize);
+        assert!(src < h.rows);
+        // SAFETY: distinct tensors, rows in bounds.
+        let (d, h) = unsafe { (delta.row_mut(r), h.row(src)) };
+        // A select, not a branch: it vectorises.
+        d.iter_mut().zip(h).for_each(|(d, &h)| *d = if h > 0.0 { *d } else { 0.0 });
+    }
+}
+
+/// `out ← Σ_rows x` (or `out += Σ_rows x` when `accumulate`), `out` one row
+/// of `x.cols` floats.
+pub fn column_sums(x: Mat, out: Mat, accumulate: bool) {
+    assert!(out.rows == 1 && out.cols == x.cols);
+    // SAFETY: one row of a tensor other than x's.
+    let out = unsafe { out.row_mut(0) };
+    if !accumulate {
+        out.fill(0.0);
+    }
+    for r in 0..x.rows {
+        let row = unsafe { x.row(r) };
+        out.iter_mut().zip(row).for_each(|(o, v)| *o += v);
+    }
+}
+
+/// Row `rows[r]` of `dst` ← row `r` of `src`.
+pub fn scatter_rows(dst: Mat, rows: &[i64], src: Mat) {
+    assert!(dst.cols == src.cols && rows.len() == src.rows);
+    for (r, &to) in rows.iter().enumerate() {
+        assert!((to as usize) < dst.rows);
+        // SAFETY: distinct tensors, rows in bounds.
+        unsafe { dst.row_mut(to as usize).copy_from_slice(src.row(r)) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: &Tensor, b: &Tensor) -> f64 {
+        f64::try_from((a - b).abs().max()).unwrap()
+    }
+
+    #[test]
+    fn gemm_matches_matmul_with_transposes_and_views() {
+        let o = (Kind::Float, Device::Cpu);
+        let a = Tensor::randn([5, 7], o);
+        let b = Tensor::randn([7, 3], o);
+        let c = Tensor::randn([5, 3], o);
+        let want = a.matmul(&b) * 2.0 + &c * 0.5;
+        gemm(2.0, Mat::of(&a), false, Mat::of(&b), false, 0.5, Mat::of(&c));
+        assert!(close(&c, &want) < 1e-5);
+        // aᵀ·bᵀ with a [7, 5] and b [3, 7], written into columns 1..6 of a wider matrix.
+        let (a, b) = (Tensor::randn([7, 5], o), Tensor::randn([3, 7], o));
+        let wide = Tensor::zeros([5, 8], o);
+        gemm(1.0, Mat::of(&a), true, Mat::of(&b), true, 0.0, Mat::of(&wide).columns(1, 3));
+        assert!(close(&wide.narrow(1, 1, 3), &a.tr().matmul(&b.tr())) < 1e-5);
+        assert_eq!(f64::try_from(wide.narrow(1, 4, 4).abs().sum(Kind::Float)).unwrap(), 0.0);
+    }
+
+    #[test]
+    fn elementwise_passes() {
+        let x = Tensor::from_slice(&[1.0f32, -2.0, 0.5, -0.25]).reshape([2, 2]);
+        let b = Tensor::from_slice(&[0.5f32, 1.0]);
+        add_bias(Mat::of(&x), &b, true);
+        assert_eq!(Vec::<f32>::try_from(x.flatten(0, -1)).unwrap(), [1.5, 0.0, 1.0, 0.75]);
+        let d = Tensor::from_slice(&[3.0f32, 4.0]).reshape([1, 2]);
+        relu_mask(Mat::of(&d), Mat::of(&x), Some(&[0]));
+        assert_eq!(Vec::<f32>::try_from(d.flatten(0, -1)).unwrap(), [3.0, 0.0]);
+        let sums = Tensor::from_slice(&[10.0f32, 10.0]);
+        column_sums(Mat::of(&x), Mat::slot(&sums, 0, 1, 2), true);
+        assert_eq!(Vec::<f32>::try_from(&sums).unwrap(), [12.5, 10.75]);
+    }
+}
