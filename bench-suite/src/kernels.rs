@@ -152,7 +152,7 @@ pub fn add_bias(x: Mat, bias: &Tensor, relu: bool) {
 
 /// `δ ← δ ⊙ [h > 0]`, with `h`'s row `rows[r]` masking `δ`'s row `r`
 /// (`rows` `None`: row `r`), the derivative of a ReLU whose output was `h`.
-pub fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
+fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
     assert_eq!(delta.cols, h.cols);
     for r in 0..delta.rows {
         let src = rows.map_or(r, |rows| rows[r] as usize);
@@ -161,6 +161,29 @@ pub fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
         let (d, h) = unsafe { (delta.row_mut(r), h.row(src)) };
         // A select, not a branch: it vectorises.
         d.iter_mut().zip(h).for_each(|(d, &h)| *d = if h > 0.0 { *d } else { 0.0 });
+    }
+}
+
+/// `prev ← (δ·w) ⊙ [h > 0]`: the gradient through a layer `w` and the ReLU
+/// whose output was `h`, with `h`'s row `rows[r]` masking row `r` (`rows`
+/// `None`: row `r`). For a scalar head (`δ` one column) the product is
+/// rank one and is written straight into the masked result.
+pub fn backprop_relu(delta: Mat, w: Mat, h: Mat, rows: Option<&[i64]>, prev: Mat) {
+    if delta.cols != 1 {
+        gemm(1.0, delta, false, w, false, 0.0, prev);
+        return relu_mask(prev, h, rows);
+    }
+    assert!(w.rows == 1 && prev.rows == delta.rows && prev.cols == w.cols && h.cols == w.cols);
+    // SAFETY: one row of w, distinct from prev.
+    let w = unsafe { w.row(0) };
+    for r in 0..prev.rows {
+        let src = rows.map_or(r, |rows| rows[r] as usize);
+        assert!(src < h.rows);
+        // SAFETY: distinct tensors, rows in bounds.
+        let (p, h, d) = unsafe { (prev.row_mut(r), h.row(src), delta.row(r)[0]) };
+        for ((p, &h), &w) in p.iter_mut().zip(h).zip(w) {
+            *p = if h > 0.0 { d * w } else { 0.0 };
+        }
     }
 }
 

@@ -110,8 +110,9 @@ impl Mlp {
     /// Weight gradients go to their slots in `grads` (overwriting, or added
     /// to what is there with [`GradWrite::Accumulate`]); `None` skips them,
     /// as when an actor's loss goes through a critic it does not train.
-    /// Returns `∂L/∂input` when `input_grad` is set.
-    pub fn backward(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: bool) -> Option<Tensor> {
+    /// With `input_grad` `Some(c)`, returns `∂L/∂input` for the input
+    /// columns from `c` on (a critic's actor step wants the action's only).
+    pub fn backward(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: Option<usize>) -> Option<Tensor> {
         let n = self.layers.len();
         tape.deltas.resize_with(n, Tensor::new);
         let raw = kernels::applies(grad_output);
@@ -143,30 +144,22 @@ impl Mlp {
                     }
                 }
             }
-            if i == 0 && !input_grad {
+            if i == 0 && input_grad.is_none() {
                 return None;
             }
-            let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1]], &delta);
-            if raw {
-                kernels::gemm(1.0, Mat::of(&delta), false, Mat::of(&l.ws), false, 0.0, Mat::of(&prev));
-                if i > 0 {
-                    kernels::relu_mask(Mat::of(&prev), Mat::of(&tape.outputs[i - 1]), None);
-                }
-            } else {
-                let _ = delta.mm_out(&prev, &l.ws);
-                if i > 0 {
-                    let _ = tape.outputs[i - 1].threshold_backward_grad_input(&prev, &prev, 0.0);
-                }
-            }
+            let from = if i == 0 { input_grad.unwrap_or(0) } else { 0 };
+            let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1] - from as i64], &delta);
+            self.backpropagate_layer(tape, i, &delta, &prev, from, None);
             delta = prev;
         }
         Some(delta)
     }
 
     /// `∂L/∂input` of the samples `rows` of the pass on `tape`, from their
-    /// `grad_output` (`[rows, out]`), without weight gradients: the other
-    /// rows' gradients are zero and cost nothing.
-    pub fn backward_rows(&self, tape: &mut Tape, rows: &[i64], grad_output: &Tensor) -> Tensor {
+    /// `grad_output` (`[rows, out]`), for the input columns from `from` on,
+    /// without weight gradients: the other rows' gradients are zero and cost
+    /// nothing.
+    pub fn backward_rows(&self, tape: &mut Tape, rows: &[i64], grad_output: &Tensor, from: usize) -> Tensor {
         let (n, batch) = (rows.len() as i64, tape.input.size()[0]);
         tape.deltas.resize_with(self.layers.len(), Tensor::new);
         tape.gathered.resize_with(self.layers.len(), Tensor::new);
@@ -174,25 +167,45 @@ impl Mlp {
         let index = (!raw).then(|| Tensor::from_slice(rows).to_device(grad_output.device()));
         let mut delta = if raw { grad_output.contiguous() } else { grad_output.shallow_clone() };
         for i in (0..self.layers.len()).rev() {
-            let w = &self.layers[i].ws;
+            let from = if i == 0 { from } else { 0 };
             // The first `n` rows of batch-sized buffers, kept warm like the tape's outputs.
-            let prev = reuse(&mut tape.deltas[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
-            if raw {
-                kernels::gemm(1.0, Mat::of(&delta), false, Mat::of(w), false, 0.0, Mat::of(&prev));
-                if i > 0 {
-                    kernels::relu_mask(Mat::of(&prev), Mat::of(&tape.outputs[i - 1]), Some(rows));
-                }
-            } else {
-                let _ = delta.mm_out(&prev, w);
-                if i > 0 {
-                    let h = reuse(&mut tape.gathered[i], [batch, w.size()[1]], &delta).narrow(0, 0, n);
-                    let _ = tape.outputs[i - 1].index_select_out(&h, 0, index.as_ref().expect("the tensor path's index"));
-                    let _ = h.threshold_backward_grad_input(&prev, &prev, 0.0);
-                }
-            }
+            let prev = reuse(&mut tape.deltas[i], [batch, self.layers[i].ws.size()[1] - from as i64], &delta).narrow(0, 0, n);
+            self.backpropagate_layer(tape, i, &delta, &prev, from, Some((rows, index.as_ref())));
             delta = prev;
         }
         delta
+    }
+
+    /// `prev ← (δ·W_i[:, from..]) ⊙ [h_{i−1} > 0]` (no mask at the input),
+    /// where `δ`'s row `r` is the pass's row `rows[r]` when `rows` is given
+    /// (with the index as a tensor on the libtorch path).
+    fn backpropagate_layer(&self, tape: &mut Tape, i: usize, delta: &Tensor, prev: &Tensor, from: usize, rows: Option<(&[i64], Option<&Tensor>)>) {
+        let w = &self.layers[i].ws;
+        if kernels::applies(delta) {
+            let w = Mat::of(w);
+            let w = w.columns(from, w.cols - from);
+            if i == 0 {
+                kernels::gemm(1.0, Mat::of(delta), false, w, false, 0.0, Mat::of(prev));
+            } else {
+                // A rank-one δ·W (a scalar head) is written straight into the masked result.
+                let h = Mat::of(&tape.outputs[i - 1]);
+                kernels::backprop_relu(Mat::of(delta), w, h, rows.map(|r| r.0), Mat::of(prev));
+            }
+            return;
+        }
+        let w = if from > 0 { w.narrow(1, from as i64, w.size()[1] - from as i64) } else { w.shallow_clone() };
+        let _ = delta.mm_out(prev, &w);
+        if i > 0 {
+            let h = match rows {
+                None => tape.outputs[i - 1].shallow_clone(),
+                Some((_, index)) => {
+                    let h = reuse(&mut tape.gathered[i], [tape.input.size()[0], w.size()[1]], delta).narrow(0, 0, prev.size()[0]);
+                    let _ = tape.outputs[i - 1].index_select_out(&h, 0, index.expect("the libtorch path's index"));
+                    h
+                }
+            };
+            let _ = h.threshold_backward_grad_input(prev, prev, 0.0);
+        }
     }
 }
 
@@ -526,7 +539,7 @@ impl Critic {
 
     /// The critic step's backward pass: `∂L/∂θ` from `grad_q = ∂L/∂Q`.
     pub fn backward_weights(&self, tape: &mut Tape, grad_q: &Tensor, grads: &FlatParams) {
-        self.net.backward(tape, grad_q, Some((grads, GradWrite::Overwrite)), false);
+        self.net.backward(tape, grad_q, Some((grads, GradWrite::Overwrite)), None);
     }
 
     /// A regression step's gradient: `J = mse(Q(s, a), y)`, so
@@ -550,18 +563,14 @@ impl Critic {
     /// The actor step's backward pass: `∂L/∂a` from `grad_q`, computing no
     /// weight gradients (the actor step does not train the critic).
     pub fn backward_action(&self, tape: &mut Tape, grad_q: &Tensor) -> Tensor {
-        let dx = self.net.backward(tape, grad_q, None, true).expect("input gradient requested");
-        let width = dx.size()[1];
-        dx.narrow(1, self.obs_dim, width - self.obs_dim)
+        self.net.backward(tape, grad_q, None, Some(self.obs_dim as usize)).expect("input gradient requested")
     }
 
     /// [`Critic::backward_action`] for the samples `rows` only, each with
     /// `∂L/∂Q = grad_scale` (a scalar-output critic); `[rows, |A|]`.
     pub fn backward_action_rows(&self, tape: &mut Tape, rows: &[i64], grad_scale: f64) -> Tensor {
         let grad_q = Tensor::full([rows.len() as i64, 1], grad_scale, (Kind::Float, tape.input.device()));
-        let dx = self.net.backward_rows(tape, rows, &grad_q);
-        let width = dx.size()[1];
-        dx.narrow(1, self.obs_dim, width - self.obs_dim)
+        self.net.backward_rows(tape, rows, &grad_q, self.obs_dim as usize)
     }
 }
 
@@ -761,7 +770,7 @@ mod tests {
         let mut tape = Tape::default();
         let x = x.detach();
         let _ = mlp.forward_taped(&x, &mut tape);
-        let dx = mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), true).unwrap();
+        let dx = mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), Some(0)).unwrap();
         assert_close(&flat(&dx), &want_dx, 1e-5);
         let vars = vs.variables();
         for (n, w) in names.iter().zip(&want) {
@@ -769,11 +778,11 @@ mod tests {
         }
         // A second pass accumulates; an Overwrite pass starts again.
         let _ = mlp.forward_taped(&x, &mut tape);
-        mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Accumulate)), false);
+        mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Accumulate)), None);
         let doubled: Vec<f32> = want[2].iter().map(|g| 2.0 * g).collect();
         assert_close(&flat(&params.grad_of(&vars["l1.weight"])), &doubled, 1e-5);
         let _ = mlp.forward_taped(&x, &mut tape);
-        mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), false);
+        mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), None);
         assert_close(&flat(&params.grad_of(&vars["l1.weight"])), &want[2], 1e-5);
     }
 
@@ -793,11 +802,15 @@ mod tests {
                 let g = standard_normal(&[6, outputs], &mut rng, Device::Cpu);
                 let mut tape = Tape::default();
                 let y = mlp.forward_taped(&x, &mut tape).copy();
-                let dx = mlp.backward(&mut tape, &g, Some((&params, GradWrite::Overwrite)), true).unwrap().copy();
-                mlp.backward(&mut tape, &(&g * 0.5), Some((&params, GradWrite::Accumulate)), false);
+                let dx = mlp.backward(&mut tape, &g, Some((&params, GradWrite::Overwrite)), Some(0)).unwrap().copy();
+                mlp.backward(&mut tape, &(&g * 0.5), Some((&params, GradWrite::Accumulate)), None);
+                let dx_tail = mlp.backward(&mut tape, &g, None, Some(2)).unwrap().copy();
                 let rows = [4i64, 0, 2];
-                let dx_rows = mlp.backward_rows(&mut tape, &rows, &g.narrow(0, 0, 3)).copy();
-                [y, dx, params.grads.copy(), dx_rows]
+                let dx_rows = mlp.backward_rows(&mut tape, &rows, &g.narrow(0, 0, 3), 0).copy();
+                let dx_rows_tail = mlp.backward_rows(&mut tape, &rows, &g.narrow(0, 0, 3), 3).copy();
+                // Column tails are the whole gradient's tails.
+                assert_close(&flat(&dx_tail), &flat(&dx.narrow(1, 2, 3)), 1e-6);
+                [y, dx, params.grads.copy(), dx_rows, dx_rows_tail]
             };
             let ours = run();
             let reference = kernels::with_tensor_ops(run);

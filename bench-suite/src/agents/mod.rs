@@ -172,7 +172,7 @@ pub(crate) fn regulariser_step(
     let Some(loss) = regularisers::loss(config, &policy, window, rng) else { return 0.0 };
     let out = recorded.into_inner().expect("the regulariser evaluated the policy");
     let grad_out = grad(&loss, &out);
-    tch::no_grad(|| net.backward(tape.into_inner(), &grad_out, Some((params, GradWrite::Accumulate)), false));
+    tch::no_grad(|| net.backward(tape.into_inner(), &grad_out, Some((params, GradWrite::Accumulate)), None));
     f64::try_from(&loss).unwrap_or(f64::NAN)
 }
 
@@ -214,7 +214,7 @@ impl DeterministicActorStep {
         let grad_q = grad(&loss, &q);
         let grad_action = tch::no_grad(|| critic.backward_action(&mut self.critic, &grad_q));
         let grad_pre = vjp(&action, &grad_action, &pre);
-        tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), false));
+        tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), None));
         let reg = regulariser_step(regulariser, &policy.net, &|p| policy.head(p), &actor.params, window, rng, &mut self.regulariser);
         self.opt.step(&mut actor.params);
         (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)

@@ -262,7 +262,7 @@ impl Agent for Sac {
             let policy_loss = (&alpha * &pi.log_prob - q1_pi.minimum(&q2_pi)).mean(Kind::Float);
             let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &q1_pi.le_tensor(&q2_pi), -1.0 / batch);
             let grad_out = actor.policy_gradient(&pi, &grad_action, &(&alpha / batch));
-            actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), false);
+            actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
             (policy_loss, pi.log_prob)
         });
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
