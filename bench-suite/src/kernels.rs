@@ -134,33 +134,49 @@ pub fn gemm(alpha: f32, a: Mat, trans_a: bool, b: Mat, trans_b: bool, beta: f32,
     unsafe { sgemm_(&tb, &ta, &dims[0], &dims[1], &dims[2], &alpha, b.ptr, &dims[3], a.ptr, &dims[4], &beta, c.ptr, &dims[5]) }
 }
 
+/// Defines `fn $name` to run its body compiled for AVX-512 when the CPU has
+/// it and for the baseline otherwise: the loops below are bound by how many
+/// floats an instruction moves while their data sits in cache.
+macro_rules! multiversioned {
+    ($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $body:block) => {
+        $(#[$m])*
+        fn $name($($a: $t),*) {
+            #[inline(always)]
+            fn body($($a: $t),*) $body
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f")]
+            fn avx512($($a: $t),*) {
+                body($($a),*)
+            }
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F, checked just above.
+                return unsafe { avx512($($a),*) };
+            }
+            body($($a),*)
+        }
+    };
+}
+
 /// `x ← x + bias` on every row, then `max(x, 0)` when `relu`.
 pub fn add_bias(x: Mat, bias: &Tensor, relu: bool) {
     assert_eq!(bias.numel(), x.cols);
-    let b = Mat::slot(bias, 0, 1, x.cols);
-    // SAFETY: one row of `bias`, rows of `x`, distinct tensors.
-    let b = unsafe { b.row(0) };
-    for r in 0..x.rows {
-        let row = unsafe { x.row_mut(r) };
-        if relu {
-            row.iter_mut().zip(b).for_each(|(v, b)| *v = (*v + b).max(0.0));
-        } else {
-            row.iter_mut().zip(b).for_each(|(v, b)| *v += b);
-        }
-    }
+    // SAFETY: one row of `bias`, a tensor other than x's.
+    let b = unsafe { Mat::slot(bias, 0, 1, x.cols).row(0) };
+    add_bias_rows(x, b, relu);
 }
 
-/// `δ ← δ ⊙ [h > 0]`, with `h`'s row `rows[r]` masking `δ`'s row `r`
-/// (`rows` `None`: row `r`), the derivative of a ReLU whose output was `h`.
-fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
-    assert_eq!(delta.cols, h.cols);
-    for r in 0..delta.rows {
-        let src = rows.map_or(r, |rows| rows[r] as usize);
-        assert!(src < h.rows);
-        // SAFETY: distinct tensors, rows in bounds.
-        let (d, h) = unsafe { (delta.row_mut(r), h.row(src)) };
-        // A select, not a branch: it vectorises.
-        d.iter_mut().zip(h).for_each(|(d, &h)| *d = if h > 0.0 { *d } else { 0.0 });
+multiversioned! {
+    fn add_bias_rows(x: Mat, b: &[f32], relu: bool) {
+        for r in 0..x.rows {
+            // SAFETY: rows in bounds; nothing else writes x meanwhile.
+            let row = unsafe { x.row_mut(r) };
+            if relu {
+                row.iter_mut().zip(b).for_each(|(v, b)| *v = (*v + b).max(0.0));
+            } else {
+                row.iter_mut().zip(b).for_each(|(v, b)| *v += b);
+            }
+        }
     }
 }
 
@@ -169,20 +185,42 @@ fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
 /// `None`: row `r`). For a scalar head (`δ` one column) the product is
 /// rank one and is written straight into the masked result.
 pub fn backprop_relu(delta: Mat, w: Mat, h: Mat, rows: Option<&[i64]>, prev: Mat) {
+    assert!(prev.rows == delta.rows && prev.cols == w.cols && h.cols == w.cols);
+    for r in 0..prev.rows {
+        assert!(rows.map_or(r, |rows| rows[r] as usize) < h.rows);
+    }
     if delta.cols != 1 {
         gemm(1.0, delta, false, w, false, 0.0, prev);
         return relu_mask(prev, h, rows);
     }
-    assert!(w.rows == 1 && prev.rows == delta.rows && prev.cols == w.cols && h.cols == w.cols);
-    // SAFETY: one row of w, distinct from prev.
-    let w = unsafe { w.row(0) };
-    for r in 0..prev.rows {
-        let src = rows.map_or(r, |rows| rows[r] as usize);
-        assert!(src < h.rows);
-        // SAFETY: distinct tensors, rows in bounds.
-        let (p, h, d) = unsafe { (prev.row_mut(r), h.row(src), delta.row(r)[0]) };
-        for ((p, &h), &w) in p.iter_mut().zip(h).zip(w) {
-            *p = if h > 0.0 { d * w } else { 0.0 };
+    assert!(w.rows == 1);
+    // SAFETY: one row of w, a tensor other than prev's.
+    rank_one_relu(delta, unsafe { w.row(0) }, h, rows, prev);
+}
+
+multiversioned! {
+    /// `δ ← δ ⊙ [h > 0]`, `h`'s row `rows[r]` masking `δ`'s row `r`.
+    fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
+        for r in 0..delta.rows {
+            let src = rows.map_or(r, |rows| rows[r] as usize);
+            // SAFETY: distinct tensors, rows in bounds (checked by the caller).
+            let (d, h) = unsafe { (delta.row_mut(r), h.row(src)) };
+            // A select, not a branch: it vectorises.
+            d.iter_mut().zip(h).for_each(|(d, &h)| *d = if h > 0.0 { *d } else { 0.0 });
+        }
+    }
+}
+
+multiversioned! {
+    /// `prev[r] ← δ[r]·w ⊙ [h[rows[r]] > 0]` for a one-column `δ`.
+    fn rank_one_relu(delta: Mat, w: &[f32], h: Mat, rows: Option<&[i64]>, prev: Mat) {
+        for r in 0..prev.rows {
+            let src = rows.map_or(r, |rows| rows[r] as usize);
+            // SAFETY: distinct tensors, rows in bounds (checked by the caller).
+            let (p, h, d) = unsafe { (prev.row_mut(r), h.row(src), delta.row(r)[0]) };
+            for ((p, &h), &w) in p.iter_mut().zip(h).zip(w) {
+                *p = if h > 0.0 { d * w } else { 0.0 };
+            }
         }
     }
 }
@@ -196,9 +234,16 @@ pub fn column_sums(x: Mat, out: Mat, accumulate: bool) {
     if !accumulate {
         out.fill(0.0);
     }
-    for r in 0..x.rows {
-        let row = unsafe { x.row(r) };
-        out.iter_mut().zip(row).for_each(|(o, v)| *o += v);
+    add_rows(x, out);
+}
+
+multiversioned! {
+    fn add_rows(x: Mat, out: &mut [f32]) {
+        for r in 0..x.rows {
+            // SAFETY: rows in bounds; out is another tensor's.
+            let row = unsafe { x.row(r) };
+            out.iter_mut().zip(row).for_each(|(o, v)| *o += v);
+        }
     }
 }
 
@@ -245,6 +290,10 @@ mod tests {
         assert_eq!(Vec::<f32>::try_from(x.flatten(0, -1)).unwrap(), [1.5, 0.0, 1.0, 0.75]);
         let d = Tensor::from_slice(&[3.0f32, 4.0]).reshape([1, 2]);
         relu_mask(Mat::of(&d), Mat::of(&x), Some(&[0]));
+        let w = Tensor::from_slice(&[2.0f32, 3.0]).reshape([1, 2]);
+        let prev = Tensor::zeros([1, 2], (Kind::Float, Device::Cpu));
+        backprop_relu(Mat::of(&Tensor::from_slice(&[-1.0f32]).reshape([1, 1])), Mat::of(&w), Mat::of(&x), Some(&[1]), Mat::of(&prev));
+        assert_eq!(Vec::<f32>::try_from(prev.flatten(0, -1)).unwrap(), [-2.0, -3.0]);
         assert_eq!(Vec::<f32>::try_from(d.flatten(0, -1)).unwrap(), [3.0, 0.0]);
         let sums = Tensor::from_slice(&[10.0f32, 10.0]);
         column_sums(Mat::of(&x), Mat::slot(&sums, 0, 1, 2), true);
