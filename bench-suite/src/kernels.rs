@@ -247,6 +247,15 @@ multiversioned! {
     }
 }
 
+/// A new `rows × cols` `f32` CPU tensor holding `values`, row-major.
+pub fn from_values(values: &[f32], rows: usize, cols: usize) -> Tensor {
+    assert_eq!(values.len(), rows * cols);
+    let t = Tensor::empty([rows as i64, cols as i64], (Kind::Float, Device::Cpu));
+    // SAFETY: a fresh contiguous tensor of exactly values.len() floats.
+    unsafe { std::slice::from_raw_parts_mut(t.data_ptr() as *mut f32, values.len()) }.copy_from_slice(values);
+    t
+}
+
 /// Row `rows[r]` of `dst` ← row `r` of `src`.
 pub fn scatter_rows(dst: Mat, rows: &[i64], src: Mat) {
     assert!(dst.cols == src.cols && rows.len() == src.rows);

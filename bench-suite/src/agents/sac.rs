@@ -12,7 +12,10 @@
 use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn};
 
+use rand::Rng;
+
 use super::{Agent, PhaseTimer, UpdateStats, regulariser_step};
+use crate::kernels;
 use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, obs_tensor, standard_normal};
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
@@ -67,6 +70,9 @@ struct Actor {
     net: Mlp,
     act_dim: i64,
     bounds: ActionScale,
+    /// The bounds' half-ranges and centres as values, for the CPU's loop.
+    scale: Vec<f32>,
+    centre: Vec<f32>,
 }
 
 /// A reparameterised draw `a = tanh(μ + σ·ε)` (scaled to the bounds) and the
@@ -76,13 +82,29 @@ struct SquashedSample {
     action: Tensor,
     /// `log π(a|s)` with the tanh correction, `[B, 1]`.
     log_prob: Tensor,
-    /// `tanh` of the raw log-std output, `ℓ`.
-    log_std_unit: Tensor,
-    std: Tensor,
-    eps: Tensor,
-    /// `y = tanh(μ + σε)`.
-    y: Tensor,
+    parts: DrawParts,
 }
+
+/// What the gradient needs of a draw: `ℓ = tanh(raw log σ)`, `σ`, `ε` and
+/// `y = tanh(μ + σε)`.
+enum DrawParts {
+    /// As tensors, from libtorch's operators.
+    Tensors { log_std_unit: Tensor, std: Tensor, eps: Tensor, y: Tensor },
+    /// As `[ℓ, σ, ε, y]` per sample and action dimension, row-major, from the
+    /// CPU's one loop.
+    Values(Vec<[f32; 4]>),
+}
+
+/// `tanh x = sign(x)·(1 − 2/(e^{2|x|} + 1))`: libm's `tanhf` goes through
+/// `expm1f` and costs several times `expf`. Taken on `|x|`, the subtraction
+/// rounds like a correctly rounded `tanh` near ±1, where `log(1 − y²)` is
+/// sensitive; near 0 it is within 10⁻⁷ absolute.
+fn tanh(x: f32) -> f32 {
+    (1.0 - 2.0 / ((2.0 * x.abs()).exp() + 1.0)).copysign(x)
+}
+
+/// `k = (LOG_STD_MAX − LOG_STD_MIN)/2`, the slope of `log σ` in `ℓ`.
+const LOG_STD_SLOPE: f64 = 0.5 * (LOG_STD_MAX - LOG_STD_MIN);
 
 impl Actor {
     /// `(μ, ℓ = tanh(raw log σ))` from the network's output.
@@ -91,9 +113,9 @@ impl Actor {
         (parts[0].shallow_clone(), parts[1].tanh())
     }
 
-    /// `log σ = LOG_STD_MIN + (ℓ + 1)·k`, `k = (LOG_STD_MAX − LOG_STD_MIN)/2`.
+    /// `log σ = LOG_STD_MIN + (ℓ + 1)·k`.
     fn log_std(log_std_unit: &Tensor) -> Tensor {
-        (log_std_unit + 1.0) * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) + LOG_STD_MIN
+        (log_std_unit + 1.0) * LOG_STD_SLOPE + LOG_STD_MIN
     }
 
     /// The deterministic action `tanh(μ)` in environment units.
@@ -105,6 +127,9 @@ impl Actor {
     /// A reparameterised sample and its log-probability:
     /// `log π = Σ_j [−ε²/2 − log σ − log(2π)/2 − log((1 − y²)·scale + 10⁻⁶)]`.
     fn sample(&self, out: &Tensor, rng: &mut RunRng) -> SquashedSample {
+        if kernels::applies(out) {
+            return self.sample_in_one_loop(out, rng);
+        }
         let (mean, log_std_unit) = self.split_output(out);
         let log_std = Self::log_std(&log_std_unit);
         let std = log_std.exp();
@@ -114,7 +139,7 @@ impl Actor {
         let log_normal = eps.square() * -0.5 - &log_std - 0.5 * (2.0 * std::f64::consts::PI).ln();
         let squash_jacobian: Tensor = (y.square() * -1.0 + 1.0) * &self.bounds.scale + 1e-6;
         let log_prob = (log_normal - squash_jacobian.log()).sum_dim_intlist(-1, true, Kind::Float);
-        SquashedSample { action, log_prob, log_std_unit, std, eps, y }
+        SquashedSample { action, log_prob, parts: DrawParts::Tensors { log_std_unit, std, eps, y } }
     }
 
     /// `∂J/∂out` for `J = mean_B[α·log π − Q]`, given `grad_action = ∂J/∂a`
@@ -122,14 +147,65 @@ impl Actor {
     /// `∂J/∂y = ∂J/∂a·scale + (α/B)·2y·scale/D`, `∂J/∂μ = ∂J/∂y·(1 − y²)`,
     /// `∂J/∂log σ = ∂J/∂μ·σε − α/B`, `∂J/∂raw = ∂J/∂log σ·k·(1 − ℓ²)`.
     fn policy_gradient(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: &Tensor) -> Tensor {
+        let DrawParts::Tensors { log_std_unit, std, eps, y } = &s.parts else {
+            return self.policy_gradient_in_one_loop(s, grad_action, alpha_over_b);
+        };
         let scale = &self.bounds.scale;
-        let one_minus_y2 = s.y.square() * -1.0 + 1.0;
+        let one_minus_y2 = y.square() * -1.0 + 1.0;
         let d = &one_minus_y2 * scale + 1e-6;
-        let grad_y = grad_action * scale + alpha_over_b * 2.0 * &s.y * scale / d;
+        let grad_y = grad_action * scale + alpha_over_b * 2.0 * y * scale / d;
         let grad_mean = grad_y * one_minus_y2;
-        let grad_log_std = &grad_mean * &s.std * &s.eps - alpha_over_b;
-        let grad_raw = grad_log_std * (0.5 * (LOG_STD_MAX - LOG_STD_MIN)) * (s.log_std_unit.square() * -1.0 + 1.0);
+        let grad_log_std = &grad_mean * std * eps - alpha_over_b;
+        let grad_raw = grad_log_std * LOG_STD_SLOPE * (log_std_unit.square() * -1.0 + 1.0);
         Tensor::cat(&[grad_mean, grad_raw], -1)
+    }
+}
+
+/// On the CPU, [`Actor::sample`] and [`Actor::policy_gradient`] as one loop
+/// each over the `B × |A|` elements: the same formulas, in the same `f32`,
+/// with the noise drawn in the same order, instead of some twenty libtorch
+/// operators on `[B, |A|]` tensors.
+impl Actor {
+    fn sample_in_one_loop(&self, out: &Tensor, rng: &mut RunRng) -> SquashedSample {
+        let a = self.act_dim as usize;
+        let out = Vec::<f32>::try_from(out.flatten(0, -1)).expect("an f32 tensor");
+        let rows = out.len() / (2 * a);
+        let (k, min, half_ln_2pi) = (LOG_STD_SLOPE as f32, LOG_STD_MIN as f32, (0.5 * (2.0 * std::f64::consts::PI).ln()) as f32);
+        let (mut action, mut log_prob, mut parts) = (vec![0.0f32; rows * a], vec![0.0f32; rows], Vec::with_capacity(rows * a));
+        for r in 0..rows {
+            let (mean, raw) = out[r * 2 * a..(r + 1) * 2 * a].split_at(a);
+            for j in 0..a {
+                let log_std_unit = tanh(raw[j]);
+                let log_std = (log_std_unit + 1.0) * k + min;
+                let std = log_std.exp();
+                let eps: f32 = rng.sample(rand_distr::StandardNormal);
+                let y = tanh(mean[j] + std * eps);
+                action[r * a + j] = y * self.scale[j] + self.centre[j];
+                log_prob[r] += eps * eps * -0.5 - log_std - half_ln_2pi - ((1.0 - y * y) * self.scale[j] + 1e-6).ln();
+                parts.push([log_std_unit, std, eps, y]);
+            }
+        }
+        SquashedSample { action: kernels::from_values(&action, rows, a), log_prob: kernels::from_values(&log_prob, rows, 1), parts: DrawParts::Values(parts) }
+    }
+
+    fn policy_gradient_in_one_loop(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: &Tensor) -> Tensor {
+        let DrawParts::Values(parts) = &s.parts else { unreachable!("called for a draw made in one loop") };
+        let a = self.act_dim as usize;
+        let grad_action = Vec::<f32>::try_from(grad_action.flatten(0, -1)).expect("an f32 tensor");
+        let alpha_over_b = f64::try_from(alpha_over_b).expect("a scalar") as f32;
+        let rows = parts.len() / a;
+        let mut grad = vec![0.0f32; rows * 2 * a];
+        for (i, &[log_std_unit, std, eps, y]) in parts.iter().enumerate() {
+            let (r, j, scale) = (i / a, i % a, self.scale[i % a]);
+            let one_minus_y2 = 1.0 - y * y;
+            let d = one_minus_y2 * scale + 1e-6;
+            let grad_y = grad_action[i] * scale + alpha_over_b * 2.0 * y * scale / d;
+            let grad_mean = grad_y * one_minus_y2;
+            let grad_log_std = grad_mean * std * eps - alpha_over_b;
+            grad[r * 2 * a + j] = grad_mean;
+            grad[r * 2 * a + a + j] = grad_log_std * LOG_STD_SLOPE as f32 * (1.0 - log_std_unit * log_std_unit);
+        }
+        kernels::from_values(&grad, rows, 2 * a)
     }
 }
 
@@ -180,6 +256,8 @@ impl Sac {
             net: Mlp::new(&actor_vs.root(), obs_dim, &config.hidden, 2 * act_dim, rng),
             act_dim,
             bounds: ActionScale::new(low, high, device),
+            scale: low.iter().zip(high).map(|(l, h)| ((h - l) / 2.0) as f32).collect(),
+            centre: low.iter().zip(high).map(|(l, h)| ((h + l) / 2.0) as f32).collect(),
         };
         let actor_params = FlatParams::adopt(&mut actor_vs);
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, obs_dim, act_dim, &config.hidden, rng))?;
@@ -327,14 +405,50 @@ mod tests {
         let n_smaller = i64::try_from(smaller.sum(Kind::Int64)).unwrap();
         assert!(0 < n_smaller && n_smaller < 32, "both critics should be the minimum somewhere: {n_smaller}");
 
-        let out = leaf(&out);
-        let pi = a.actor.sample(&out, &mut run_rng(1, 1));
-        let (q1, q2) = a.critic.online.forward(&obs, &pi.action);
-        let loss = (pi.log_prob * alpha - q1.minimum(&q2)).mean(Kind::Float);
-        let want = Tensor::run_backward(&[&loss], &[&out], false, false).remove(0);
+        // Autograd through libtorch's operators (the CPU loop records no graph).
+        let want = crate::kernels::with_tensor_ops(|| {
+            let out = leaf(&out);
+            let pi = a.actor.sample(&out, &mut run_rng(1, 1));
+            let (q1, q2) = a.critic.online.forward(&obs, &pi.action);
+            let loss = (pi.log_prob * alpha - q1.minimum(&q2)).mean(Kind::Float);
+            Tensor::run_backward(&[&loss], &[&out], false, false).remove(0)
+        });
         let err = f64::try_from((&ours - &want).abs().max()).unwrap();
         let scale = f64::try_from(want.abs().max()).unwrap();
         assert!(err < 1e-5 * scale.max(1.0), "max |Δ| {err} (gradient scale {scale})");
+    }
+
+    #[test]
+    fn tanh_by_exp_matches_libm() {
+        for i in -20_000..=20_000 {
+            let x = i as f32 * 1e-3;
+            let (ours, libm) = (tanh(x), x.tanh());
+            assert!((ours - libm).abs() <= 1.2e-7, "tanh({x}): {ours} vs {libm}");
+            // Where 1 − y² matters, within one unit in the last place.
+            if x.abs() > 3.0 {
+                assert!((1.0 - ours * ours - (1.0 - libm * libm)).abs() <= 1.2e-7, "1 − tanh²({x})");
+            }
+        }
+    }
+
+    #[test]
+    fn the_cpu_loop_draws_and_differentiates_like_the_tensor_ops() {
+        let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };
+        let a = Sac::new(cfg, RegulariserConfig::Vanilla, 3, &[-1.5, -0.5], &[1.5, 2.0], Device::Cpu, &mut run_rng(5, 1)).unwrap();
+        let out = crate::nn::standard_normal(&[32, 4], &mut run_rng(2, 0), Device::Cpu) * 2.0;
+        let grad_action = crate::nn::standard_normal(&[32, 2], &mut run_rng(3, 0), Device::Cpu);
+        let run = || {
+            let s = a.actor.sample(&out, &mut run_rng(1, 1));
+            let g = a.actor.policy_gradient(&s, &grad_action, &Tensor::from(0.3 / 32.0));
+            [s.action, s.log_prob, g]
+        };
+        let (ours, reference) = (run(), crate::kernels::with_tensor_ops(run));
+        assert!(matches!(a.actor.sample(&out, &mut run_rng(1, 1)).parts, DrawParts::Values(_)));
+        for (x, y) in ours.iter().zip(&reference) {
+            assert_eq!(x.size(), y.size());
+            let err = f64::try_from((x - y).abs().max()).unwrap();
+            assert!(err < 1e-5 * (1.0 + f64::try_from(y.abs().max()).unwrap()), "max |Δ| {err}");
+        }
     }
 
     #[test]
