@@ -224,7 +224,7 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
     let (ta, tc) = pass_seconds(&spec_for(AlgorithmConfig::Sac(SacConfig::default())));
     let phase_floor = |p: &str| match p {
         "Bellman target (no grad)" => Some(ta + 2.0 * tc),
-        "critic step" => Some(6.0 * tc),
+        "critic step (target update included)" => Some(6.0 * tc),
         "actor step (regulariser included)" => Some(3.0 * ta + 3.0 * tc),
         _ => None,
     };

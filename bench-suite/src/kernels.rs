@@ -180,6 +180,42 @@ multiversioned! {
     }
 }
 
+/// A hidden layer's bias and ReLU with the scalar head after it, in one
+/// pass: `x ← max(x + bias, 0)` row by row, and while the row is in
+/// registers `q[r] ← x[r]·w + b` (`w` the head's one row, `b` its bias).
+pub fn add_bias_relu_then_head(x: Mat, bias: &Tensor, head_w: &Tensor, head_b: &Tensor, q: Mat) {
+    assert!(bias.numel() == x.cols && head_w.numel() == x.cols && head_b.numel() == 1 && q.rows == x.rows && q.cols == 1);
+    // SAFETY: single rows of tensors other than x's and q's.
+    let (b, w, hb) = unsafe { (Mat::slot(bias, 0, 1, x.cols).row(0), Mat::slot(head_w, 0, 1, x.cols).row(0), Mat::slot(head_b, 0, 1, 1).row(0)[0]) };
+    bias_relu_dot_rows(x, b, w, hb, q);
+}
+
+multiversioned! {
+    fn bias_relu_dot_rows(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
+        const LANES: usize = 16;
+        for r in 0..x.rows {
+            // SAFETY: rows in bounds; x and q are distinct tensors.
+            let (row, q) = unsafe { (x.row_mut(r), q.row_mut(r)) };
+            // Sixteen partial sums, so that the dot product vectorises.
+            let mut acc = [0.0f32; LANES];
+            let split = row.len() - row.len() % LANES;
+            let (head, tail) = row.split_at_mut(split);
+            for ((v, b), w) in head.chunks_exact_mut(LANES).zip(b.chunks_exact(LANES)).zip(w.chunks_exact(LANES)) {
+                for k in 0..LANES {
+                    v[k] = (v[k] + b[k]).max(0.0);
+                    acc[k] += v[k] * w[k];
+                }
+            }
+            let mut sum: f32 = acc.iter().sum();
+            for ((v, b), w) in tail.iter_mut().zip(&b[split..]).zip(&w[split..]) {
+                *v = (*v + b).max(0.0);
+                sum += *v * w;
+            }
+            q[0] = sum + hb;
+        }
+    }
+}
+
 /// `prev ← (δ·w) ⊙ [h > 0]`: the gradient through a layer `w` and the ReLU
 /// whose output was `h`, with `h`'s row `rows[r]` masking row `r` (`rows`
 /// `None`: row `r`). For a scalar head (`δ` one column) the product is

@@ -90,8 +90,18 @@ impl Mlp {
             let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
             let bias = l.bs.as_ref().expect("Mlp layers have biases");
             if raw {
+                if i == last && last > 0 && l.ws.size()[0] == 1 {
+                    continue; // written with the layer before it
+                }
                 kernels::gemm(1.0, Mat::of(input), false, Mat::of(&l.ws), true, 0.0, Mat::of(&out));
-                kernels::add_bias(Mat::of(&out), bias, i < last);
+                let head = &self.layers[last];
+                if i + 1 == last && head.ws.size()[0] == 1 {
+                    // A scalar head (a critic's) costs a pass over this layer's output: fold it into the ReLU's.
+                    let q = reuse(&mut tape.outputs[last], [batch, 1], x);
+                    kernels::add_bias_relu_then_head(Mat::of(&out), bias, &head.ws, head.bs.as_ref().expect("Mlp layers have biases"), Mat::of(&q));
+                } else {
+                    kernels::add_bias(Mat::of(&out), bias, i < last);
+                }
                 continue;
             }
             let _ = bias.addmm_out(&out, input, &l.ws.tr());
@@ -345,6 +355,16 @@ impl Adam {
 
     /// One step from the gradients in `params.grads`.
     pub fn step(&mut self, params: &mut FlatParams) {
+        self.step_tracking(params, None);
+    }
+
+    /// One step, then `target ← τ·θ + (1 − τ)·target` (Polyak averaging)
+    /// in the same pass over memory: [`WithTarget::step_and_soft_update`].
+    pub fn step_and_track(&mut self, params: &mut FlatParams, target: &mut FlatParams, tau: f64) {
+        self.step_tracking(params, Some((target, tau)));
+    }
+
+    fn step_tracking(&mut self, params: &mut FlatParams, target: Option<(&mut FlatParams, f64)>) {
         self.t += 1;
         let bc1 = 1.0 - self.beta1.powi(self.t);
         let bc2_sqrt = (1.0 - self.beta2.powi(self.t)).sqrt();
@@ -354,42 +374,41 @@ impl Adam {
                 let _ = params.grads.g_add_(&(&params.values * self.weight_decay));
             }
             if params.values.device() == Device::Cpu {
-                self.step_cpu(params, step_size, bc2_sqrt);
-            } else {
-                let _ = self.m.lerp_(&params.grads, 1.0 - self.beta1);
-                let _ = self.v.g_mul_scalar_(self.beta2).addcmul_(&(&params.grads * (1.0 - self.beta2)), &params.grads);
-                let denom = self.v.sqrt() / bc2_sqrt + self.eps;
-                let _ = params.values.addcdiv_(&(&self.m * -step_size), &denom);
+                return self.step_cpu(params, step_size, bc2_sqrt, target);
+            }
+            let _ = self.m.lerp_(&params.grads, 1.0 - self.beta1);
+            let _ = self.v.g_mul_scalar_(self.beta2).addcmul_(&(&params.grads * (1.0 - self.beta2)), &params.grads);
+            let denom = self.v.sqrt() / bc2_sqrt + self.eps;
+            let _ = params.values.addcdiv_(&(&self.m * -step_size), &denom);
+            if let Some((target, tau)) = target {
+                let _ = target.values.lerp_(&params.values, tau);
             }
         });
     }
 
-    /// The same update in one pass over the four buffers (a CPU's Adam is
-    /// bound by memory traffic; libtorch's takes six passes).
-    fn step_cpu(&mut self, params: &mut FlatParams, step_size: f64, bc2_sqrt: f64) {
+    /// The same update in one pass over the four buffers (five with a
+    /// target): a CPU's Adam is bound by memory traffic, and libtorch's takes
+    /// six passes.
+    fn step_cpu(&mut self, params: &mut FlatParams, step_size: f64, bc2_sqrt: f64, target: Option<(&mut FlatParams, f64)>) {
         let n = params.values.numel();
-        let buffers = [&params.values, &params.grads, &self.m, &self.v];
-        assert!(buffers.iter().all(|t| t.kind() == Kind::Float && t.is_contiguous() && t.numel() == n));
-        // SAFETY: the four tensors are distinct contiguous f32 CPU buffers of
-        // `n` elements that this optimiser and `params` own; nothing else
-        // reads or writes them during the loop.
-        let (p, g, m, v) = unsafe {
-            (
-                std::slice::from_raw_parts_mut(params.values.data_ptr() as *mut f32, n),
-                std::slice::from_raw_parts(params.grads.data_ptr() as *const f32, n),
-                std::slice::from_raw_parts_mut(self.m.data_ptr() as *mut f32, n),
-                std::slice::from_raw_parts_mut(self.v.data_ptr() as *mut f32, n),
-            )
-        };
+        let mut buffers = vec![&params.values, &params.grads, &self.m, &self.v];
+        buffers.extend(target.as_ref().map(|t| &t.0.values));
+        assert!(buffers.iter().all(|t| t.kind() == Kind::Float && t.device() == Device::Cpu && t.is_contiguous() && t.numel() == n));
+        // SAFETY: the buffers are distinct contiguous f32 CPU buffers of `n`
+        // elements that this optimiser, `params` and `target` own; nothing
+        // else reads or writes them during the loop.
+        let slice = |t: &Tensor| unsafe { std::slice::from_raw_parts_mut(t.data_ptr() as *mut f32, n) };
+        let (p, g, m, v) = (slice(&params.values), &*slice(&params.grads), slice(&self.m), slice(&self.v));
+        let target = target.map(|(t, tau)| (slice(&t.values), tau as f32));
         let k = AdamConstants { b1: self.beta1 as f32, b2: self.beta2 as f32, step_size: step_size as f32, inv_bc2_sqrt: (1.0 / bc2_sqrt) as f32, eps: self.eps as f32 };
         // The loop is bound by its square roots and divisions: built for the
         // baseline x86-64 it runs them 4 wide, with AVX-512 16 wide.
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU has AVX-512F, checked just above.
-            return unsafe { adam_loop_avx512(p, g, m, v, k) };
+            return unsafe { adam_loop_avx512(p, g, m, v, k, target) };
         }
-        adam_loop(p, g, m, v, k);
+        adam_loop(p, g, m, v, k, target);
     }
 }
 
@@ -403,18 +422,29 @@ struct AdamConstants {
 }
 
 #[inline(always)]
-fn adam_loop(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants) {
-    for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
-        *m = k.b1 * *m + (1.0 - k.b1) * g;
-        *v = k.b2 * *v + (1.0 - k.b2) * g * g;
-        *p -= k.step_size * *m / (v.sqrt() * k.inv_bc2_sqrt + k.eps);
+fn adam_element(p: &mut f32, g: f32, m: &mut f32, v: &mut f32, k: AdamConstants) {
+    *m = k.b1 * *m + (1.0 - k.b1) * g;
+    *v = k.b2 * *v + (1.0 - k.b2) * g * g;
+    *p -= k.step_size * *m / (v.sqrt() * k.inv_bc2_sqrt + k.eps);
+}
+
+#[inline(always)]
+fn adam_loop(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants, target: Option<(&mut [f32], f32)>) {
+    let params = p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut());
+    match target {
+        None => params.for_each(|(((p, &g), m), v)| adam_element(p, g, m, v, k)),
+        // libtorch's lerp for τ < 0.5: t + τ(θ − t).
+        Some((target, tau)) => params.zip(target.iter_mut()).for_each(|((((p, &g), m), v), t)| {
+            adam_element(p, g, m, v, k);
+            *t += tau * (*p - *t);
+        }),
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn adam_loop_avx512(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants) {
-    adam_loop(p, g, m, v, k);
+fn adam_loop_avx512(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants, target: Option<(&mut [f32], f32)>) {
+    adam_loop(p, g, m, v, k, target);
 }
 
 fn uniform(shape: &[i64], bound: f64, rng: &mut RunRng) -> Tensor {
@@ -676,6 +706,13 @@ impl<N> WithTarget<N> {
         Ok(Self { online, vs, params, target, target_vs, target_params })
     }
 
+    /// `opt`'s step on the online network, then [`WithTarget::soft_update`],
+    /// in one pass over memory: for a network that does not change again
+    /// before its target is next read, the same as updating the target later.
+    pub fn step_and_soft_update(&mut self, opt: &mut Adam, tau: f64) {
+        opt.step_and_track(&mut self.params, &mut self.target_params, tau);
+    }
+
     /// `target ← τ·online + (1 − τ)·target`, one pass over the flat buffers.
     pub fn soft_update(&mut self, tau: f64) {
         tch::no_grad(|| {
@@ -791,11 +828,12 @@ mod tests {
         // The same passes through BLAS and the loops of `kernels`, and through
         // libtorch's operators (the path CUDA takes): outputs, weight
         // gradients (overwritten, then accumulated) and input gradients,
-        // whole-batch and row-subset, for a vector and a scalar head.
+        // whole-batch and row-subset, for a vector and a scalar head (20 wide
+        // before it: the fused head's sixteen lanes and a tail).
         for outputs in [3, 1] {
             let run = || {
                 let mut vs = nn::VarStore::new(Device::Cpu);
-                let mlp = Mlp::new(&vs.root(), 5, &[8, 7], outputs, &mut run_rng(3, 0));
+                let mlp = Mlp::new(&vs.root(), 5, &[8, 20], outputs, &mut run_rng(3, 0));
                 let params = FlatParams::adopt(&mut vs);
                 let mut rng = run_rng(4, 0);
                 let x = standard_normal(&[6, 5], &mut rng, Device::Cpu) * 2.0;
@@ -819,6 +857,24 @@ mod tests {
                 assert_close(&flat(a), &flat(b), 1e-5);
             }
         }
+    }
+
+    #[test]
+    fn a_step_with_its_soft_update_is_the_step_then_the_soft_update() {
+        let build = || WithTarget::new(Device::Cpu, &mut run_rng(2, 0), |vs, rng| Mlp::new(&vs.root(), 3, &[17], 2, rng)).unwrap();
+        let (mut apart, mut fused) = (build(), build());
+        let (mut opt_apart, mut opt_fused) = (Adam::new(&apart.params, 1e-2), Adam::new(&fused.params, 1e-2));
+        for step in 1..=3 {
+            for net in [&mut apart, &mut fused] {
+                tch::no_grad(|| net.params.grads.copy_(&(Tensor::arange(net.params.grads.numel() as i64, (Kind::Float, Device::Cpu)) * (0.7 * step as f64)).sin()));
+            }
+            opt_apart.step(&mut apart.params);
+            apart.soft_update(0.1);
+            fused.step_and_soft_update(&mut opt_fused, 0.1);
+        }
+        assert_close(&flat(&fused.params.values), &flat(&apart.params.values), 1e-7);
+        assert_close(&flat(&fused.target_params.values), &flat(&apart.target_params.values), 1e-6);
+        assert_ne!(flat(&fused.target_params.values), flat(&fused.params.values));
     }
 
     #[test]

@@ -323,8 +323,10 @@ impl Agent for Sac {
 
         // Critic step: J_Q = mse(Q₁, y) + mse(Q₂, y).
         let qf_loss = critic.online.mse_backward(&mut tapes.critics[0], &b.obs, &b.actions, &next_q_value, &critic.params);
-        self.critic_opt.step(&mut self.critic.params);
-        self.timer.lap("critic step");
+        // The targets' Polyak update, θ̄ ← τθ + (1 − τ)θ̄, rides on Adam's pass:
+        // the critics do not change again in this update.
+        self.critic.step_and_soft_update(&mut self.critic_opt, c.tau);
+        self.timer.lap("critic step (target update included)");
 
         // Policy step: J_π = E[α·log π(a|s) − min_k Q_k(s, a)], a = tanh(μ + σε).
         // The critics give ∂J/∂a (no weight gradients: the step does not
@@ -359,8 +361,6 @@ impl Agent for Sac {
         }
         self.timer.lap("temperature step");
 
-        self.critic.soft_update(c.tau);
-        self.timer.lap("target update");
         let policy_loss = f64::try_from(&policy_loss).unwrap_or(f64::NAN);
         let stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), actor_loss: policy_loss + regulariser_loss, regulariser_loss };
         self.timer.lap("loss read-back");
