@@ -146,14 +146,14 @@ impl Actor {
     /// (the critics' part) and `alpha_over_b = α/B`. With `D = (1 − y²)·scale + 10⁻⁶`:
     /// `∂J/∂y = ∂J/∂a·scale + (α/B)·2y·scale/D`, `∂J/∂μ = ∂J/∂y·(1 − y²)`,
     /// `∂J/∂log σ = ∂J/∂μ·σε − α/B`, `∂J/∂raw = ∂J/∂log σ·k·(1 − ℓ²)`.
-    fn policy_gradient(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: &Tensor) -> Tensor {
+    fn policy_gradient(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: f64) -> Tensor {
         let DrawParts::Tensors { log_std_unit, std, eps, y } = &s.parts else {
             return self.policy_gradient_in_one_loop(s, grad_action, alpha_over_b);
         };
         let scale = &self.bounds.scale;
         let one_minus_y2 = y.square() * -1.0 + 1.0;
         let d = &one_minus_y2 * scale + 1e-6;
-        let grad_y = grad_action * scale + alpha_over_b * 2.0 * y * scale / d;
+        let grad_y = grad_action * scale + y * (alpha_over_b * 2.0) * scale / d;
         let grad_mean = grad_y * one_minus_y2;
         let grad_log_std = &grad_mean * std * eps - alpha_over_b;
         let grad_raw = grad_log_std * LOG_STD_SLOPE * (log_std_unit.square() * -1.0 + 1.0);
@@ -188,18 +188,18 @@ impl Actor {
         SquashedSample { action: kernels::from_values(&action, rows, a), log_prob: kernels::from_values(&log_prob, rows, 1), parts: DrawParts::Values(parts) }
     }
 
-    fn policy_gradient_in_one_loop(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: &Tensor) -> Tensor {
+    fn policy_gradient_in_one_loop(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: f64) -> Tensor {
         let DrawParts::Values(parts) = &s.parts else { unreachable!("called for a draw made in one loop") };
         let a = self.act_dim as usize;
         let grad_action = Vec::<f32>::try_from(grad_action.flatten(0, -1)).expect("an f32 tensor");
-        let alpha_over_b = f64::try_from(alpha_over_b).expect("a scalar") as f32;
+        let alpha_over_b = alpha_over_b as f32;
         let rows = parts.len() / a;
         let mut grad = vec![0.0f32; rows * 2 * a];
         for (i, &[log_std_unit, std, eps, y]) in parts.iter().enumerate() {
             let (r, j, scale) = (i / a, i % a, self.scale[i % a]);
             let one_minus_y2 = 1.0 - y * y;
             let d = one_minus_y2 * scale + 1e-6;
-            let grad_y = grad_action[i] * scale + alpha_over_b * 2.0 * y * scale / d;
+            let grad_y = grad_action[i] * scale + y * (alpha_over_b * 2.0) * scale / d;
             let grad_mean = grad_y * one_minus_y2;
             let grad_log_std = grad_mean * std * eps - alpha_over_b;
             grad[r * 2 * a + j] = grad_mean;
@@ -285,8 +285,9 @@ impl Sac {
         })
     }
 
-    fn alpha(&self) -> Tensor {
-        self.log_alpha.values.exp()
+    /// `α = exp(log α)`.
+    fn alpha(&self) -> f64 {
+        f64::try_from(&self.log_alpha.values).expect("one value").exp()
     }
 
     /// The actor's variables (for checkpoints and tests).
@@ -316,7 +317,7 @@ impl Agent for Sac {
         let next_q_value = tch::no_grad(|| {
             let next = actor.sample(&actor.net.forward_taped(&b.next_obs, &mut tapes.actor), rng);
             let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next.action, &mut tapes.critics);
-            let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - &alpha * next.log_prob;
+            let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - next.log_prob * alpha;
             &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
         });
         self.timer.lap("Bellman target (no grad)");
@@ -339,9 +340,9 @@ impl Agent for Sac {
             let out = actor.net.forward_taped(&b.obs, &mut tapes.actor);
             let pi = actor.sample(&out, rng);
             let (q1_pi, q2_pi) = critic.online.forward_taped(&b.obs, &pi.action, &mut tapes.critics);
-            let policy_loss = (&alpha * &pi.log_prob - q1_pi.minimum(&q2_pi)).mean(Kind::Float);
+            let policy_loss = (&pi.log_prob * alpha - q1_pi.minimum(&q2_pi)).mean(Kind::Float);
             let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &q1_pi.le_tensor(&q2_pi), -1.0 / batch);
-            let grad_out = actor.policy_gradient(&pi, &grad_action, &(&alpha / batch));
+            let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
             actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
             (policy_loss, pi.log_prob)
         });
@@ -353,10 +354,8 @@ impl Agent for Sac {
         // Temperature: J(α) = E[−α(log π + H̄)]; with α = exp(log α),
         // ∂J/∂log α = −α·E[log π + H̄].
         if let Some(opt) = &mut self.alpha_opt {
-            tch::no_grad(|| {
-                let grad = -&alpha * (log_pi.detach() + self.target_entropy).mean(Kind::Float);
-                self.log_alpha.grads.copy_(&grad);
-            });
+            let mean_log_pi = tch::no_grad(|| f64::try_from(log_pi.mean(Kind::Float)).expect("one value"));
+            let _ = self.log_alpha.grads.fill_(-alpha * (mean_log_pi + self.target_entropy));
             opt.step(&mut self.log_alpha);
         }
         self.timer.lap("temperature step");
@@ -401,7 +400,7 @@ mod tests {
         let (q1, q2) = a.critic.online.forward_taped(&obs, &pi.action, &mut tapes.critics);
         let smaller = q1.le_tensor(&q2);
         let grad_action = a.critic.online.backward_action_of_min(&mut tapes.critics, &smaller, -1.0 / batch);
-        let ours = a.actor.policy_gradient(&pi, &grad_action, &Tensor::from(alpha / batch));
+        let ours = a.actor.policy_gradient(&pi, &grad_action, alpha / batch);
         let n_smaller = i64::try_from(smaller.sum(Kind::Int64)).unwrap();
         assert!(0 < n_smaller && n_smaller < 32, "both critics should be the minimum somewhere: {n_smaller}");
 
@@ -439,7 +438,7 @@ mod tests {
         let grad_action = crate::nn::standard_normal(&[32, 2], &mut run_rng(3, 0), Device::Cpu);
         let run = || {
             let s = a.actor.sample(&out, &mut run_rng(1, 1));
-            let g = a.actor.policy_gradient(&s, &grad_action, &Tensor::from(0.3 / 32.0));
+            let g = a.actor.policy_gradient(&s, &grad_action, 0.3 / 32.0);
             [s.action, s.log_prob, g]
         };
         let (ours, reference) = (run(), crate::kernels::with_tensor_ops(run));
