@@ -52,6 +52,14 @@ pub fn applies(t: &Tensor) -> bool {
     t.device() == Device::Cpu && t.kind() == Kind::Float && !TENSOR_OPS_ONLY.with(Cell::get)
 }
 
+/// `t` itself when a [`Mat`] can view it (its rows may be strided), else a
+/// contiguous copy.
+pub fn with_contiguous_rows(t: &Tensor) -> Tensor {
+    let (size, stride) = (t.size(), t.stride());
+    let viewable = size.len() == 2 && (stride[1] == 1 || size[1] == 1) && (stride[0] >= size[1] || size[0] <= 1);
+    if viewable { t.shallow_clone() } else { t.contiguous() }
+}
+
 /// A row-major matrix in a tensor's memory: `rows × cols`, `ld` floats
 /// from one row to the next (a narrowed view keeps its parent's `ld`).
 #[derive(Debug, Clone, Copy)]
@@ -71,6 +79,7 @@ impl Mat {
         let (size, stride) = (t.size(), t.stride());
         assert!(size.len() == 2 && t.kind() == Kind::Float && t.device() == Device::Cpu, "a 2-D f32 CPU tensor, got {size:?} {:?}", t.kind());
         assert!(stride[1] == 1 || size[1] == 1, "columns must be contiguous: strides {stride:?}");
+        assert!(stride[0] >= size[1] || size[0] <= 1, "rows must not overlap: strides {stride:?}");
         Mat { ptr: t.data_ptr() as *mut f32, rows: size[0] as usize, cols: size[1] as usize, ld: stride[0].max(size[1]) as usize }
     }
 

@@ -83,7 +83,7 @@ impl Mlp {
         let last = self.layers.len() - 1;
         let batch = x.size()[0];
         let raw = kernels::applies(x);
-        tape.input = if raw { x.contiguous() } else { x.shallow_clone() };
+        tape.input = if raw { kernels::with_contiguous_rows(x) } else { x.shallow_clone() };
         tape.outputs.resize_with(self.layers.len(), Tensor::new);
         for (i, l) in self.layers.iter().enumerate() {
             let out = reuse(&mut tape.outputs[i], [batch, l.ws.size()[0]], x);
@@ -126,7 +126,7 @@ impl Mlp {
         let n = self.layers.len();
         tape.deltas.resize_with(n, Tensor::new);
         let raw = kernels::applies(grad_output);
-        let mut delta = if raw { grad_output.contiguous() } else { grad_output.shallow_clone() };
+        let mut delta = if raw { kernels::with_contiguous_rows(grad_output) } else { grad_output.shallow_clone() };
         for i in (0..n).rev() {
             let l = &self.layers[i];
             let bias = l.bs.as_ref().expect("Mlp layers have biases");
@@ -175,11 +175,23 @@ impl Mlp {
         tape.gathered.resize_with(self.layers.len(), Tensor::new);
         let raw = kernels::applies(grad_output);
         let index = (!raw).then(|| Tensor::from_slice(rows).to_device(grad_output.device()));
-        let mut delta = if raw { grad_output.contiguous() } else { grad_output.shallow_clone() };
+        let mut delta = if raw { kernels::with_contiguous_rows(grad_output) } else { grad_output.shallow_clone() };
+        let mut delta_mat = raw.then(|| Mat::of(&delta));
         for i in (0..self.layers.len()).rev() {
             let from = if i == 0 { from } else { 0 };
             // The first `n` rows of batch-sized buffers, kept warm like the tape's outputs.
-            let prev = reuse(&mut tape.deltas[i], [batch, self.layers[i].ws.size()[1] - from as i64], &delta).narrow(0, 0, n);
+            let buffer = reuse(&mut tape.deltas[i], [batch, self.layers[i].ws.size()[1] - from as i64], grad_output);
+            if let Some(d) = delta_mat {
+                // CPU: views, no tensor until the result.
+                let prev = Mat::of(&buffer).top(n as usize);
+                self.backpropagate_layer_raw(tape, i, d, prev, from, Some(rows));
+                delta_mat = Some(prev);
+                if i == 0 {
+                    return buffer.narrow(0, 0, n);
+                }
+                continue;
+            }
+            let prev = buffer.narrow(0, 0, n);
             self.backpropagate_layer(tape, i, &delta, &prev, from, Some((rows, index.as_ref())));
             delta = prev;
         }
@@ -192,16 +204,7 @@ impl Mlp {
     fn backpropagate_layer(&self, tape: &mut Tape, i: usize, delta: &Tensor, prev: &Tensor, from: usize, rows: Option<(&[i64], Option<&Tensor>)>) {
         let w = &self.layers[i].ws;
         if kernels::applies(delta) {
-            let w = Mat::of(w);
-            let w = w.columns(from, w.cols - from);
-            if i == 0 {
-                kernels::gemm(1.0, Mat::of(delta), false, w, false, 0.0, Mat::of(prev));
-            } else {
-                // A rank-one δ·W (a scalar head) is written straight into the masked result.
-                let h = Mat::of(&tape.outputs[i - 1]);
-                kernels::backprop_relu(Mat::of(delta), w, h, rows.map(|r| r.0), Mat::of(prev));
-            }
-            return;
+            return self.backpropagate_layer_raw(tape, i, Mat::of(delta), Mat::of(prev), from, rows.map(|r| r.0));
         }
         let w = if from > 0 { w.narrow(1, from as i64, w.size()[1] - from as i64) } else { w.shallow_clone() };
         let _ = delta.mm_out(prev, &w);
@@ -215,6 +218,18 @@ impl Mlp {
                 }
             };
             let _ = h.threshold_backward_grad_input(prev, prev, 0.0);
+        }
+    }
+
+    /// [`Mlp::backpropagate_layer`] on CPU memory.
+    fn backpropagate_layer_raw(&self, tape: &Tape, i: usize, delta: Mat, prev: Mat, from: usize, rows: Option<&[i64]>) {
+        let w = Mat::of(&self.layers[i].ws);
+        let w = w.columns(from, w.cols - from);
+        if i == 0 {
+            kernels::gemm(1.0, delta, false, w, false, 0.0, prev);
+        } else {
+            // A rank-one δ·W (a scalar head) is written straight into the masked result.
+            kernels::backprop_relu(delta, w, Mat::of(&tape.outputs[i - 1]), rows, prev);
         }
     }
 }
