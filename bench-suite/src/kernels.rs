@@ -228,43 +228,62 @@ multiversioned! {
 /// `prev ← (δ·w) ⊙ [h > 0]`: the gradient through a layer `w` and the ReLU
 /// whose output was `h`, with `h`'s row `rows[r]` masking row `r` (`rows`
 /// `None`: row `r`). For a scalar head (`δ` one column) the product is
-/// rank one and is written straight into the masked result.
-pub fn backprop_relu(delta: Mat, w: Mat, h: Mat, rows: Option<&[i64]>, prev: Mat) {
+/// rank one and is written straight into the masked result. With
+/// `column_sums` (`(out, accumulate)`), the result's column sums go to `out`
+/// in the same pass (the bias gradient of the layer below).
+pub fn backprop_relu(delta: Mat, w: Mat, h: Mat, rows: Option<&[i64]>, prev: Mat, column_sums: Option<(Mat, bool)>) {
     assert!(prev.rows == delta.rows && prev.cols == w.cols && h.cols == w.cols);
     for r in 0..prev.rows {
         assert!(rows.map_or(r, |rows| rows[r] as usize) < h.rows);
     }
+    // SAFETY: one row of a gradient buffer, a tensor other than the others.
+    let sums = column_sums.map(|(out, accumulate)| {
+        assert!(out.rows == 1 && out.cols == prev.cols);
+        let out = unsafe { out.row_mut(0) };
+        if !accumulate {
+            out.fill(0.0);
+        }
+        out
+    });
     if delta.cols != 1 {
         gemm(1.0, delta, false, w, false, 0.0, prev);
-        return relu_mask(prev, h, rows);
+        return relu_mask(prev, h, rows, sums);
     }
     assert!(w.rows == 1);
     // SAFETY: one row of w, a tensor other than prev's.
-    rank_one_relu(delta, unsafe { w.row(0) }, h, rows, prev);
+    rank_one_relu(delta, unsafe { w.row(0) }, h, rows, prev, sums);
 }
 
 multiversioned! {
-    /// `δ ← δ ⊙ [h > 0]`, `h`'s row `rows[r]` masking `δ`'s row `r`.
-    fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>) {
+    /// `δ ← δ ⊙ [h > 0]`, `h`'s row `rows[r]` masking `δ`'s row `r`; `sums += Σ_rows δ`.
+    fn relu_mask(delta: Mat, h: Mat, rows: Option<&[i64]>, sums: Option<&mut [f32]>) {
+        let mut sums = sums;
         for r in 0..delta.rows {
             let src = rows.map_or(r, |rows| rows[r] as usize);
             // SAFETY: distinct tensors, rows in bounds (checked by the caller).
             let (d, h) = unsafe { (delta.row_mut(r), h.row(src)) };
             // A select, not a branch: it vectorises.
             d.iter_mut().zip(h).for_each(|(d, &h)| *d = if h > 0.0 { *d } else { 0.0 });
+            if let Some(sums) = sums.as_deref_mut() {
+                sums.iter_mut().zip(&*d).for_each(|(s, d)| *s += d);
+            }
         }
     }
 }
 
 multiversioned! {
-    /// `prev[r] ← δ[r]·w ⊙ [h[rows[r]] > 0]` for a one-column `δ`.
-    fn rank_one_relu(delta: Mat, w: &[f32], h: Mat, rows: Option<&[i64]>, prev: Mat) {
+    /// `prev[r] ← δ[r]·w ⊙ [h[rows[r]] > 0]` for a one-column `δ`; `sums += Σ_rows prev`.
+    fn rank_one_relu(delta: Mat, w: &[f32], h: Mat, rows: Option<&[i64]>, prev: Mat, sums: Option<&mut [f32]>) {
+        let mut sums = sums;
         for r in 0..prev.rows {
             let src = rows.map_or(r, |rows| rows[r] as usize);
             // SAFETY: distinct tensors, rows in bounds (checked by the caller).
             let (p, h, d) = unsafe { (prev.row_mut(r), h.row(src), delta.row(r)[0]) };
             for ((p, &h), &w) in p.iter_mut().zip(h).zip(w) {
                 *p = if h > 0.0 { d * w } else { 0.0 };
+            }
+            if let Some(sums) = sums.as_deref_mut() {
+                sums.iter_mut().zip(&*p).for_each(|(s, p)| *s += p);
             }
         }
     }
@@ -343,11 +362,13 @@ mod tests {
         add_bias(Mat::of(&x), &b, true);
         assert_eq!(Vec::<f32>::try_from(x.flatten(0, -1)).unwrap(), [1.5, 0.0, 1.0, 0.75]);
         let d = Tensor::from_slice(&[3.0f32, 4.0]).reshape([1, 2]);
-        relu_mask(Mat::of(&d), Mat::of(&x), Some(&[0]));
+        relu_mask(Mat::of(&d), Mat::of(&x), Some(&[0]), None);
         let w = Tensor::from_slice(&[2.0f32, 3.0]).reshape([1, 2]);
         let prev = Tensor::zeros([1, 2], (Kind::Float, Device::Cpu));
-        backprop_relu(Mat::of(&Tensor::from_slice(&[-1.0f32]).reshape([1, 1])), Mat::of(&w), Mat::of(&x), Some(&[1]), Mat::of(&prev));
+        let bias_grad = Tensor::from_slice(&[1.0f32, 1.0]);
+        backprop_relu(Mat::of(&Tensor::from_slice(&[-1.0f32]).reshape([1, 1])), Mat::of(&w), Mat::of(&x), Some(&[1]), Mat::of(&prev), Some((Mat::slot(&bias_grad, 0, 1, 2), true)));
         assert_eq!(Vec::<f32>::try_from(prev.flatten(0, -1)).unwrap(), [-2.0, -3.0]);
+        assert_eq!(Vec::<f32>::try_from(&bias_grad).unwrap(), [-1.0, -2.0]);
         assert_eq!(Vec::<f32>::try_from(d.flatten(0, -1)).unwrap(), [3.0, 0.0]);
         let sums = Tensor::from_slice(&[10.0f32, 10.0]);
         column_sums(Mat::of(&x), Mat::slot(&sums, 0, 1, 2), true);

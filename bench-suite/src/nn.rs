@@ -127,6 +127,13 @@ impl Mlp {
         tape.deltas.resize_with(n, Tensor::new);
         let raw = kernels::applies(grad_output);
         let mut delta = if raw { kernels::with_contiguous_rows(grad_output) } else { grad_output.shallow_clone() };
+        // On the CPU a hidden layer's bias gradient is summed while the layer
+        // above writes its δ, and this layer's bias slot then has it already.
+        let bias_slot = |i: usize| grads.map(|(flat, write)| {
+            let bias = self.layers[i].bs.as_ref().expect("Mlp layers have biases");
+            (Mat::slot(&flat.grads, flat.offset_of(bias), 1, bias.numel()), write == GradWrite::Accumulate)
+        });
+        let mut bias_summed = false;
         for i in (0..n).rev() {
             let l = &self.layers[i];
             let bias = l.bs.as_ref().expect("Mlp layers have biases");
@@ -136,9 +143,11 @@ impl Mlp {
                     let accumulate = write == GradWrite::Accumulate;
                     let (rows, cols) = (l.ws.size()[0] as usize, l.ws.size()[1] as usize);
                     let gw = Mat::slot(&flat.grads, flat.offset_of(&l.ws), rows, cols);
-                    let gb = Mat::slot(&flat.grads, flat.offset_of(bias), 1, rows);
                     kernels::gemm(1.0, Mat::of(&delta), true, Mat::of(input), false, if accumulate { 1.0 } else { 0.0 }, gw);
-                    kernels::column_sums(Mat::of(&delta), gb, accumulate);
+                    if !bias_summed {
+                        let (gb, accumulate) = bias_slot(i).expect("grads requested");
+                        kernels::column_sums(Mat::of(&delta), gb, accumulate);
+                    }
                 } else {
                     let (gw, gb) = (flat.grad_of(&l.ws), flat.grad_of(bias));
                     match write {
@@ -159,7 +168,13 @@ impl Mlp {
             }
             let from = if i == 0 { input_grad.unwrap_or(0) } else { 0 };
             let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1] - from as i64], &delta);
-            self.backpropagate_layer(tape, i, &delta, &prev, from, None);
+            if raw && i > 0 {
+                let w = Mat::of(&l.ws);
+                kernels::backprop_relu(Mat::of(&delta), w, Mat::of(&tape.outputs[i - 1]), None, Mat::of(&prev), bias_slot(i - 1));
+                bias_summed = true;
+            } else {
+                self.backpropagate_layer(tape, i, &delta, &prev, from, None);
+            }
             delta = prev;
         }
         Some(delta)
@@ -229,7 +244,7 @@ impl Mlp {
             kernels::gemm(1.0, delta, false, w, false, 0.0, prev);
         } else {
             // A rank-one δ·W (a scalar head) is written straight into the masked result.
-            kernels::backprop_relu(delta, w, Mat::of(&tape.outputs[i - 1]), rows, prev);
+            kernels::backprop_relu(delta, w, Mat::of(&tape.outputs[i - 1]), rows, prev, None);
         }
     }
 }
