@@ -10,6 +10,10 @@
 //! one core. [`crate::nn`] uses these when its tensors are contiguous `f32`
 //! on the CPU and libtorch's operators otherwise (CUDA), with the same maths;
 //! the tests hold the two paths to each other.
+//!
+//! **Invariant:** a [`Mat`] is a view without a lifetime, so the module is
+//! private to the crate: every `Mat` is made from a tensor that outlives the
+//! call it is passed to.
 use std::cell::Cell;
 
 use tch::{Device, Kind, Tensor};
@@ -40,6 +44,7 @@ thread_local! {
 
 /// Runs `f` with these kernels switched off on this thread, so that the
 /// libtorch path (the one CUDA takes) can be checked against them on a CPU.
+#[cfg(test)]
 pub fn with_tensor_ops<R>(f: impl FnOnce() -> R) -> R {
     let before = TENSOR_OPS_ONLY.with(|c| c.replace(true));
     let out = f();

@@ -28,7 +28,7 @@ pub mod agents;
 pub mod bench;
 pub mod config;
 pub mod harness;
-pub mod kernels;
+pub(crate) mod kernels;
 pub mod metrics;
 pub mod nn;
 pub mod regularisers;

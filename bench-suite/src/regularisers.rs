@@ -1,6 +1,6 @@
 //! Action-smoothness regularisers, written once and used by every algorithm.
 //!
-//! An algorithm adds [`Regulariser::loss`] to its actor loss. The regulariser
+//! An algorithm adds [`loss`] to its actor loss. The regulariser
 //! sees the policy only through its *deterministic* action (for SAC `tanh` of
 //! the mean, for deterministic actors the actor output), as both papers do.
 //!
