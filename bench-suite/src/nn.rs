@@ -85,18 +85,20 @@ impl Mlp {
         let raw = kernels::applies(x);
         tape.input = if raw { kernels::with_contiguous_rows(x) } else { x.shallow_clone() };
         tape.outputs.resize_with(self.layers.len(), Tensor::new);
+        // On the CPU a scalar head (a critic's) is folded into the ReLU pass
+        // over the layer before it, which it would otherwise read again.
+        let head = &self.layers[last];
+        let fold_head = raw && last > 0 && head.ws.size()[0] == 1;
         for (i, l) in self.layers.iter().enumerate() {
             let out = reuse(&mut tape.outputs[i], [batch, l.ws.size()[0]], x);
             let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
             let bias = l.bs.as_ref().expect("Mlp layers have biases");
             if raw {
-                if i == last && last > 0 && l.ws.size()[0] == 1 {
+                if fold_head && i == last {
                     continue; // written with the layer before it
                 }
                 kernels::gemm(1.0, Mat::of(input), false, Mat::of(&l.ws), true, 0.0, Mat::of(&out));
-                let head = &self.layers[last];
-                if i + 1 == last && head.ws.size()[0] == 1 {
-                    // A scalar head (a critic's) costs a pass over this layer's output: fold it into the ReLU's.
+                if fold_head && i + 1 == last {
                     let q = reuse(&mut tape.outputs[last], [batch, 1], x);
                     kernels::add_bias_relu_then_head(Mat::of(&out), bias, &head.ws, head.bs.as_ref().expect("Mlp layers have biases"), Mat::of(&q));
                 } else {
@@ -168,10 +170,10 @@ impl Mlp {
             }
             let from = if i == 0 { input_grad.unwrap_or(0) } else { 0 };
             let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1] - from as i64], &delta);
-            if raw && i > 0 {
-                let w = Mat::of(&l.ws);
-                kernels::backprop_relu(Mat::of(&delta), w, Mat::of(&tape.outputs[i - 1]), None, Mat::of(&prev), bias_slot(i - 1));
-                bias_summed = true;
+            if raw {
+                bias_summed = i > 0 && grads.is_some();
+                let sums = if bias_summed { bias_slot(i - 1) } else { None };
+                self.backpropagate_layer_raw(tape, i, Mat::of(&delta), Mat::of(&prev), from, None, sums);
             } else {
                 self.backpropagate_layer(tape, i, &delta, &prev, from, None);
             }
@@ -199,7 +201,7 @@ impl Mlp {
             if let Some(d) = delta_mat {
                 // CPU: views, no tensor until the result.
                 let prev = Mat::of(&buffer).top(n as usize);
-                self.backpropagate_layer_raw(tape, i, d, prev, from, Some(rows));
+                self.backpropagate_layer_raw(tape, i, d, prev, from, Some(rows), None);
                 delta_mat = Some(prev);
                 if i == 0 {
                     return buffer.narrow(0, 0, n);
@@ -219,7 +221,7 @@ impl Mlp {
     fn backpropagate_layer(&self, tape: &mut Tape, i: usize, delta: &Tensor, prev: &Tensor, from: usize, rows: Option<(&[i64], Option<&Tensor>)>) {
         let w = &self.layers[i].ws;
         if kernels::applies(delta) {
-            return self.backpropagate_layer_raw(tape, i, Mat::of(delta), Mat::of(prev), from, rows.map(|r| r.0));
+            return self.backpropagate_layer_raw(tape, i, Mat::of(delta), Mat::of(prev), from, rows.map(|r| r.0), None);
         }
         let w = if from > 0 { w.narrow(1, from as i64, w.size()[1] - from as i64) } else { w.shallow_clone() };
         let _ = delta.mm_out(prev, &w);
@@ -236,15 +238,17 @@ impl Mlp {
         }
     }
 
-    /// [`Mlp::backpropagate_layer`] on CPU memory.
-    fn backpropagate_layer_raw(&self, tape: &Tape, i: usize, delta: Mat, prev: Mat, from: usize, rows: Option<&[i64]>) {
+    /// [`Mlp::backpropagate_layer`] on CPU memory, with the result's column
+    /// sums (layer `i − 1`'s bias gradient) written to `column_sums` when given.
+    #[allow(clippy::too_many_arguments)]
+    fn backpropagate_layer_raw(&self, tape: &Tape, i: usize, delta: Mat, prev: Mat, from: usize, rows: Option<&[i64]>, column_sums: Option<(Mat, bool)>) {
         let w = Mat::of(&self.layers[i].ws);
         let w = w.columns(from, w.cols - from);
         if i == 0 {
             kernels::gemm(1.0, delta, false, w, false, 0.0, prev);
         } else {
             // A rank-one δ·W (a scalar head) is written straight into the masked result.
-            kernels::backprop_relu(delta, w, Mat::of(&tape.outputs[i - 1]), rows, prev, None);
+            kernels::backprop_relu(delta, w, Mat::of(&tape.outputs[i - 1]), rows, prev, column_sums);
         }
     }
 }
@@ -352,7 +356,6 @@ impl FlatParams {
     pub fn grad_of(&self, param: &Tensor) -> Tensor {
         self.grads.narrow(0, self.offset_of(param) as i64, param.numel() as i64).view(param.size().as_slice())
     }
-
 }
 
 /// Adam (Kingma & Ba 2015) as PyTorch writes it, on a [`FlatParams`]:
@@ -762,11 +765,6 @@ pub fn reinit_uniform(vs: &nn::VarStore, layer: &str, bound: f64, rng: &mut RunR
             t.copy_(&uniform(&t.size(), bound, rng));
         }
     });
-}
-
-/// Mean-squared error, averaged over the batch.
-pub fn mse(x: &Tensor, target: &Tensor) -> Tensor {
-    x.mse_loss(target, tch::Reduction::Mean)
 }
 
 #[cfg(test)]
