@@ -316,6 +316,18 @@ multiversioned! {
     }
 }
 
+/// The floats of the contiguous `f32` CPU tensor `t`, for the short loops
+/// of a loss or a target over a batch's values. Like a [`Mat`], the slice
+/// must not outlive a write to `t` through another handle.
+pub fn values(t: &Tensor) -> &[f32] {
+    assert!(t.kind() == Kind::Float && t.device() == Device::Cpu && t.is_contiguous(), "a contiguous f32 CPU tensor");
+    if t.numel() == 0 {
+        return &[];
+    }
+    // SAFETY: `numel` contiguous floats of a tensor that outlives the borrow.
+    unsafe { std::slice::from_raw_parts(t.data_ptr() as *const f32, t.numel()) }
+}
+
 /// A new `rows × cols` `f32` CPU tensor holding `values`, row-major.
 pub fn from_values(values: &[f32], rows: usize, cols: usize) -> Tensor {
     assert_eq!(values.len(), rows * cols);

@@ -615,9 +615,24 @@ impl Critic {
     /// [`Critic::mse_backward`] of the input `[s, a]`.
     fn mse_backward_of_input(&self, tape: &mut Tape, input: &Tensor, target: &Tensor, grads: &FlatParams) -> Tensor {
         tch::no_grad(|| {
-            let error = self.net.forward_taped(input, tape) - target;
-            let loss = error.square().mean(Kind::Float);
-            let grad_q = error * (2.0 / target.numel() as f64);
+            let q = self.net.forward_taped(input, tape);
+            let (loss, grad_q) = if kernels::applies(&q) {
+                // On the CPU one loop over the batch's values instead of five operators.
+                let (q_values, target) = (kernels::values(&q), target.contiguous());
+                let y = kernels::values(&target);
+                assert_eq!(q_values.len(), y.len(), "a target per output");
+                let scale = 2.0 / y.len() as f32;
+                let mut sum_sq = 0.0f64;
+                let grad: Vec<f32> = q_values.iter().zip(y).map(|(q, y)| {
+                    let error = q - y;
+                    sum_sq += f64::from(error * error);
+                    error * scale
+                }).collect();
+                (Tensor::from((sum_sq / y.len() as f64) as f32), kernels::from_values(&grad, q.size()[0] as usize, q.size()[1] as usize))
+            } else {
+                let error = q - target;
+                (error.square().mean(Kind::Float), error * (2.0 / target.numel() as f64))
+            };
             self.backward_weights(tape, &grad_q, grads);
             loss
         })
@@ -676,15 +691,15 @@ impl TwinCritic {
 
     /// `∂L/∂a` for a loss on `min(Q₁, Q₂)` with `∂L/∂min = grad_scale` for
     /// every sample: each sample's gradient goes through the critic that gave
-    /// the minimum (`q1_smaller`, `[B, 1]` booleans), and only that critic's
+    /// the minimum (`q1_smaller`, a boolean per sample), and only that critic's
     /// rows are backpropagated, half the work of both critics on all rows.
-    pub fn backward_action_of_min(&self, tapes: &mut [Tape; 2], q1_smaller: &Tensor, grad_scale: f64) -> Tensor {
+    pub fn backward_action_of_min(&self, tapes: &mut [Tape; 2], q1_smaller: &[bool], grad_scale: f64) -> Tensor {
         let [t1, t2] = tapes;
-        let smaller = Vec::<bool>::try_from(q1_smaller.flatten(0, -1).to_device(Device::Cpu)).expect("a boolean tensor");
-        let (rows1, rows2): (Vec<i64>, Vec<i64>) = (0..smaller.len() as i64).partition(|&r| smaller[r as usize]);
+        let (rows1, rows2): (Vec<i64>, Vec<i64>) = (0..q1_smaller.len() as i64).partition(|&r| q1_smaller[r as usize]);
         let g1 = self.q1.backward_action_rows(t1, &rows1, grad_scale);
         let g2 = self.q2.backward_action_rows(t2, &rows2, grad_scale);
-        let grad = g1.new_zeros([smaller.len() as i64, g1.size()[1]], (Kind::Float, g1.device()));
+        // Every row is one of the two critics': no zeros needed.
+        let grad = Tensor::empty([q1_smaller.len() as i64, g1.size()[1]], (Kind::Float, g1.device()));
         if kernels::applies(&grad) {
             kernels::scatter_rows(Mat::of(&grad), &rows1, Mat::of(&g1));
             kernels::scatter_rows(Mat::of(&grad), &rows2, Mat::of(&g2));
@@ -885,6 +900,26 @@ mod tests {
                 assert_close(&flat(a), &flat(b), 1e-5);
             }
         }
+    }
+
+    #[test]
+    fn the_critic_regression_loss_and_gradient_match_on_both_paths() {
+        // J = mse(Q, y) and ∂J/∂θ through the CPU's loop and libtorch's operators.
+        let run = || {
+            let mut vs = nn::VarStore::new(Device::Cpu);
+            let critic = Critic::new(&vs.root(), 3, 2, &[8, 8], 1, &mut run_rng(6, 0));
+            let params = FlatParams::adopt(&mut vs);
+            let mut rng = run_rng(7, 0);
+            let (obs, act, y) = (standard_normal(&[5, 3], &mut rng, Device::Cpu), standard_normal(&[5, 2], &mut rng, Device::Cpu), standard_normal(&[5, 1], &mut rng, Device::Cpu));
+            let loss = critic.mse_backward(&mut Tape::default(), &obs, &act, &y, &params);
+            let q = critic.forward(&obs, &act);
+            let want = f64::try_from((&q - &y).square().mean(Kind::Float)).unwrap();
+            (f64::try_from(&loss).unwrap(), want, params.grads.copy())
+        };
+        let ((loss, want, grads), (ref_loss, _, ref_grads)) = (run(), kernels::with_tensor_ops(run));
+        assert!((loss - want).abs() < 1e-6 * want && (loss - ref_loss).abs() < 1e-6 * want, "{loss} {ref_loss} {want}");
+        assert_close(&flat(&grads), &flat(&ref_grads), 1e-6);
+        assert!(f64::try_from(grads.abs().sum(Kind::Float)).unwrap() > 0.0);
     }
 
     #[test]

@@ -209,6 +209,55 @@ impl Actor {
     }
 }
 
+/// The soft Bellman target (Haarnoja et al. 2018, eq. 3):
+/// `y = r + γ(1 − d)·(min(Q̄₁, Q̄₂)(s′, a′) − α·log π(a′|s′))`, `[B, 1]`.
+fn soft_bellman_target(reward: &Tensor, terminated: &Tensor, q1: &Tensor, q2: &Tensor, log_prob: &Tensor, alpha: f64, gamma: f64) -> Tensor {
+    if !kernels::applies(q1) {
+        let min_qf_next_target = q1.minimum(q2) - log_prob * alpha;
+        return reward + (1.0 - terminated) * gamma * min_qf_next_target;
+    }
+    // On the CPU one loop over the batch, in the operators' order and precision.
+    let (reward, terminated) = (reward.contiguous(), terminated.contiguous());
+    let [r, d, q1, q2, log_prob] = [&reward, &terminated, q1, q2, log_prob].map(kernels::values);
+    let (alpha, gamma) = (alpha as f32, gamma as f32);
+    let y: Vec<f32> = (0..r.len()).map(|i| r[i] + (1.0 - d[i]) * gamma * (q1[i].min(q2[i]) - log_prob[i] * alpha)).collect();
+    kernels::from_values(&y, y.len(), 1)
+}
+
+/// The policy step's objective `J_π = mean_B[α·log π − min(Q₁, Q₂)]`, read
+/// back with what the rest of the update needs of it.
+struct PolicyObjective {
+    /// `J_π`.
+    loss: f64,
+    /// `mean_B log π`, for the temperature's step.
+    mean_log_pi: f64,
+    /// Per sample, whether `Q₁` gave the minimum (`Q₁ ≤ Q₂`).
+    q1_smaller: Vec<bool>,
+}
+
+impl PolicyObjective {
+    fn of(log_prob: &Tensor, q1: &Tensor, q2: &Tensor, alpha: f64) -> Self {
+        if !kernels::applies(q1) {
+            let loss = f64::try_from((log_prob * alpha - q1.minimum(q2)).mean(Kind::Float)).unwrap_or(f64::NAN);
+            let mean_log_pi = f64::try_from(log_prob.mean(Kind::Float)).expect("one value");
+            let q1_smaller = Vec::<bool>::try_from(q1.le_tensor(q2).flatten(0, -1).to_device(Device::Cpu)).expect("a boolean tensor");
+            return Self { loss, mean_log_pi, q1_smaller };
+        }
+        let [log_prob, q1, q2] = [log_prob, q1, q2].map(kernels::values);
+        let alpha = alpha as f32;
+        let (mut loss, mut sum_log_pi) = (0.0f64, 0.0f64);
+        let q1_smaller = (0..q1.len())
+            .map(|i| {
+                loss += f64::from(log_prob[i] * alpha - q1[i].min(q2[i]));
+                sum_log_pi += f64::from(log_prob[i]);
+                q1[i] <= q2[i]
+            })
+            .collect();
+        let n = q1.len() as f64;
+        Self { loss: loss / n, mean_log_pi: sum_log_pi / n, q1_smaller }
+    }
+}
+
 /// Recorded passes of one update, kept to reuse their buffers.
 #[derive(Default)]
 struct Tapes {
@@ -317,8 +366,7 @@ impl Agent for Sac {
         let next_q_value = tch::no_grad(|| {
             let next = actor.sample(&actor.net.forward_taped(&b.next_obs, &mut tapes.actor), rng);
             let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next.action, &mut tapes.critics);
-            let min_qf_next_target = q1_next_target.minimum(&q2_next_target) - next.log_prob * alpha;
-            &b.rewards + (1.0 - &b.terminated) * c.gamma * min_qf_next_target
+            soft_bellman_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, &next.log_prob, alpha, c.gamma)
         });
         self.timer.lap("Bellman target (no grad)");
 
@@ -336,15 +384,15 @@ impl Agent for Sac {
         // derivative is written out in `policy_gradient`.
         let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
         let batch = b.obs.size()[0] as f64;
-        let (policy_loss, log_pi) = tch::no_grad(|| {
+        let policy = tch::no_grad(|| {
             let out = actor.net.forward_taped(&b.obs, &mut tapes.actor);
             let pi = actor.sample(&out, rng);
             let (q1_pi, q2_pi) = critic.online.forward_taped(&b.obs, &pi.action, &mut tapes.critics);
-            let policy_loss = (&pi.log_prob * alpha - q1_pi.minimum(&q2_pi)).mean(Kind::Float);
-            let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &q1_pi.le_tensor(&q2_pi), -1.0 / batch);
+            let policy = PolicyObjective::of(&pi.log_prob, &q1_pi, &q2_pi, alpha);
+            let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &policy.q1_smaller, -1.0 / batch);
             let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
             actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
-            (policy_loss, pi.log_prob)
+            policy
         });
         let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
         let regulariser_loss = regulariser_step(&self.regulariser, &actor.net, &|o| actor.deterministic(o), &self.actor_params, &window, rng, &mut tapes.regulariser);
@@ -354,14 +402,12 @@ impl Agent for Sac {
         // Temperature: J(α) = E[−α(log π + H̄)]; with α = exp(log α),
         // ∂J/∂log α = −α·E[log π + H̄].
         if let Some(opt) = &mut self.alpha_opt {
-            let mean_log_pi = tch::no_grad(|| f64::try_from(log_pi.mean(Kind::Float)).expect("one value"));
-            let _ = self.log_alpha.grads.fill_(-alpha * (mean_log_pi + self.target_entropy));
+            let _ = self.log_alpha.grads.fill_(-alpha * (policy.mean_log_pi + self.target_entropy));
             opt.step(&mut self.log_alpha);
         }
         self.timer.lap("temperature step");
 
-        let policy_loss = f64::try_from(&policy_loss).unwrap_or(f64::NAN);
-        let stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), actor_loss: policy_loss + regulariser_loss, regulariser_loss };
+        let stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), actor_loss: policy.loss + regulariser_loss, regulariser_loss };
         self.timer.lap("loss read-back");
         stats
     }
@@ -398,10 +444,10 @@ mod tests {
         let mut tapes = Tapes::default();
         let pi = a.actor.sample(&out, &mut run_rng(1, 1));
         let (q1, q2) = a.critic.online.forward_taped(&obs, &pi.action, &mut tapes.critics);
-        let smaller = q1.le_tensor(&q2);
+        let smaller = Vec::<bool>::try_from(q1.le_tensor(&q2).flatten(0, -1)).unwrap();
         let grad_action = a.critic.online.backward_action_of_min(&mut tapes.critics, &smaller, -1.0 / batch);
         let ours = a.actor.policy_gradient(&pi, &grad_action, alpha / batch);
-        let n_smaller = i64::try_from(smaller.sum(Kind::Int64)).unwrap();
+        let n_smaller = smaller.iter().filter(|&&s| s).count();
         assert!(0 < n_smaller && n_smaller < 32, "both critics should be the minimum somewhere: {n_smaller}");
 
         // Autograd through libtorch's operators (the CPU loop records no graph).
@@ -447,6 +493,20 @@ mod tests {
             assert_eq!(x.size(), y.size());
             let err = f64::try_from((x - y).abs().max()).unwrap();
             assert!(err < 1e-5 * (1.0 + f64::try_from(y.abs().max()).unwrap()), "max |Δ| {err}");
+        }
+    }
+
+    #[test]
+    fn the_cpu_loops_of_the_target_and_the_objective_match_the_tensor_ops() {
+        // Hand-worked: r + γ(1 − d)(min(Q̄₁, Q̄₂) − α·log π) with γ = 0.5, α = 2.
+        let col = |v: &[f32]| Tensor::from_slice(v).reshape([v.len() as i64, 1]);
+        let (r, d, q1, q2, lp) = (col(&[1.0, 0.5]), col(&[0.0, 1.0]), col(&[3.0, -1.0]), col(&[2.0, 4.0]), col(&[0.25, 7.0]));
+        for y in [soft_bellman_target(&r, &d, &q1, &q2, &lp, 2.0, 0.5), crate::kernels::with_tensor_ops(|| soft_bellman_target(&r, &d, &q1, &q2, &lp, 2.0, 0.5))] {
+            assert_eq!(Vec::<f32>::try_from(y.flatten(0, -1)).unwrap(), [1.0 + 0.5 * (2.0 - 0.5), 0.5]);
+        }
+        // J_π = mean(α·log π − min Q) = ((0.5 − 2) + (14 + 1))/2, mean log π = 3.625.
+        for j in [PolicyObjective::of(&lp, &q1, &q2, 2.0), crate::kernels::with_tensor_ops(|| PolicyObjective::of(&lp, &q1, &q2, 2.0))] {
+            assert_eq!((j.loss, j.mean_log_pi, j.q1_smaller), (6.75, 3.625, vec![false, true]));
         }
     }
 
