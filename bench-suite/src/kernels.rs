@@ -172,6 +172,59 @@ macro_rules! multiversioned {
     };
 }
 
+pub(crate) use multiversioned;
+
+/// `eˣ` within about one unit in the last place for `x` in `[−87.3, 88.7]`
+/// (0 below, ∞ above), in arithmetic a loop can vectorise: libm's `expf` is
+/// a call per element, which keeps a loop over a batch's values scalar.
+/// Cephes' `expf`: `x = n·ln 2 + r` with `|r| ≤ ln 2/2`, a degree-7
+/// polynomial for `eʳ`, and `2ⁿ` built in the exponent bits.
+#[inline(always)]
+pub fn exp(x: f32) -> f32 {
+    const LOG2E: f32 = std::f32::consts::LOG2_E;
+    // ln 2 in two parts, so that n·LN2_HI is exact.
+    const LN2_HI: f32 = 0.693_359_4;
+    const LN2_LO: f32 = -2.121_944_4e-4;
+    // Adding and subtracting 1.5·2²³ rounds to the nearest integer.
+    const ROUND: f32 = 12_582_912.0;
+    let clamped = x.clamp(-87.336_55, 88.722_83);
+    let shifted = clamped * LOG2E + ROUND;
+    let n = shifted - ROUND;
+    // n as an integer from the bits (an `as` cast saturates, and does not vectorise).
+    let n_int = shifted.to_bits() as i32 - ROUND.to_bits() as i32;
+    let r = clamped - n * LN2_HI - n * LN2_LO;
+    let p = ((((1.987_569_1e-4 * r + 1.398_2e-3) * r + 8.333_452e-3) * r + 4.166_579_6e-2) * r + 1.666_666_5e-1) * r + 0.5;
+    let er = p * r * r + r + 1.0;
+    // 2ⁿ as 2^⌊n/2⌋·2^⌈n/2⌉: each factor stays a normal float at both ends of the range.
+    let pow2 = |k: i32| f32::from_bits(((k + 127) as u32) << 23);
+    let (n1, n2) = (n_int >> 1, n_int - (n_int >> 1));
+    let scaled = er * pow2(n1) * pow2(n2);
+    if x < -87.336_55 { 0.0 } else if x > 88.722_83 { f32::INFINITY } else { scaled }
+}
+
+/// `ln x` within about one unit in the last place for positive normal `x`,
+/// vectorisable like [`exp`]. Cephes' `logf`: `x = m·2ᵉ` with
+/// `m ∈ [√½, √2)`, and a degree-9 polynomial for `ln m` in `f = m − 1`.
+#[inline(always)]
+pub fn ln(x: f32) -> f32 {
+    const SQRT_HALF: f32 = std::f32::consts::FRAC_1_SQRT_2;
+    let bits = x.to_bits();
+    // m ∈ [½, 1), x = m·2^(e)
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f00_0000);
+    let e = ((bits >> 23) & 0xff) as i32 - 126;
+    let (f, e) = if m < SQRT_HALF { (m + m - 1.0, e - 1) } else { (m - 1.0, e) };
+    let e = e as f32;
+    let z = f * f;
+    let mut y = 7.037_683_6e-2;
+    for c in [-1.151_461e-1, 1.167_699_9e-1, -1.242_014_1e-1, 1.424_932_3e-1, -1.666_805_8e-1, 2.000_071_4e-1, -2.499_999_4e-1, 3.333_333e-1] {
+        y = y * f + c;
+    }
+    y = y * f * z;
+    y += -2.121_944_4e-4 * e;
+    y += -0.5 * z;
+    f + y + 0.693_359_4 * e
+}
+
 /// `x ← x + bias` on every row, then `max(x, 0)` when `relu`.
 pub fn add_bias(x: Mat, bias: &Tensor, relu: bool) {
     assert_eq!(bias.numel(), x.cols);
@@ -204,29 +257,74 @@ pub fn add_bias_relu_then_head(x: Mat, bias: &Tensor, head_w: &Tensor, head_b: &
     bias_relu_dot_rows(x, b, w, hb, q);
 }
 
-multiversioned! {
-    fn bias_relu_dot_rows(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
-        const LANES: usize = 16;
-        for r in 0..x.rows {
-            // SAFETY: rows in bounds; x and q are distinct tensors.
-            let (row, q) = unsafe { (x.row_mut(r), q.row_mut(r)) };
-            // Sixteen partial sums, so that the dot product vectorises.
-            let mut acc = [0.0f32; LANES];
-            let split = row.len() - row.len() % LANES;
-            let (head, tail) = row.split_at_mut(split);
-            for ((v, b), w) in head.chunks_exact_mut(LANES).zip(b.chunks_exact(LANES)).zip(w.chunks_exact(LANES)) {
-                for k in 0..LANES {
-                    v[k] = (v[k] + b[k]).max(0.0);
-                    acc[k] += v[k] * w[k];
-                }
+/// `x ← max(x + b, 0)` row by row and `q[r] ← x[r]·w + hb`: with AVX-512
+/// written in its intrinsics, since a dot product is a reduction that the
+/// compiler vectorises only by its own judgement, which changed from one
+/// build to the next (five times slower when it did not); the same
+/// arithmetic in the same order on both paths.
+fn bias_relu_dot_rows(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
+    assert!(b.len() == x.cols && w.len() == x.cols);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F, checked just above.
+        return unsafe { bias_relu_dot_rows_avx512(x, b, w, hb, q) };
+    }
+    bias_relu_dot_rows_portable(x, b, w, hb, q);
+}
+
+fn bias_relu_dot_rows_portable(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
+    for r in 0..x.rows {
+        // SAFETY: rows in bounds; x and q are distinct tensors.
+        let (row, q) = unsafe { (x.row_mut(r), q.row_mut(r)) };
+        // Sixteen partial sums, lane k taking columns k, k + 16, …
+        let mut acc = [0.0f32; LANES];
+        let split = row.len() - row.len() % LANES;
+        let (head, tail) = row.split_at_mut(split);
+        for ((v, b), w) in head.chunks_exact_mut(LANES).zip(b.chunks_exact(LANES)).zip(w.chunks_exact(LANES)) {
+            for k in 0..LANES {
+                v[k] = (v[k] + b[k]).max(0.0);
+                acc[k] += v[k] * w[k];
             }
-            let mut sum: f32 = acc.iter().sum();
-            for ((v, b), w) in tail.iter_mut().zip(&b[split..]).zip(&w[split..]) {
-                *v = (*v + b).max(0.0);
-                sum += *v * w;
-            }
-            q[0] = sum + hb;
         }
+        for (v, b) in tail.iter_mut().zip(&b[split..]) {
+            *v = (*v + b).max(0.0);
+        }
+        q[0] = dot_tail(&acc, tail, &w[split..]) + hb;
+    }
+}
+
+const LANES: usize = 16;
+
+/// The lanes' sum in lane order, then the tail's products in column order.
+fn dot_tail(acc: &[f32; LANES], tail: &[f32], w: &[f32]) -> f32 {
+    let sum: f32 = acc.iter().sum();
+    tail.iter().zip(w).fold(sum, |s, (v, w)| s + v * w)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn bias_relu_dot_rows_avx512(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
+    use std::arch::x86_64::{_mm512_add_ps, _mm512_loadu_ps, _mm512_max_ps, _mm512_mul_ps, _mm512_setzero_ps, _mm512_storeu_ps};
+    let split = x.cols - x.cols % LANES;
+    for r in 0..x.rows {
+        // SAFETY: rows in bounds; x and q are distinct tensors.
+        let (row, q) = unsafe { (x.row_mut(r), q.row_mut(r)) };
+        let mut acc = _mm512_setzero_ps();
+        for c in (0..split).step_by(LANES) {
+            // SAFETY: columns c..c + 16 are inside the row, `b` and `w` (all x.cols long).
+            unsafe {
+                // max(v, 0) is 0 for a NaN v, as f32::max is.
+                let v = _mm512_max_ps(_mm512_add_ps(_mm512_loadu_ps(row.as_ptr().add(c)), _mm512_loadu_ps(b.as_ptr().add(c))), _mm512_setzero_ps());
+                _mm512_storeu_ps(row.as_mut_ptr().add(c), v);
+                acc = _mm512_add_ps(acc, _mm512_mul_ps(v, _mm512_loadu_ps(w.as_ptr().add(c))));
+            }
+        }
+        for (v, b) in row[split..].iter_mut().zip(&b[split..]) {
+            *v = (*v + b).max(0.0);
+        }
+        // SAFETY: a __m512 is sixteen f32s.
+        let acc: [f32; LANES] = unsafe { std::mem::transmute(acc) };
+        q[0] = dot_tail(&acc, &row[split..], &w[split..]) + hb;
     }
 }
 
@@ -370,6 +468,51 @@ mod tests {
         gemm(1.0, Mat::of(&a), true, Mat::of(&b), true, 0.0, Mat::of(&wide).columns(1, 3));
         assert!(close(&wide.narrow(1, 1, 3), &a.tr().matmul(&b.tr())) < 1e-5);
         assert_eq!(f64::try_from(wide.narrow(1, 4, 4).abs().sum(Kind::Float)).unwrap(), 0.0);
+    }
+
+    /// Units in the last place between `a` and the correctly rounded `b`.
+    fn ulps(a: f32, b: f64) -> f64 {
+        let b32 = b as f32;
+        (a as f64 - b).abs() / (f32::from_bits(b32.to_bits() + 1) as f64 - b32 as f64).abs()
+    }
+
+    #[test]
+    fn exp_and_ln_are_within_two_ulps() {
+        // Against f64 results rounded once, over the ranges a squashed
+        // Gaussian feeds them and beyond.
+        let mut worst = (0.0f64, 0.0f64);
+        for i in -870_000..=887_000 {
+            // (e^88.7 is just under f32's largest value.)
+            let x = i as f32 * 1e-4;
+            worst.0 = worst.0.max(ulps(exp(x), (x as f64).exp()));
+        }
+        for i in 1..=2_000_000 {
+            let x = i as f32 * 1e-6 * (1.0 + i as f32 * 1e-4);
+            worst.1 = worst.1.max(ulps(ln(x), (x as f64).ln()));
+        }
+        assert!(worst.0 <= 2.0 && worst.1 <= 2.0, "worst ulps: exp {}, ln {}", worst.0, worst.1);
+        assert_eq!((exp(-100.0), exp(100.0), exp(0.0), ln(1.0)), (0.0, f32::INFINITY, 1.0, 0.0));
+    }
+
+    #[test]
+    fn the_fused_head_is_the_same_on_both_paths() {
+        // 37 columns: two blocks of sixteen lanes and a tail; bitwise equal.
+        let o = (Kind::Float, Device::Cpu);
+        let (x, b, w) = (Tensor::randn([5, 37], o), Tensor::randn([37], o), Tensor::randn([37], o));
+        let (b, w) = (Vec::<f32>::try_from(&b).unwrap(), Vec::<f32>::try_from(&w).unwrap());
+        let run = |f: fn(Mat, &[f32], &[f32], f32, Mat)| {
+            let (x, q) = (x.copy(), Tensor::zeros([5, 1], o));
+            f(Mat::of(&x), &b, &w, 0.25, Mat::of(&q));
+            (Vec::<f32>::try_from(x.flatten(0, -1)).unwrap(), Vec::<f32>::try_from(q.flatten(0, -1)).unwrap())
+        };
+        let (x_ours, q_ours) = run(bias_relu_dot_rows);
+        assert_eq!((x_ours.clone(), q_ours.clone()), run(bias_relu_dot_rows_portable));
+        let relu: Vec<f32> = Vec::<f32>::try_from(x.flatten(0, -1)).unwrap().chunks(37).flat_map(|r| r.iter().zip(&b).map(|(v, b)| (v + b).max(0.0)).collect::<Vec<_>>()).collect();
+        assert_eq!(x_ours, relu);
+        for (r, q) in q_ours.iter().enumerate() {
+            let want: f64 = relu[r * 37..(r + 1) * 37].iter().zip(&w).map(|(v, w)| (*v as f64) * (*w as f64)).sum::<f64>() + 0.25;
+            assert!((*q as f64 - want).abs() < 1e-4, "{q} vs {want}");
+        }
     }
 
     #[test]

@@ -90,17 +90,18 @@ struct SquashedSample {
 enum DrawParts {
     /// As tensors, from libtorch's operators.
     Tensors { log_std_unit: Tensor, std: Tensor, eps: Tensor, y: Tensor },
-    /// As `[ℓ, σ, ε, y]` per sample and action dimension, row-major, from the
-    /// CPU's one loop.
-    Values(Vec<[f32; 4]>),
+    /// As values, from the CPU's loops.
+    Values(DrawValues),
 }
 
-/// `tanh x = sign(x)·(1 − 2/(e^{2|x|} + 1))`: libm's `tanhf` goes through
-/// `expm1f` and costs several times `expf`. Taken on `|x|`, the subtraction
+/// `tanh x = sign(x)·(1 − 2/(e^{2|x|} + 1))`, with [`kernels::exp`]: libm's
+/// `tanhf` is a call per element (through `expm1f`), which keeps the draw's
+/// loop scalar. Taken on `|x|`, the subtraction
 /// rounds like a correctly rounded `tanh` near ±1, where `log(1 − y²)` is
 /// sensitive; near 0 it is within 10⁻⁷ absolute.
+#[inline(always)]
 fn tanh(x: f32) -> f32 {
-    (1.0 - 2.0 / ((2.0 * x.abs()).exp() + 1.0)).copysign(x)
+    (1.0 - 2.0 / (kernels::exp(2.0 * x.abs()) + 1.0)).copysign(x)
 }
 
 /// `k = (LOG_STD_MAX − LOG_STD_MIN)/2`, the slope of `log σ` in `ℓ`.
@@ -128,7 +129,7 @@ impl Actor {
     /// `log π = Σ_j [−ε²/2 − log σ − log(2π)/2 − log((1 − y²)·scale + 10⁻⁶)]`.
     fn sample(&self, out: &Tensor, rng: &mut RunRng) -> SquashedSample {
         if kernels::applies(out) {
-            return self.sample_in_one_loop(out, rng);
+            return self.sample_in_loops(out, rng);
         }
         let (mean, log_std_unit) = self.split_output(out);
         let log_std = Self::log_std(&log_std_unit);
@@ -148,7 +149,7 @@ impl Actor {
     /// `∂J/∂log σ = ∂J/∂μ·σε − α/B`, `∂J/∂raw = ∂J/∂log σ·k·(1 − ℓ²)`.
     fn policy_gradient(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: f64) -> Tensor {
         let DrawParts::Tensors { log_std_unit, std, eps, y } = &s.parts else {
-            return self.policy_gradient_in_one_loop(s, grad_action, alpha_over_b);
+            return self.policy_gradient_in_loops(s, grad_action, alpha_over_b);
         };
         let scale = &self.bounds.scale;
         let one_minus_y2 = y.square() * -1.0 + 1.0;
@@ -161,51 +162,103 @@ impl Actor {
     }
 }
 
-/// On the CPU, [`Actor::sample`] and [`Actor::policy_gradient`] as one loop
-/// each over the `B × |A|` elements: the same formulas, in the same `f32`,
-/// with the noise drawn in the same order, instead of some twenty libtorch
-/// operators on `[B, |A|]` tensors.
+/// On the CPU, [`Actor::sample`] and [`Actor::policy_gradient`] as loops over
+/// the `B × |A|` elements (the noise drawn first, in the operators' order,
+/// then one vectorised pass of the formulas, in the same `f32`), instead of
+/// some twenty libtorch operators on `[B, |A|]` tensors.
 impl Actor {
-    fn sample_in_one_loop(&self, out: &Tensor, rng: &mut RunRng) -> SquashedSample {
+    fn sample_in_loops(&self, out: &Tensor, rng: &mut RunRng) -> SquashedSample {
         let a = self.act_dim as usize;
-        let out = Vec::<f32>::try_from(out.flatten(0, -1)).expect("an f32 tensor");
-        let rows = out.len() / (2 * a);
-        let (k, min, half_ln_2pi) = (LOG_STD_SLOPE as f32, LOG_STD_MIN as f32, (0.5 * (2.0 * std::f64::consts::PI).ln()) as f32);
-        let (mut action, mut log_prob, mut parts) = (vec![0.0f32; rows * a], vec![0.0f32; rows], Vec::with_capacity(rows * a));
-        for r in 0..rows {
-            let (mean, raw) = out[r * 2 * a..(r + 1) * 2 * a].split_at(a);
-            for j in 0..a {
-                let log_std_unit = tanh(raw[j]);
-                let log_std = (log_std_unit + 1.0) * k + min;
-                let std = log_std.exp();
-                let eps: f32 = rng.sample(rand_distr::StandardNormal);
-                let y = tanh(mean[j] + std * eps);
-                action[r * a + j] = y * self.scale[j] + self.centre[j];
-                log_prob[r] += eps * eps * -0.5 - log_std - half_ln_2pi - ((1.0 - y * y) * self.scale[j] + 1e-6).ln();
-                parts.push([log_std_unit, std, eps, y]);
-            }
+        let out = out.contiguous();
+        let out = kernels::values(&out);
+        let (rows, n) = (out.len() / (2 * a), out.len() / 2);
+        // The noise first, in the order the operators draw it (row-major).
+        let eps: Vec<f32> = (0..n).map(|_| rng.sample(rand_distr::StandardNormal)).collect();
+        let (mut mean, mut raw) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for row in out.chunks_exact(2 * a) {
+            mean.extend_from_slice(&row[..a]);
+            raw.extend_from_slice(&row[a..]);
         }
+        let (scale, centre) = (self.repeated(&self.scale, rows), self.repeated(&self.centre, rows));
+        let mut parts = DrawValues { log_std_unit: vec![0.0; n], std: vec![0.0; n], eps, y: vec![0.0; n] };
+        let (mut action, mut term) = (vec![0.0f32; n], vec![0.0f32; n]);
+        squash(&mean, &raw, &scale, &centre, &mut parts, &mut action, &mut term);
+        // Summed per sample in dimension order, like the loop this replaced.
+        let log_prob: Vec<f32> = term.chunks_exact(a).map(|t| t.iter().fold(0.0, |acc, x| acc + x)).collect();
         SquashedSample { action: kernels::from_values(&action, rows, a), log_prob: kernels::from_values(&log_prob, rows, 1), parts: DrawParts::Values(parts) }
     }
 
-    fn policy_gradient_in_one_loop(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: f64) -> Tensor {
-        let DrawParts::Values(parts) = &s.parts else { unreachable!("called for a draw made in one loop") };
+    fn policy_gradient_in_loops(&self, s: &SquashedSample, grad_action: &Tensor, alpha_over_b: f64) -> Tensor {
+        let DrawParts::Values(parts) = &s.parts else { unreachable!("called for a draw made by the loops") };
         let a = self.act_dim as usize;
-        let grad_action = Vec::<f32>::try_from(grad_action.flatten(0, -1)).expect("an f32 tensor");
-        let alpha_over_b = alpha_over_b as f32;
-        let rows = parts.len() / a;
-        let mut grad = vec![0.0f32; rows * 2 * a];
-        for (i, &[log_std_unit, std, eps, y]) in parts.iter().enumerate() {
-            let (r, j, scale) = (i / a, i % a, self.scale[i % a]);
-            let one_minus_y2 = 1.0 - y * y;
-            let d = one_minus_y2 * scale + 1e-6;
-            let grad_y = grad_action[i] * scale + y * (alpha_over_b * 2.0) * scale / d;
-            let grad_mean = grad_y * one_minus_y2;
-            let grad_log_std = grad_mean * std * eps - alpha_over_b;
-            grad[r * 2 * a + j] = grad_mean;
-            grad[r * 2 * a + a + j] = grad_log_std * LOG_STD_SLOPE as f32 * (1.0 - log_std_unit * log_std_unit);
+        let grad_action = grad_action.contiguous();
+        let grad_action = kernels::values(&grad_action);
+        let (n, rows) = (parts.y.len(), parts.y.len() / a);
+        let scale = self.repeated(&self.scale, rows);
+        let (mut grad_mean, mut grad_raw) = (vec![0.0f32; n], vec![0.0f32; n]);
+        squash_gradient(parts, grad_action, &scale, alpha_over_b as f32, &mut grad_mean, &mut grad_raw);
+        let mut grad = Vec::with_capacity(2 * n);
+        for (m, r) in grad_mean.chunks_exact(a).zip(grad_raw.chunks_exact(a)) {
+            grad.extend_from_slice(m);
+            grad.extend_from_slice(r);
         }
         kernels::from_values(&grad, rows, 2 * a)
+    }
+
+    /// Per-dimension values repeated for `rows` samples, row-major.
+    fn repeated(&self, per_dim: &[f32], rows: usize) -> Vec<f32> {
+        let mut out = Vec::with_capacity(rows * per_dim.len());
+        for _ in 0..rows {
+            out.extend_from_slice(per_dim);
+        }
+        out
+    }
+}
+
+/// A draw's `ℓ`, `σ`, `ε` and `y` from the CPU's loops, each over the batch's
+/// `B × |A|` values, row-major.
+struct DrawValues {
+    log_std_unit: Vec<f32>,
+    std: Vec<f32>,
+    eps: Vec<f32>,
+    y: Vec<f32>,
+}
+
+crate::kernels::multiversioned! {
+    /// [`Actor::sample`]'s elementwise part, written so that it vectorises:
+    /// `ℓ = tanh(raw)`, `log σ = LOG_STD_MIN + (ℓ + 1)·k`, `σ = e^{log σ}`,
+    /// `y = tanh(μ + σε)`, `a = y·scale + centre`, and each dimension's term
+    /// `−ε²/2 − log σ − log(2π)/2 − log((1 − y²)·scale + 10⁻⁶)` of `log π`.
+    fn squash(mean: &[f32], raw: &[f32], scale: &[f32], centre: &[f32], parts: &mut DrawValues, action: &mut [f32], term: &mut [f32]) {
+        let (k, min, half_ln_2pi) = (LOG_STD_SLOPE as f32, LOG_STD_MIN as f32, (0.5 * (2.0 * std::f64::consts::PI).ln()) as f32);
+        let n = mean.len();
+        let (raw, scale, centre, action, term) = (&raw[..n], &scale[..n], &centre[..n], &mut action[..n], &mut term[..n]);
+        let (ell, std, eps, y) = (&mut parts.log_std_unit[..n], &mut parts.std[..n], &parts.eps[..n], &mut parts.y[..n]);
+        for i in 0..n {
+            ell[i] = tanh(raw[i]);
+            let log_std = (ell[i] + 1.0) * k + min;
+            std[i] = kernels::exp(log_std);
+            y[i] = tanh(mean[i] + std[i] * eps[i]);
+            action[i] = y[i] * scale[i] + centre[i];
+            term[i] = eps[i] * eps[i] * -0.5 - log_std - half_ln_2pi - kernels::ln((1.0 - y[i] * y[i]) * scale[i] + 1e-6);
+        }
+    }
+}
+
+crate::kernels::multiversioned! {
+    /// [`Actor::policy_gradient`]'s formulas over the batch's values.
+    fn squash_gradient(parts: &DrawValues, grad_action: &[f32], scale: &[f32], alpha_over_b: f32, grad_mean: &mut [f32], grad_raw: &mut [f32]) {
+        let n = grad_mean.len();
+        let (grad_action, scale, grad_raw) = (&grad_action[..n], &scale[..n], &mut grad_raw[..n]);
+        let (ell, std, eps, y) = (&parts.log_std_unit[..n], &parts.std[..n], &parts.eps[..n], &parts.y[..n]);
+        for i in 0..n {
+            let one_minus_y2 = 1.0 - y[i] * y[i];
+            let d = one_minus_y2 * scale[i] + 1e-6;
+            let grad_y = grad_action[i] * scale[i] + y[i] * (alpha_over_b * 2.0) * scale[i] / d;
+            grad_mean[i] = grad_y * one_minus_y2;
+            let grad_log_std = grad_mean[i] * std[i] * eps[i] - alpha_over_b;
+            grad_raw[i] = grad_log_std * LOG_STD_SLOPE as f32 * (1.0 - ell[i] * ell[i]);
+        }
     }
 }
 
