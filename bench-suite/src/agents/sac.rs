@@ -179,11 +179,11 @@ impl Actor {
             mean.extend_from_slice(&row[..a]);
             raw.extend_from_slice(&row[a..]);
         }
-        let (scale, centre) = (self.repeated(&self.scale, rows), self.repeated(&self.centre, rows));
+        let (scale, centre) = (repeated(&self.scale, rows), repeated(&self.centre, rows));
         let mut parts = DrawValues { log_std_unit: vec![0.0; n], std: vec![0.0; n], eps, y: vec![0.0; n] };
         let (mut action, mut term) = (vec![0.0f32; n], vec![0.0f32; n]);
         squash(&mean, &raw, &scale, &centre, &mut parts, &mut action, &mut term);
-        // Summed per sample in dimension order, like the loop this replaced.
+        // Summed per sample, in dimension order.
         let log_prob: Vec<f32> = term.chunks_exact(a).map(|t| t.iter().fold(0.0, |acc, x| acc + x)).collect();
         SquashedSample { action: kernels::from_values(&action, rows, a), log_prob: kernels::from_values(&log_prob, rows, 1), parts: DrawParts::Values(parts) }
     }
@@ -194,7 +194,7 @@ impl Actor {
         let grad_action = grad_action.contiguous();
         let grad_action = kernels::values(&grad_action);
         let (n, rows) = (parts.y.len(), parts.y.len() / a);
-        let scale = self.repeated(&self.scale, rows);
+        let scale = repeated(&self.scale, rows);
         let (mut grad_mean, mut grad_raw) = (vec![0.0f32; n], vec![0.0f32; n]);
         squash_gradient(parts, grad_action, &scale, alpha_over_b as f32, &mut grad_mean, &mut grad_raw);
         let mut grad = Vec::with_capacity(2 * n);
@@ -204,15 +204,15 @@ impl Actor {
         }
         kernels::from_values(&grad, rows, 2 * a)
     }
+}
 
-    /// Per-dimension values repeated for `rows` samples, row-major.
-    fn repeated(&self, per_dim: &[f32], rows: usize) -> Vec<f32> {
-        let mut out = Vec::with_capacity(rows * per_dim.len());
-        for _ in 0..rows {
-            out.extend_from_slice(per_dim);
-        }
-        out
+/// Per-dimension values repeated for `rows` samples, row-major.
+fn repeated(per_dim: &[f32], rows: usize) -> Vec<f32> {
+    let mut out = Vec::with_capacity(rows * per_dim.len());
+    for _ in 0..rows {
+        out.extend_from_slice(per_dim);
     }
+    out
 }
 
 /// A draw's `ℓ`, `σ`, `ε` and `y` from the CPU's loops, each over the batch's
