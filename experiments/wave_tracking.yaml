@@ -1,14 +1,25 @@
-# Trajectory tracking (Grad-CAPS paper §IV "Trajectory Tracking"): SAC with no
-# regulariser, CAPS and Grad-CAPS on a square and a cosine wave, 5 seeds; and
-# the λ_T ablation (λ_T from 0.05 to 3.0) for CAPS and Grad-CAPS.
+# Trajectory tracking (Grad-CAPS paper §IV-A "Trajectory Tracking"): SAC with no
+# regulariser, CAPS and Grad-CAPS on a square and a cosine wave, 10 seeds; the
+# λ_T ablation (λ_T from 0.05 to 3.0, 3 seeds) for CAPS and Grad-CAPS; the main
+# comparison once more on the task's other reading; and the action-scale test
+# the paper motivates but never runs (amplitude 0.1, 1, 10).
+#
+# The task. §IV-A gives the state [dist_t, pos_t] and says the square wave tests
+# expressiveness, the cosine wave smoothness. Those sentences hold only if the
+# next target point is determined by the state: here pos_t is where along the
+# wave's axis the agent is (one period = [0, 1)) and dist_t the signed offset
+# from its point (its last prediction) to the target point (`state: phase`, the
+# default). A perfect policy then scores 0, and the square wave asks for a jump
+# at a known position. The other reading, pos_t = the agent's last prediction
+# (`state: prediction`), hides the wave's direction, and every agent learns the
+# one-step lag (−8.00 on both waves); it is the `main_prediction_state` group.
+# envs/src/wave.rs says why in full.
 #
 # The paper gives no budget, network size or task constants for this toy task.
-# Chosen here: 20k environment steps (100 episodes of 200 steps), 1k random
-# warm-up steps, evaluation every 2k steps on 10 episodes, and 64×64 networks
-# (the state has 2 dimensions and the action 1; SAC's standard 256×256 would
-# cost several times the update time and was not tried for these tables).
-# The task's constants are WaveParams' defaults (envs/src/wave.rs), spelled
-# out below.
+# Chosen before any run of this reading, and not changed after: 20k environment
+# steps (100 episodes of 200 steps), 1k random warm-up steps, evaluation every
+# 2k steps on 10 episodes, 64×64 networks (the state has 2 dimensions and the
+# action 1), A = 1, P = 100, 200 steps per episode, actions in [−1.5, 1.5].
 experiment: wave_tracking
 description: >
   Trajectory tracking of a square and a cosine wave with SAC (paper §IV, Table
@@ -40,10 +51,11 @@ defaults:
     lambda_t: 1.0
     epsilon: 1.0e-6
     normalisation: tanh          # tanh | divide | none
-    reduction: norm              # norm | squared_elementwise
+    reduction: norm              # norm | squared_elementwise | asap (AIRLABkhu/ASAP's form; set epsilon: 1.0e-4)
     detach_weight: false
   tasks:
     wave:
+      state: phase                 # phase | prediction (the other reading, see above)
       amplitude: 1.0
       period: 100
       episode_length: 200
@@ -55,13 +67,38 @@ groups:
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
-    seeds: [0, 1, 2, 3, 4]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   lambda_ablation:
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
     regularisers: [caps, grad_caps]
     lambda_t: [0.05, 0.1, 0.3, 0.5, 1.0, 2.0, 3.0]
-    seeds: [0]
+    seeds: [0, 1, 2]
+  # The task's other reading (pos = the last prediction), 5 seeds.
+  main_prediction_state:
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1, 2, 3, 4]
+    settings:
+      tasks: {wave: {state: prediction, amplitude: 1.0, period: 100, episode_length: 200, action_bound: 1.5, random_phase: true}}
+  # Action scale (§III's motivation for displacement normalisation): the
+  # amplitude and the action bound scaled together; λ_T = 1, 3 seeds
+  # (amplitude 1 is the `main` group).
+  scale_amplitude_0_1:
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1, 2]
+    settings:
+      tasks: {wave: {amplitude: 0.1, action_bound: 0.15}}
+  scale_amplitude_10:
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1, 2]
+    settings:
+      tasks: {wave: {amplitude: 10.0, action_bound: 15.0}}
 
 profiles:
   # Every group, one seed, a tenth of the budget: minutes on 2 cores.

@@ -16,7 +16,7 @@ fn spec(actors: usize) -> bench_suite::config::RunSpec {
 
 #[test]
 fn actor_threads_are_deterministic() {
-    tch::set_num_threads(1);
+    bench_suite::nn::use_one_compute_thread();
     let a = runner::train(&spec(3), &|_| {}).unwrap();
     let b = runner::train(&spec(3), &|_| {}).unwrap();
     assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());

@@ -116,9 +116,18 @@ fn rollout_replays_actions_and_records_the_initial_state() {
     assert_eq!(lines.len(), 4);
     assert_eq!(lines[0]["init"]["qpos"], serde_json::json!([0.0]));
     assert!(lines[0]["init"]["extra"]["phase"].is_number());
-    // The position follows the (clipped) actions: 0.5, then 1.5 (2.0 clipped), then -0.25.
+    // The position advances one sample (1/P = 0.01) along the wave per step,
+    // and the offset is from the (clipped) prediction: 0.5, then 1.5 (2.0 clipped), then -0.25.
+    let phase = lines[0]["init"]["extra"]["phase"].as_f64().unwrap();
     let pos: Vec<f64> = lines[1..].iter().map(|l| l["obs"][1].as_f64().unwrap()).collect();
-    assert_eq!(pos, vec![0.5, 1.5, -0.25]);
+    for (i, p) in pos.iter().enumerate() {
+        assert!((p - ((phase + i as f64 + 1.0) % 100.0) / 100.0).abs() < 1e-12, "{pos:?}");
+    }
+    let target = |p: f64| (2.0 * std::f64::consts::PI * p).cos();
+    let dist: Vec<f64> = lines[1..].iter().map(|l| l["obs"][0].as_f64().unwrap()).collect();
+    for ((d, p), y) in dist.iter().zip(&pos).zip([0.5, 1.5, -0.25]) {
+        assert!((d - (target(*p) - y)).abs() < 1e-9, "{dist:?}");
+    }
     assert!(lines[1..].iter().all(|l| l["reward"].as_f64().unwrap() <= 0.0 && l["truncated"] == false));
     let out = common::run(&["rollout", "--task", "wave_sine", "--seed", "0", "--actions", "a.json", "--out", "x"], dir.path());
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("unknown task `wave_sine`"));
@@ -155,4 +164,49 @@ fn rollout_of_a_mujoco_task_stops_at_termination_and_init_states_cover_seeds() {
     assert_eq!(states[7]["seed"], 7);
     // hinge = π + 0.01·N(0, 1): the pole hangs down in every initial state.
     assert!(states.iter().all(|s| (s["init"]["qpos"][1].as_f64().unwrap() - std::f64::consts::PI).abs() < 0.06));
+}
+
+#[test]
+fn result_files_do_not_depend_on_the_thread_environment() {
+    // The networks and batch of the wave task's profiles: large enough that
+    // MKL would split a GEMM over threads if a worker let it.
+    let yaml = r#"experiment: threads
+defaults:
+  steps: 700
+  learning_starts: 300
+  eval_every: 350
+  eval_episodes: 2
+  sac: {hidden: [64, 64], batch_size: 256}
+groups:
+  main:
+    tasks: [wave_cosine]
+    algorithms: [sac]
+    regularisers: [vanilla, grad_caps]
+    seeds: [0]
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("threads.yaml"), yaml).unwrap();
+    let mut sweeps = Vec::new();
+    for threads in [None, Some("1"), Some("4")] {
+        let results = format!("r-{}", threads.unwrap_or("unset"));
+        let mut cmd = std::process::Command::new(common::bin());
+        cmd.args(["run", "threads.yaml", "--jobs", "2", "--results", &results, "--quiet"]).current_dir(dir.path()).env("RUST_LOG", "warn");
+        for var in ["OMP_NUM_THREADS", "MKL_NUM_THREADS"] {
+            match threads {
+                None => cmd.env_remove(var),
+                Some(n) => cmd.env(var, n),
+            };
+        }
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        sweeps.push((results.clone(), result_files(&dir.path().join(&results).join("threads"))));
+    }
+    let (first_name, first) = &sweeps[0];
+    assert_eq!(first.len(), 2);
+    for (name, files) in &sweeps[1..] {
+        assert_eq!(first.keys().collect::<Vec<_>>(), files.keys().collect::<Vec<_>>());
+        for (file, bytes) in first {
+            assert!(bytes == &files[file], "{file} differs between {first_name} and {name}");
+        }
+    }
 }

@@ -23,7 +23,7 @@ groups:
 
 #[test]
 fn sac_beats_the_zero_action_policy_on_both_waves() {
-    tch::set_num_threads(1);
+    bench_suite::nn::use_one_compute_thread();
     let exp = Experiment::parse(Path::new("learning_test.yaml"), YAML).unwrap();
     let mut report = Vec::new();
     for spec in exp.expand(None).unwrap() {
@@ -59,7 +59,7 @@ groups:
 
 #[test]
 fn td3_ddpg_and_d4pg_beat_the_zero_action_policy() {
-    tch::set_num_threads(1);
+    bench_suite::nn::use_one_compute_thread();
     let exp = Experiment::parse(Path::new("learning_test_deterministic.yaml"), DETERMINISTIC_ACTORS).unwrap();
     let mut report = Vec::new();
     for spec in exp.expand(None).unwrap() {
@@ -75,7 +75,7 @@ fn td3_ddpg_and_d4pg_beat_the_zero_action_policy() {
 /// must already beat the zero action on cartpole-swingup there.
 #[test]
 fn sac_on_cartpole_swingup_in_the_smoke_profile_beats_the_zero_action() {
-    tch::set_num_threads(1);
+    bench_suite::nn::use_one_compute_thread();
     let exp = Experiment::load(Path::new("experiments/dmcontrol.yaml")).unwrap();
     let spec = exp
         .expand(Some("smoke"))

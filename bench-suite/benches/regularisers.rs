@@ -6,7 +6,7 @@ use rand::SeedableRng;
 use tch::{Device, Kind, Tensor};
 
 fn regularisers(c: &mut Criterion) {
-    tch::set_num_threads(1);
+    bench_suite::nn::use_one_compute_thread();
     let (b, obs, act) = (256i64, 24i64, 6i64);
     let w = Tensor::randn([obs, act], (Kind::Float, Device::Cpu)).set_requires_grad(true);
     let policy = |s: &Tensor| s.matmul(&w).tanh();

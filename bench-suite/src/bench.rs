@@ -113,9 +113,10 @@ fn time_updates(agents: &mut [&mut dyn Agent], replay: &mut ReplayBuffer, update
 /// the best of 7 repeats (a floor is the best the machine does; on a shared
 /// VM the median of such short loops swings by ±20 %).
 pub fn linear_rate(batch: i64, k: i64, n: i64) -> f64 {
-    let x = Tensor::randn([batch, k], (Kind::Float, Device::Cpu));
-    let w = Tensor::randn([n, k], (Kind::Float, Device::Cpu));
-    let b = Tensor::randn([n], (Kind::Float, Device::Cpu));
+    let mut rng = run_rng(0, 1);
+    let x = crate::nn::standard_normal(&[batch, k], &mut rng, Device::Cpu);
+    let w = crate::nn::standard_normal(&[n, k], &mut rng, Device::Cpu);
+    let b = crate::nn::standard_normal(&[n], &mut rng, Device::Cpu);
     let reps = (2e9 / (2 * batch * k * n) as f64).clamp(50.0, 20_000.0) as usize;
     let rates: Vec<f64> = (0..7)
         .map(|_| {
@@ -149,8 +150,8 @@ fn shape_floor_seconds(spec: &RunSpec) -> f64 {
 
 /// FLOP/s of a 256×256×256 single-precision matmul on this thread (best of 7).
 pub fn gemm_rate() -> f64 {
-    let a = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
-    let b = Tensor::randn([256, 256], (Kind::Float, Device::Cpu));
+    let a = crate::nn::standard_normal(&[256, 256], &mut run_rng(0, 2), Device::Cpu);
+    let b = crate::nn::standard_normal(&[256, 256], &mut run_rng(0, 3), Device::Cpu);
     let out = Tensor::zeros([256, 256], (Kind::Float, Device::Cpu));
     let n = 400;
     let rates: Vec<f64> = (0..7)
@@ -198,7 +199,7 @@ fn pytorch_reference(python: &Path, script: &Path, updates: usize, repeats: usiz
 
 /// Measures every learner (and the PyTorch reference when `python` exists).
 pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> anyhow::Result<LearnerReport> {
-    tch::set_num_threads(1);
+    crate::nn::use_one_compute_thread();
     let mut replay = filled_replay();
     let (low, high) = (vec![-1.0; ACT_DIM], vec![1.0; ACT_DIM]);
     let mut rng = run_rng(0, 0);
@@ -460,4 +461,50 @@ impl std::fmt::Display for EnvReport {
         }
         Ok(())
     }
+}
+
+/// `bench sweep`: one sweep's wall time with one job and with `jobs`.
+#[derive(Debug, Clone)]
+pub struct SweepScaling {
+    /// The runs of the sweep.
+    pub runs: usize,
+    /// Parallel runs of the second measurement.
+    pub jobs: usize,
+    /// Wall seconds of each repeat with one job.
+    pub one_job: Vec<f64>,
+    /// Wall seconds of each repeat with `jobs` jobs.
+    pub many_jobs: Vec<f64>,
+}
+
+impl SweepScaling {
+    /// Median wall time with one job over median wall time with `jobs`.
+    pub fn speed_up(&self) -> f64 {
+        median(&mut self.one_job.clone()) / median(&mut self.many_jobs.clone())
+    }
+}
+
+impl std::fmt::Display for SweepScaling {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let list = |v: &[f64]| v.iter().map(|s| format!("{s:.1}")).collect::<Vec<_>>().join(", ");
+        writeln!(f, "sweep scaling: {} runs, fresh results folder each time", self.runs)?;
+        writeln!(f, "  --jobs 1: median {:.1} s  ({})", median(&mut self.one_job.clone()), list(&self.one_job))?;
+        writeln!(f, "  --jobs {}: median {:.1} s  ({})", self.jobs, median(&mut self.many_jobs.clone()), list(&self.many_jobs))?;
+        writeln!(f, "  speed-up with {} jobs: {:.2}x", self.jobs, self.speed_up())
+    }
+}
+
+/// Runs `specs` from scratch `repeats` times with one job and with `jobs`
+/// jobs, alternating, each into a fresh temporary results folder.
+pub fn sweep(specs: &[RunSpec], jobs: usize, repeats: usize) -> anyhow::Result<SweepScaling> {
+    let mut scaling = SweepScaling { runs: specs.len(), jobs, one_job: Vec::new(), many_jobs: Vec::new() };
+    for _ in 0..repeats.max(1) {
+        for (n, times) in [(1, &mut scaling.one_job), (jobs, &mut scaling.many_jobs)] {
+            let dir = tempfile::tempdir().context("a temporary results folder")?;
+            let start = Instant::now();
+            let summary = crate::harness::run_sweep(specs, dir.path(), n, false)?;
+            anyhow::ensure!(summary.failed.is_empty(), "{} runs failed, e.g. {:?}", summary.failed.len(), summary.failed[0]);
+            times.push(start.elapsed().as_secs_f64());
+        }
+    }
+    Ok(scaling)
 }

@@ -168,6 +168,9 @@ pub struct Overrides {
     /// Hidden layer widths of every algorithm's networks (smaller networks
     /// let a smoke profile run more steps in the same time).
     pub hidden: Option<Vec<i64>>,
+    /// Task parameters; they replace the file's `tasks` whole (a field not
+    /// given takes its built-in default, not the file's).
+    pub tasks: Option<TaskParams>,
 }
 
 impl Overrides {
@@ -195,6 +198,9 @@ impl Overrides {
             s.td3.hidden = h.clone();
             s.ddpg.hidden = h.clone();
             s.d4pg.hidden = h.clone();
+        }
+        if let Some(t) = &self.tasks {
+            s.tasks = t.clone();
         }
     }
 }

@@ -2,9 +2,10 @@
 //!
 //! Runs are independent: each draws only from its own RNG streams, so
 //! running them on rayon's threads in one process gives the same result files
-//! as running them one by one. libtorch is limited to one thread per run
-//! (`tch::set_num_threads(1)`, process-wide), the fastest layout on small
-//! CPUs (see `../shared/SETUP-FACTS.md`).
+//! as running them one by one. Every worker runs its tensor and BLAS work on
+//! one thread ([`crate::nn::use_one_compute_thread`], set as the worker
+//! starts), so `--jobs N` uses N cores and results do not depend on the
+//! machine's core count or `OMP_NUM_THREADS`.
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -152,7 +153,7 @@ pub struct SweepSummary {
 
 /// Runs every spec without a complete result, `jobs` at a time.
 pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progress: bool) -> anyhow::Result<SweepSummary> {
-    tch::set_num_threads(1);
+    crate::nn::use_one_compute_thread();
     let (done, pending): (Vec<_>, Vec<_>) = specs.iter().partition(|s| results::is_complete(results_dir, s));
     let mut summary = SweepSummary { skipped: done.len(), ..Default::default() };
     if !done.is_empty() {
@@ -167,7 +168,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     let finished = AtomicU64::new(0);
     let n_pending = pending.len();
     bar.set_message(format!("0/{n_pending} runs"));
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build()?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).start_handler(|_| crate::nn::use_one_compute_thread()).build()?;
     let outcomes: Vec<(String, Result<PathBuf, String>)> = pool.install(|| {
         pending
             .par_iter()

@@ -449,6 +449,11 @@ pub fn scatter_rows(dst: Mat, rows: &[i64], src: Mat) {
 mod tests {
     use super::*;
 
+    /// Standard-normal test data from a fixed stream (never libtorch's global generator).
+    fn randn(shape: [i64; 2], seed: u64) -> Tensor {
+        crate::nn::standard_normal(&shape, &mut crate::nn::run_rng(seed, 0), Device::Cpu)
+    }
+
     fn close(a: &Tensor, b: &Tensor) -> f64 {
         f64::try_from((a - b).abs().max()).unwrap()
     }
@@ -456,14 +461,14 @@ mod tests {
     #[test]
     fn gemm_matches_matmul_with_transposes_and_views() {
         let o = (Kind::Float, Device::Cpu);
-        let a = Tensor::randn([5, 7], o);
-        let b = Tensor::randn([7, 3], o);
-        let c = Tensor::randn([5, 3], o);
+        let a = randn([5, 7], 1);
+        let b = randn([7, 3], 2);
+        let c = randn([5, 3], 3);
         let want = a.matmul(&b) * 2.0 + &c * 0.5;
         gemm(2.0, Mat::of(&a), false, Mat::of(&b), false, 0.5, Mat::of(&c));
         assert!(close(&c, &want) < 1e-5);
         // aᵀ·bᵀ with a [7, 5] and b [3, 7], written into columns 1..6 of a wider matrix.
-        let (a, b) = (Tensor::randn([7, 5], o), Tensor::randn([3, 7], o));
+        let (a, b) = (randn([7, 5], 4), randn([3, 7], 5));
         let wide = Tensor::zeros([5, 8], o);
         gemm(1.0, Mat::of(&a), true, Mat::of(&b), true, 0.0, Mat::of(&wide).columns(1, 3));
         assert!(close(&wide.narrow(1, 1, 3), &a.tr().matmul(&b.tr())) < 1e-5);
@@ -498,7 +503,7 @@ mod tests {
     fn the_fused_head_is_the_same_on_both_paths() {
         // 37 columns: two blocks of sixteen lanes and a tail; bitwise equal.
         let o = (Kind::Float, Device::Cpu);
-        let (x, b, w) = (Tensor::randn([5, 37], o), Tensor::randn([37], o), Tensor::randn([37], o));
+        let (x, b, w) = (randn([5, 37], 6), randn([1, 37], 7).view([-1]), randn([1, 37], 8).view([-1]));
         let (b, w) = (Vec::<f32>::try_from(&b).unwrap(), Vec::<f32>::try_from(&w).unwrap());
         let run = |f: fn(Mat, &[f32], &[f32], f32, Mat)| {
             let (x, q) = (x.copy(), Tensor::zeros([5, 1], o));

@@ -140,6 +140,21 @@ enum BenchCommand {
         #[arg(long, default_missing_value = "reports/bench/learner.json", num_args = 0..=1)]
         save: Option<PathBuf>,
     },
+    /// Wall time of one sweep with `--jobs 1` and with `--jobs N`, and their ratio.
+    Sweep {
+        /// Experiment file (YAML).
+        #[arg(long, default_value = "experiments/wave_tracking.yaml")]
+        file: PathBuf,
+        /// Profile to apply.
+        #[arg(long, default_value = "smoke")]
+        profile: String,
+        /// Parallel runs of the second measurement.
+        #[arg(long, default_value_t = default_jobs())]
+        jobs: usize,
+        /// Repeats of each measurement (the median is reported).
+        #[arg(long, default_value_t = 1)]
+        repeats: usize,
+    },
 }
 
 fn parse_task(name: &str) -> anyhow::Result<envs::TaskId> {
@@ -274,6 +289,11 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Command::Bench { what: BenchCommand::Env { steps, repeats, python, script } } => {
             print!("{}", bench::env(steps, repeats, &python, &script)?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Sweep { file, profile, jobs, repeats } } => {
+            let runs = Experiment::load(&file)?.expand(Some(&profile))?;
+            print!("{}", bench::sweep(&runs, jobs, repeats)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Learner { updates, repeats, python, script, save } } => {

@@ -19,11 +19,19 @@ pub fn run_rng(seed: u64, stream: u64) -> RunRng {
     Pcg64::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ stream)
 }
 
-/// Activation between hidden layers.
-#[derive(Debug, Clone, Copy)]
-pub enum Activation {
-    /// `max(0, x)`.
-    Relu,
+/// Makes the calling thread run its tensor and BLAS work on one thread.
+///
+/// Call it first in every thread that touches tensors (sweep workers, actor
+/// threads, benchmarks). libtorch's `set_num_threads` is process-wide only
+/// in name: it sets OpenMP's thread count (a per-thread setting) and MKL's
+/// thread-local count for the calling thread. A thread that never calls it
+/// runs MKL's `sgemm_` — which [`kernels::gemm`] calls directly, bypassing
+/// ATen's lazy per-thread set-up — on as many threads as `OMP_NUM_THREADS`
+/// or the core count say, and a GEMM summed in another split gives other
+/// bits. One thread per run makes results independent of the machine and
+/// lets `--jobs N` use N cores.
+pub fn use_one_compute_thread() {
+    tch::set_num_threads(1);
 }
 
 /// A fully connected network `in → hidden… → out`, ReLU between layers.
@@ -839,8 +847,9 @@ mod tests {
     fn backward_matches_autograd() {
         let mut vs = nn::VarStore::new(Device::Cpu);
         let mlp = Mlp::new(&vs.root(), 3, &[5, 4], 2, &mut run_rng(7, 0));
-        let x = Tensor::randn([6, 3], (Kind::Float, Device::Cpu)).set_requires_grad(true);
-        let grad_out = Tensor::randn([6, 2], (Kind::Float, Device::Cpu));
+        let mut rng = run_rng(7, 1);
+        let x = standard_normal(&[6, 3], &mut rng, Device::Cpu).set_requires_grad(true);
+        let grad_out = standard_normal(&[6, 2], &mut rng, Device::Cpu);
         (mlp.forward(&x) * &grad_out).sum(Kind::Float).backward();
         let names = ["l0.weight", "l0.bias", "l1.weight", "l1.bias", "l2.weight", "l2.bias"];
         let want: Vec<Vec<f32>> = names.iter().map(|n| grad_of_var(&vs, n)).collect();

@@ -10,6 +10,9 @@
 //! * [`GradCapsLoss`] (Grad-CAPS, eq. of §III-B):
 //!   `λ_T·‖Δa_t − Δa_{t+1}‖₂ · tanh(‖1/(δ_t + ε)‖₂)` with `Δa_t = a_t − a_{t−1}`,
 //!   `δ_t = a_{t+1} − a_{t−1}` on the consecutive states `s_{t−1}, s_t, s_{t+1}`.
+//!   That is the default (`reduction: norm`, `normalisation: tanh`); the
+//!   public re-implementation AIRLABkhu/ASAP computes another form, offered
+//!   as `reduction: asap` ([`Reduction::Asap`]).
 //!
 //! Every per-sample term is averaged over the batch.
 use rand::Rng;
@@ -87,9 +90,17 @@ pub enum Normalisation {
 pub enum Reduction {
     /// The paper: the Euclidean norm over action dimensions.
     Norm,
-    /// Found in public re-implementations: the element-wise square, weighted
-    /// element-wise by `tanh(1/|δ + ε|)`, averaged over dimensions.
+    /// The element-wise square, weighted element-wise by the chosen
+    /// normalisation (`tanh(1/|δ + ε|)` for `tanh`), averaged over dimensions.
     SquaredElementwise,
+    /// AIRLABkhu/ASAP's form, whole:
+    /// `½ · (2a_t − a_{t+1} − a_{t−1})² · tanh((1/(a_{t+1} − a_{t−1} + ε))²)`
+    /// element-wise, the weight detached, averaged over dimensions (and then
+    /// the batch). It differs from the paper's form in four places: the ½,
+    /// the square (not the norm) inside tanh, `ε` added to the signed `δ` as
+    /// is (ASAP uses `ε = 1e-4`; set `epsilon` to match), and the detached
+    /// weight. `normalisation` and `detach_weight` do not apply to it.
+    Asap,
 }
 
 /// Parameters of Grad-CAPS.
@@ -98,7 +109,10 @@ pub enum Reduction {
 pub struct GradCapsConfig {
     /// Temporal weight `λ_T` (the paper uses 1).
     pub lambda_t: f64,
-    /// `ε` added to the displacement `δ_t` before dividing.
+    /// `ε` that keeps the displacement away from zero before dividing:
+    /// `δ_t + ε·sgn(δ_t)` (with `sgn(0) = 1`), which is the paper's `δ_t + ε`
+    /// for `δ_t ≥ 0`. Adding `ε` to a negative `δ_t` as written would make
+    /// the denominator vanish at `δ_t = −ε`, and the backward pass NaN.
     pub epsilon: f64,
     /// Displacement normalisation (default: the paper's tanh form).
     pub normalisation: Normalisation,
@@ -221,7 +235,8 @@ pub struct GradCapsLoss<'a>(pub &'a GradCapsConfig);
 impl GradCapsLoss<'_> {
     /// `λ_T · mean_B L_temp` from the actions on `s_{t−1}, s_t, s_{t+1}`.
     pub fn of_actions(&self, a_prev: &Tensor, a_t: &Tensor, a_next: &Tensor) -> Tensor {
-        self.per_sample(a_prev, a_t, a_next).mean(Kind::Float) * self.0.lambda_t
+        let per_sample = self.per_sample(a_prev, a_t, a_next);
+        per_sample.mean(per_sample.kind()) * self.0.lambda_t
     }
 
     /// The unweighted `L_temp` of each sample, shape `[B]`.
@@ -231,7 +246,13 @@ impl GradCapsLoss<'_> {
         let delta_a_next = a_next - a_t; // Δa_{t+1}
         let change = &delta_a_t - &delta_a_next;
         let displacement = a_next - a_prev; // δ_t = Δa_{t+1} + Δa_t
-        let shifted = displacement + c.epsilon; // δ_t + ε
+        if c.reduction == Reduction::Asap {
+            let weight = (displacement + c.epsilon).reciprocal().square().tanh().detach();
+            return (change.square() * weight * 0.5).mean_dim(-1, false, change.kind());
+        }
+        // δ_t + ε·sgn(δ_t): |δ_t + ε·sgn(δ_t)| ≥ ε, so 1/(…) stays finite.
+        let away_from_zero = displacement.ge(0.0).to_kind(displacement.kind()) * 2.0 - 1.0;
+        let shifted = &displacement + away_from_zero * c.epsilon;
         let maybe_detach = |w: Tensor| if c.detach_weight { w.detach() } else { w };
         match (c.reduction, c.normalisation) {
             (Reduction::Norm, Normalisation::None) => vector_norm(&change),
@@ -239,14 +260,14 @@ impl GradCapsLoss<'_> {
             (Reduction::Norm, Normalisation::Tanh) => {
                 vector_norm(&change) * maybe_detach(vector_norm(&shifted.reciprocal()).tanh())
             }
-            (Reduction::SquaredElementwise, n) => {
+            (Reduction::SquaredElementwise | Reduction::Asap, n) => {
                 let sq = change.square();
                 let weighted = match n {
                     Normalisation::None => sq,
                     Normalisation::Divide => sq * maybe_detach(shifted.square().reciprocal()),
                     Normalisation::Tanh => sq * maybe_detach(shifted.abs().reciprocal().tanh()),
                 };
-                weighted.mean_dim(-1, false, Kind::Float)
+                weighted.mean_dim(-1, false, change.kind())
             }
         }
     }
@@ -363,6 +384,64 @@ mod tests {
         let (v1, g1) = value_and_grad(true);
         assert!((v0 - v1).abs() < 1e-6);
         assert!((g0 - g1).abs() > 1e-3, "{g0} vs {g1}");
+    }
+
+    fn d(v: &[f64]) -> Tensor {
+        Tensor::from_slice(v).reshape([v.len() as i64, 1])
+    }
+
+    fn value(cfg: &GradCapsConfig, a: [f64; 3]) -> f64 {
+        f64::try_from(GradCapsLoss(cfg).per_sample(&d(&[a[0]]), &d(&[a[1]]), &d(&[a[2]])).sum(Kind::Double)).unwrap()
+    }
+
+    #[test]
+    fn asap_form_by_hand_in_each_of_its_four_differences() {
+        let asap = GradCapsConfig { reduction: Reduction::Asap, epsilon: 1e-4, ..GradCapsConfig::default() };
+        let sq = GradCapsConfig { reduction: Reduction::SquaredElementwise, epsilon: 1e-4, ..GradCapsConfig::default() };
+        // 0, 3, 2: change 2·3 − 2 − 0 = 4, δ = 2.
+        let want = 0.5 * 16.0 * (1.0 / (2.0f64 + 1e-4).powi(2)).tanh();
+        assert!((value(&asap, [0.0, 3.0, 2.0]) - want).abs() < 1e-12, "{}", value(&asap, [0.0, 3.0, 2.0]));
+        // The ½ and the square inside tanh: the element-wise form has 16 · tanh(1/2.0001).
+        let elementwise = 16.0 * (1.0 / (2.0f64 + 1e-4)).tanh();
+        assert!((value(&sq, [0.0, 3.0, 2.0]) - elementwise).abs() < 1e-12);
+        assert!((want / elementwise - 0.5 * (0.25f64).tanh() / 0.5f64.tanh()).abs() < 1e-3);
+        // ε on the signed δ: 1, 1, 0 has change 1 and δ = −1, weighted by
+        // tanh(1/(−1 + ε)²), not tanh(1/(−1 − ε)²).
+        let neg = 0.5 * (1.0 / (-1.0f64 + 1e-4).powi(2)).tanh();
+        assert!((value(&asap, [1.0, 1.0, 0.0]) - neg).abs() < 1e-12);
+        assert!((value(&asap, [1.0, 1.0, 0.0]) - 0.5 * (1.0 / (-1.0f64 - 1e-4).powi(2)).tanh()).abs() > 1e-6);
+        // The weight is detached: the gradient is that of ½ w · change² with w constant.
+        let a_next = d(&[2.0]).set_requires_grad(true);
+        GradCapsLoss(&asap).of_actions(&d(&[0.0]), &d(&[3.0]), &a_next).backward();
+        let w = (1.0 / (2.0f64 + 1e-4).powi(2)).tanh();
+        // ∂/∂a_{t+1} of ½ w (2a_t − a_{t+1} − a_{t−1})² = −w · change.
+        let g = f64::try_from(a_next.grad().sum(Kind::Double)).unwrap();
+        assert!((g - -w * 4.0).abs() < 1e-9, "{g} vs {}", -w * 4.0);
+    }
+
+    #[test]
+    fn a_displacement_of_minus_epsilon_has_a_finite_gradient() {
+        // δ = a_{t+1} − a_{t−1} = −ε exactly: δ + ε would be 0.
+        for normalisation in [Normalisation::Tanh, Normalisation::Divide] {
+            for reduction in [Reduction::Norm, Reduction::SquaredElementwise] {
+                let cfg = GradCapsConfig { epsilon: 0.25, normalisation, reduction, ..GradCapsConfig::default() };
+                let a_prev = d(&[0.5]).set_requires_grad(true);
+                let a_t = d(&[1.0]).set_requires_grad(true);
+                let a_next = d(&[0.25]).set_requires_grad(true);
+                let l = GradCapsLoss(&cfg).of_actions(&a_prev, &a_t, &a_next);
+                l.backward();
+                let v = f64::try_from(&l).unwrap();
+                assert!(v.is_finite(), "{normalisation:?} {reduction:?}: {v}");
+                for g in [a_prev.grad(), a_t.grad(), a_next.grad()] {
+                    assert!(f64::try_from(g.sum(Kind::Double)).unwrap().is_finite(), "{normalisation:?} {reduction:?}");
+                }
+                // |δ − ε| = 0.5 is what the weight sees: tanh(1/0.5) for the norm form.
+                if (normalisation, reduction) == (Normalisation::Tanh, Reduction::Norm) {
+                    let change: f64 = (1.0 - 0.5) - (0.25 - 1.0);
+                    assert!((v - change * 2f64.tanh()).abs() < 1e-12, "{v}");
+                }
+            }
+        }
     }
 
     #[test]

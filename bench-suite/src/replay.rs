@@ -31,8 +31,6 @@ pub struct Transition<'a> {
 
 /// A sampled batch, as tensors on the learner's device.
 pub struct Batch {
-    /// `s_{t−1}`, when sampled with previous states.
-    pub prev_obs: Option<Tensor>,
     /// `s_t`, `[B, obs]`.
     pub obs: Tensor,
     /// `a_t`, `[B, act]`.
@@ -186,11 +184,33 @@ impl ReplayBuffer {
         out
     }
 
-    /// Samples a batch as tensors on `device`.
-    pub fn sample(&self, batch_size: usize, with_prev: bool, rng: &mut impl Rng, device: Device) -> Batch {
-        let idx = self.sample_indices(batch_size, with_prev, rng);
-        self.gather(&idx, with_prev, device)
+    /// Samples a batch uniformly from every stored transition, as tensors on `device`.
+    pub fn sample(&self, batch_size: usize, rng: &mut impl Rng, device: Device) -> Batch {
+        let idx = self.sample_indices(batch_size, false, rng);
+        self.gather(&idx, device)
     }
+
+    /// Samples `batch_size` triples `(s_{t−1}, s_t, s_{t+1})` of one episode
+    /// each, uniformly over the transitions that have a stored `s_{t−1}`.
+    pub fn sample_triples(&self, batch_size: usize, rng: &mut impl Rng, device: Device) -> StateTriples {
+        let idx = self.sample_indices(batch_size, true, rng);
+        let prev: Vec<(usize, Option<usize>)> = idx.iter().map(|k| (k.1.expect("sampled with a previous state"), None)).collect();
+        StateTriples {
+            prev: self.gather_rows(&self.obs, self.obs_dim, &prev, device),
+            current: self.gather_rows(&self.obs, self.obs_dim, &idx, device),
+            next: self.gather_rows(&self.next_obs, self.obs_dim, &idx, device),
+        }
+    }
+}
+
+/// Consecutive states of one episode per row, `[B, obs]` each.
+pub struct StateTriples {
+    /// `s_{t−1}`.
+    pub prev: Tensor,
+    /// `s_t`.
+    pub current: Tensor,
+    /// `s_{t+1}`.
+    pub next: Tensor,
 }
 
 /// `Σ_{k<m} γ^k r_{t+k}` over the `m ≤ n` steps of one episode from a slot.
@@ -246,14 +266,10 @@ impl ReplayBuffer {
         unreachable!("the loop returns by its last step")
     }
 
-    /// Samples `batch_size` slots with complete n-step windows (and, with
-    /// `with_prev`, a stored previous state), by priority when enabled.
-    pub fn sample_n_step(&self, batch_size: usize, n: usize, gamma: f64, with_prev: bool, rng: &mut impl Rng, device: Device) -> NStepBatch {
+    /// Samples `batch_size` slots with complete n-step windows, by priority when enabled.
+    pub fn sample_n_step(&self, batch_size: usize, n: usize, gamma: f64, rng: &mut impl Rng, device: Device) -> NStepBatch {
         assert!(!self.is_empty(), "sampling from an empty replay buffer");
-        let valid = |i: usize| {
-            let prev = if with_prev { self.previous_of(i).map(Some) } else { Some(None) };
-            prev.and_then(|p| self.n_step_window(i, n, gamma).map(|w| (i, p, w)))
-        };
+        let valid = |i: usize| self.n_step_window(i, n, gamma).map(|w| (i, w));
         let mut picked = Vec::with_capacity(batch_size);
         let mut probs = Vec::with_capacity(batch_size);
         let mut tries = 0usize;
@@ -284,15 +300,15 @@ impl ReplayBuffer {
             }
             None => vec![1.0; picked.len()],
         };
-        let idx: Vec<(usize, Option<usize>)> = picked.iter().map(|(i, p, _)| (*i, *p)).collect();
-        let batch = self.gather(&idx, with_prev, device);
+        let idx: Vec<(usize, Option<usize>)> = picked.iter().map(|(i, _)| (*i, None)).collect();
+        let batch = self.gather(&idx, device);
         let col = |v: Vec<f32>| Tensor::from_slice(&v).reshape([v.len() as i64, 1]).to_device(device);
-        let lasts: Vec<(usize, Option<usize>)> = picked.iter().map(|(_, _, w)| (w.last, None)).collect();
+        let lasts: Vec<(usize, Option<usize>)> = picked.iter().map(|(_, w)| (w.last, None)).collect();
         NStepBatch {
-            returns: col(picked.iter().map(|(_, _, w)| w.ret as f32).collect()),
-            bootstrap_discount: col(picked.iter().map(|(_, _, w)| w.discount as f32).collect()),
+            returns: col(picked.iter().map(|(_, w)| w.ret as f32).collect()),
+            bootstrap_discount: col(picked.iter().map(|(_, w)| w.discount as f32).collect()),
             bootstrap_obs: self.gather_rows(&self.next_obs, self.obs_dim, &lasts, device),
-            slots: picked.iter().map(|(i, _, _)| *i).collect(),
+            slots: picked.iter().map(|(i, _)| *i).collect(),
             weights: col(weights),
             batch,
         }
@@ -309,11 +325,9 @@ impl ReplayBuffer {
         Tensor::from_slice(&v).reshape([idx.len() as i64, width as i64]).to_device(device)
     }
 
-    fn gather(&self, idx: &[(usize, Option<usize>)], with_prev: bool, device: Device) -> Batch {
+    fn gather(&self, idx: &[(usize, Option<usize>)], device: Device) -> Batch {
         let (o, a) = (self.obs_dim, self.act_dim);
-        let prev: Vec<(usize, Option<usize>)> = idx.iter().map(|k| (k.1.unwrap_or(k.0), None)).collect();
         Batch {
-            prev_obs: with_prev.then(|| self.gather_rows(&self.obs, o, &prev, device)),
             obs: self.gather_rows(&self.obs, o, idx, device),
             actions: self.gather_rows(&self.actions, a, idx, device),
             rewards: self.gather_rows(&self.rewards, 1, idx, device),
@@ -432,10 +446,10 @@ mod tests {
 
     fn check_triples(rb: &ReplayBuffer) {
         let mut rng = rand_pcg::Pcg64::seed_from_u64(0);
-        let b = rb.sample(512, true, &mut rng, Device::Cpu);
-        let prev = Vec::<Vec<f32>>::try_from(b.prev_obs.unwrap()).unwrap();
-        let cur = Vec::<Vec<f32>>::try_from(b.obs).unwrap();
-        let next = Vec::<Vec<f32>>::try_from(b.next_obs).unwrap();
+        let b = rb.sample_triples(512, &mut rng, Device::Cpu);
+        let prev = Vec::<Vec<f32>>::try_from(b.prev).unwrap();
+        let cur = Vec::<Vec<f32>>::try_from(b.current).unwrap();
+        let next = Vec::<Vec<f32>>::try_from(b.next).unwrap();
         for ((p, c), n) in prev.iter().zip(&cur).zip(&next) {
             assert_eq!(p[0], c[0], "s_(t-1) from another episode");
             assert_eq!(c[0], n[0], "s_(t+1) from another episode");
@@ -509,7 +523,7 @@ mod tests {
     fn n_step_batches_bootstrap_from_the_window_end() {
         let rb = three_episodes();
         let mut rng = rand_pcg::Pcg64::seed_from_u64(0);
-        let b = rb.sample_n_step(64, 5, 0.5, false, &mut rng, Device::Cpu);
+        let b = rb.sample_n_step(64, 5, 0.5, &mut rng, Device::Cpu);
         assert!(!b.slots.contains(&5) && !b.slots.contains(&6), "incomplete windows are not sampled");
         let disc = Vec::<f32>::try_from(b.bootstrap_discount.flatten(0, -1)).unwrap();
         for (slot, d) in b.slots.iter().zip(disc) {
@@ -533,7 +547,7 @@ mod tests {
         let mut hits = 0;
         let mut total = 0;
         for _ in 0..200 {
-            let b = rb.sample_n_step(17, 1, 0.9, false, &mut rng, Device::Cpu);
+            let b = rb.sample_n_step(17, 1, 0.9, &mut rng, Device::Cpu);
             hits += b.slots.iter().filter(|&&s| s == 3).count();
             total += b.slots.len();
             let w = Vec::<f32>::try_from(b.weights.flatten(0, -1)).unwrap();

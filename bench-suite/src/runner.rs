@@ -82,7 +82,7 @@ pub fn evaluate(agent: &dyn Agent, env: &mut dyn Env, seed: u64, episodes: usize
         return_mean: metrics::mean(&returns),
         return_std: metrics::std_population(&returns),
         fluctuation: metrics::action_fluctuation(&all_actions),
-        smoothness: metrics::smoothness(&all_actions, 1.0),
+        smoothness: metrics::smoothness(&all_actions),
         returns,
     };
     (point, traces)
@@ -120,6 +120,7 @@ impl EvalLog {
 
 /// Trains the run, calling `progress(steps_done)` now and then.
 pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
+    crate::nn::use_one_compute_thread();
     let mut env = envs::make(spec.task, &spec.task_params)?;
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut agent = make_agent(spec, env.as_ref())?;
@@ -205,7 +206,7 @@ struct ActorOutput {
 /// One actor thread: its own environment (built here, so environments need
 /// not be `Send`), noise and RNG streams, acting with the latest parameters.
 fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, out: mpsc::Sender<ActorOutput>) {
-    tch::set_num_threads(1);
+    crate::nn::use_one_compute_thread();
     // The learner built this task already, so it exists.
     let Ok(mut env) = envs::make(spec.task, &spec.task_params) else { return };
     let act_spec = env.action_spec().clone();

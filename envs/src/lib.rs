@@ -32,7 +32,7 @@ pub mod wave;
 
 use serde::{Deserialize, Serialize};
 
-pub use wave::{WaveParams, WaveShape, WaveTracking};
+pub use wave::{ReferencePolicy, WaveParams, WaveShape, WaveState, WaveTracking};
 
 /// A box-shaped space: one closed interval per dimension.
 #[derive(Debug, Clone, PartialEq, Serialize)]

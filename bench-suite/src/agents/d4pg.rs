@@ -17,9 +17,9 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{ActorParams, Agent, DistributedActing, UpdateStats, DeterministicActorStep};
+use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, grad, leaf};
-use crate::regularisers::{RegulariserConfig, StateWindow};
+use crate::regularisers::RegulariserConfig;
 use crate::replay::{PriorityConfig, ReplayBuffer};
 
 /// D4PG hyperparameters. Defaults: Acme's D4PG (learning rates 1e-4,
@@ -202,7 +202,7 @@ impl Agent for D4pg {
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
         let c = &self.config;
-        let nb = replay.sample_n_step(c.batch_size, c.n_step, c.gamma, self.regulariser.needs_previous_state(), rng, self.device);
+        let nb = replay.sample_n_step(c.batch_size, c.n_step, c.gamma, rng, self.device);
         let b = &nb.batch;
 
         // The projected n-step distributional target Φ(R + γ^m Z'(s_{t+m}, π'(s_{t+m}))).
@@ -224,10 +224,11 @@ impl Agent for D4pg {
         }
 
         // J = −E[mean of Z(s, π(s))].
-        let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+        let states = RegulariserStates::sample(&self.regulariser, b, replay, c.batch_size, rng, self.device);
+        let window = states.window();
         let support = &self.support;
         let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
-        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &self.regulariser, &window, rng);
+        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &b.obs, &self.regulariser, &window, rng);
 
         self.updates += 1;
         if self.updates.is_multiple_of(c.target_update_period.max(1)) {
@@ -286,9 +287,10 @@ mod tests {
     #[test]
     fn projection_conserves_probability() {
         let support = CategoricalSupport::new(-10.0, 10.0, 51, Device::Cpu);
-        let p = Tensor::rand([64, 51], (Kind::Float, Device::Cpu)).softmax(-1, Kind::Float);
-        let r = Tensor::rand([64, 1], (Kind::Float, Device::Cpu)) * 6.0 - 3.0;
-        let d = Tensor::rand([64, 1], (Kind::Float, Device::Cpu));
+        let mut rng = crate::nn::run_rng(3, 0);
+        let p = crate::nn::standard_normal(&[64, 51], &mut rng, Device::Cpu).softmax(-1, Kind::Float);
+        let r = crate::nn::standard_normal(&[64, 1], &mut rng, Device::Cpu).clamp(-3.0, 3.0);
+        let d = crate::nn::standard_normal(&[64, 1], &mut rng, Device::Cpu).abs().clamp(0.0, 1.0);
         let m = categorical_projection(&p, &r, &d, &support);
         let sums = Vec::<f32>::try_from(m.sum_dim_intlist(-1, false, Kind::Float)).unwrap();
         assert!(sums.iter().all(|s| (s - 1.0).abs() < 1e-5), "{sums:?}");

@@ -15,9 +15,9 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{Agent, UpdateStats, DeterministicActorStep};
+use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget};
-use crate::regularisers::{RegulariserConfig, StateWindow};
+use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
 
 /// DDPG hyperparameters (see the module docs for the two variants).
@@ -135,7 +135,7 @@ impl Agent for Ddpg {
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
         let c = &self.config;
-        let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
+        let b = replay.sample(c.batch_size, rng, self.device);
 
         // y = r + γ(1 − d)·Q'(s', π'(s')) (Lillicrap et al., Algorithm 1).
         let (actor, critic) = (&self.actor, &self.critic);
@@ -148,9 +148,10 @@ impl Agent for Ddpg {
         self.critic_opt.step(&mut self.critic.params);
 
         // J = −E[Q(s, π(s))].
-        let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+        let states = RegulariserStates::sample(&self.regulariser, &b, replay, c.batch_size, rng, self.device);
+        let window = states.window();
         let objective = |q: &Tensor| -q.mean(Kind::Float);
-        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &self.regulariser, &window, rng);
+        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &b.obs, &self.regulariser, &window, rng);
 
         self.actor.soft_update(c.tau);
         self.critic.soft_update(c.tau);

@@ -18,7 +18,7 @@ use tch::{Device, Tensor, nn};
 
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
-use crate::replay::ReplayBuffer;
+use crate::replay::{Batch, ReplayBuffer, StateTriples};
 use exploration::{Exploration, NoisyPolicy};
 
 pub use d4pg::{D4pg, D4pgConfig};
@@ -147,6 +147,33 @@ pub trait Agent {
 /// Adds the regulariser's gradient to the actor's (`params.grads`) and
 /// returns its value; 0 for Vanilla.
 ///
+/// The states the regulariser sees in one update. CAPS's pairs
+/// `(s_t, s_{t+1})` are in every transition, so it takes the learner's batch.
+/// Grad-CAPS's `s_{t−1}` exists only after an episode's first step, so its
+/// triples are a batch of their own: the critic's and the policy objective's
+/// batch is then sampled from every transition, as Vanilla's is.
+pub(crate) enum RegulariserStates<'a> {
+    /// The learner's batch.
+    Batch(&'a Batch),
+    /// A batch of triples.
+    Triples(StateTriples),
+}
+
+impl<'a> RegulariserStates<'a> {
+    /// What `config` needs beside `batch`, sampled from `replay`.
+    pub(crate) fn sample(config: &RegulariserConfig, batch: &'a Batch, replay: &ReplayBuffer, batch_size: usize, rng: &mut RunRng, device: Device) -> Self {
+        if config.needs_previous_state() { Self::Triples(replay.sample_triples(batch_size, rng, device)) } else { Self::Batch(batch) }
+    }
+
+    /// The states as the regulariser takes them.
+    pub(crate) fn window(&self) -> StateWindow<'_> {
+        match self {
+            Self::Batch(b) => StateWindow { prev: None, current: &b.obs, next: &b.next_obs },
+            Self::Triples(t) => StateWindow { prev: Some(&t.prev), current: &t.current, next: &t.next },
+        }
+    }
+}
+
 /// `head` maps the actor network's output to the deterministic action the
 /// regulariser sees. The regulariser evaluates the policy once, on its states
 /// concatenated; autograd differentiates it back to that pass's output, and
@@ -196,20 +223,23 @@ impl DeterministicActorStep {
         Self { opt: Adam::new(&actor.params, lr), actor: Tape::default(), critic: Tape::default(), regulariser: Tape::default() }
     }
 
-    /// One step on the states of `window`; returns `(J, regulariser)`.
+    /// One step: the objective on `states`, the regulariser on `window`;
+    /// returns `(J, regulariser)`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         &mut self,
         actor: &mut WithTarget<DeterministicActor>,
         critic: &Critic,
         objective: &dyn Fn(&Tensor) -> Tensor,
+        states: &Tensor,
         regulariser: &RegulariserConfig,
         window: &StateWindow<'_>,
         rng: &mut RunRng,
     ) -> (f64, f64) {
         let policy = &actor.online;
-        let pre = leaf(&policy.net.forward_taped(window.current, &mut self.actor));
+        let pre = leaf(&policy.net.forward_taped(states, &mut self.actor));
         let action = policy.head(&pre);
-        let q = leaf(&tch::no_grad(|| critic.forward_taped(window.current, &action.detach(), &mut self.critic)));
+        let q = leaf(&tch::no_grad(|| critic.forward_taped(states, &action.detach(), &mut self.critic)));
         let loss = objective(&q);
         let grad_q = grad(&loss, &q);
         let grad_action = tch::no_grad(|| critic.backward_action(&mut self.critic, &grad_q));

@@ -14,10 +14,10 @@ use tch::{Device, Kind, Tensor, nn};
 
 use rand::Rng;
 
-use super::{Agent, PhaseTimer, UpdateStats, regulariser_step};
+use super::{Agent, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
 use crate::kernels;
 use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, obs_tensor, standard_normal};
-use crate::regularisers::{RegulariserConfig, StateWindow};
+use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
 
 const LOG_STD_MIN: f64 = -5.0;
@@ -410,7 +410,7 @@ impl Agent for Sac {
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
         self.timer.start();
         let c = &self.config;
-        let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
+        let b = replay.sample(c.batch_size, rng, self.device);
         let alpha = self.alpha();
                 let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
         self.timer.lap("sample batch");
@@ -447,7 +447,8 @@ impl Agent for Sac {
             actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
             policy
         });
-        let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+        let states = RegulariserStates::sample(&self.regulariser, &b, replay, c.batch_size, rng, self.device);
+        let window = states.window();
         let regulariser_loss = regulariser_step(&self.regulariser, &actor.net, &|o| actor.deterministic(o), &self.actor_params, &window, rng, &mut tapes.regulariser);
         self.actor_opt.step(&mut self.actor_params);
         self.timer.lap("actor step (regulariser included)");
@@ -484,7 +485,7 @@ mod tests {
         // against autograd through the same sample.
         let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };
         let a = Sac::new(cfg, RegulariserConfig::Vanilla, 3, &[-1.5, -0.5], &[1.5, 2.0], Device::Cpu, &mut run_rng(5, 1)).unwrap();
-        let obs = Tensor::randn([32, 3], (Kind::Float, Device::Cpu));
+        let obs = crate::nn::standard_normal(&[32, 3], &mut run_rng(5, 2), Device::Cpu);
         let out = a.actor.net.forward(&obs);
         let (alpha, batch) = (0.3, 32.0);
         // Shift Q₂ so that each critic is the smaller one for about half the batch.

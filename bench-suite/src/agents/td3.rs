@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
-use super::{Agent, UpdateStats, DeterministicActorStep};
+use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, standard_normal};
-use crate::regularisers::{RegulariserConfig, StateWindow};
+use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
 
 /// TD3 hyperparameters. Defaults: the paper's, except learning rates and
@@ -124,7 +124,7 @@ impl Agent for Td3 {
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
         let c = &self.config;
-        let b = replay.sample(c.batch_size, self.regulariser.needs_previous_state(), rng, self.device);
+        let b = replay.sample(c.batch_size, rng, self.device);
 
         let (actor, critic) = (&self.actor, &self.critic);
         let next_q_value = tch::no_grad(|| {
@@ -141,9 +141,10 @@ impl Agent for Td3 {
         let mut stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), ..Default::default() };
         if self.updates.is_multiple_of(c.policy_delay.max(1)) {
             // Only Q₁ drives the actor (TD3 §4.2): J = −E[Q₁(s, π(s))].
-            let window = StateWindow { prev: b.prev_obs.as_ref(), current: &b.obs, next: &b.next_obs };
+            let states = RegulariserStates::sample(&self.regulariser, &b, replay, c.batch_size, rng, self.device);
+        let window = states.window();
             let objective = |q: &Tensor| -q.mean(Kind::Float);
-            let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online.q1, &objective, &self.regulariser, &window, rng);
+            let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online.q1, &objective, &b.obs, &self.regulariser, &window, rng);
             stats.actor_loss = actor_loss;
             stats.regulariser_loss = regulariser_loss;
             self.actor.soft_update(c.tau);

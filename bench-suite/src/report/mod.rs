@@ -4,6 +4,7 @@
 //! Raw data first: everything here reads result files only, so reports can
 //! be remade at any time without rerunning anything.
 pub mod aggregate;
+pub mod stats;
 pub mod figures;
 pub mod table;
 

@@ -1,0 +1,211 @@
+//! The statistics every table uses, rliable's way (Agarwal et al. 2021,
+//! google-research/rliable v1.2.0): a score matrix is `runs × tasks`;
+//! intervals are 95 % percentile intervals of a stratified bootstrap that
+//! resamples each task's runs independently (numpy's linear interpolation
+//! for the percentiles). The bootstrap draws from a fixed PCG-64 stream, so
+//! a report is the same every time it is made from the same results.
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+
+/// Bootstrap replicates of every interval (rliable's README uses 2,000 for
+/// the probability of improvement).
+pub const REPS: usize = 2000;
+/// The bootstrap stream's seed.
+const SEED: u64 = 0x5EED;
+
+/// A point estimate with its 95 % interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The statistic on the data.
+    pub point: f64,
+    /// 2.5th percentile of the bootstrap replicates.
+    pub low: f64,
+    /// 97.5th percentile.
+    pub high: f64,
+}
+
+/// Arithmetic mean (NaN for no values).
+pub fn mean(xs: &[f64]) -> f64 {
+    xs.iter().sum::<f64>() / xs.len() as f64
+}
+
+/// scipy's `trim_mean(x, 0.25)` of all values: `⌊n/4⌋` cut from each end.
+pub fn iqm(xs: &[f64]) -> f64 {
+    let mut v = xs.to_vec();
+    v.sort_by(f64::total_cmp);
+    let k = v.len() / 4;
+    mean(&v[k..v.len() - k])
+}
+
+/// The mean over tasks of the per-task means (`scores[task][run]`).
+pub fn aggregate_mean(scores: &[Vec<f64>]) -> f64 {
+    mean(&scores.iter().map(|t| mean(t)).collect::<Vec<_>>())
+}
+
+/// IQM over every run of every task.
+pub fn aggregate_iqm(scores: &[Vec<f64>]) -> f64 {
+    iqm(&scores.concat())
+}
+
+/// `P(X > Y)`: per task the mean over all pairs of `[x > y] + ½[x = y]`
+/// (the Mann–Whitney `U/(n_x n_y)`), then the mean over tasks.
+pub fn probability_of_improvement(x: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
+    let per_task: Vec<f64> = x
+        .iter()
+        .zip(y)
+        .map(|(xt, yt)| {
+            let s: f64 = xt.iter().map(|a| yt.iter().map(|b| if a > b { 1.0 } else if a == b { 0.5 } else { 0.0 }).sum::<f64>()).sum();
+            s / (xt.len() * yt.len()) as f64
+        })
+        .collect();
+    mean(&per_task)
+}
+
+/// numpy's `percentile(v, q)` with linear interpolation.
+pub fn percentile(v: &[f64], q: f64) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let pos = q / 100.0 * (s.len() - 1) as f64;
+    let (lo, frac) = (pos.floor() as usize, pos - pos.floor());
+    if lo + 1 < s.len() { s[lo] + frac * (s[lo + 1] - s[lo]) } else { s[lo] }
+}
+
+/// Resamples each task's runs with replacement (one draw per cell).
+fn resample(scores: &[Vec<f64>], rng: &mut Pcg64) -> Vec<Vec<f64>> {
+    scores.iter().map(|t| (0..t.len()).map(|_| t[rng.random_range(0..t.len())]).collect()).collect()
+}
+
+fn interval(point: f64, mut replicate: impl FnMut(&mut Pcg64) -> f64) -> Estimate {
+    let mut rng = Pcg64::seed_from_u64(SEED);
+    let reps: Vec<f64> = (0..REPS).map(|_| replicate(&mut rng)).collect();
+    Estimate { point, low: percentile(&reps, 2.5), high: percentile(&reps, 97.5) }
+}
+
+/// `statistic` of one score matrix with its stratified-bootstrap interval.
+pub fn estimate(scores: &[Vec<f64>], statistic: fn(&[Vec<f64>]) -> f64) -> Estimate {
+    interval(statistic(scores), |rng| statistic(&resample(scores, rng)))
+}
+
+/// The mean of one cell's seeds with its bootstrap interval.
+pub fn mean_estimate(xs: &[f64]) -> Estimate {
+    estimate(&[xs.to_vec()], aggregate_mean)
+}
+
+/// `statistic(x, y)` of two score matrices, each resampled independently.
+pub fn paired_estimate(x: &[Vec<f64>], y: &[Vec<f64>], statistic: fn(&[Vec<f64>], &[Vec<f64>]) -> f64) -> Estimate {
+    interval(statistic(x, y), |rng| {
+        let (rx, ry) = (resample(x, rng), resample(y, rng));
+        statistic(&rx, &ry)
+    })
+}
+
+/// `mean(x) − mean(y)` of two cells with its interval.
+pub fn difference_of_means(x: &[f64], y: &[f64]) -> Estimate {
+    paired_estimate(&[x.to_vec()], &[y.to_vec()], |a, b| mean(&a[0]) - mean(&b[0]))
+}
+
+/// How one cell of a column compares with the others.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rank {
+    /// The best mean, and the interval of its difference to the runner-up excludes 0.
+    Best,
+    /// The best mean, or within the interval of it: not told apart from the best.
+    Tied,
+    /// Neither.
+    Other,
+}
+
+/// Ranks the cells of a column (`None`: no data). The best mean is `Best`
+/// only where the bootstrap interval of its difference to the runner-up
+/// excludes 0; otherwise it and every cell whose difference to it is not
+/// excluded from 0 are `Tied`.
+pub fn rank_column(cells: &[Option<&[f64]>], higher_is_better: bool) -> Vec<Rank> {
+    let sign = if higher_is_better { 1.0 } else { -1.0 };
+    let present: Vec<(usize, &[f64])> = cells.iter().enumerate().filter_map(|(i, c)| c.map(|c| (i, c))).collect();
+    let mut ranks = vec![Rank::Other; cells.len()];
+    let Some(&(best, best_xs)) = present.iter().max_by(|a, b| (sign * mean(a.1)).total_cmp(&(sign * mean(b.1)))) else { return ranks };
+    let mut tied = Vec::new();
+    for &(i, xs) in &present {
+        if i == best {
+            continue;
+        }
+        let d = difference_of_means(best_xs, xs);
+        let separated = if higher_is_better { d.low > 0.0 } else { d.high < 0.0 };
+        if !separated {
+            tied.push(i);
+        }
+    }
+    if present.len() == 1 || best_xs.len() < 2 {
+        ranks[best] = if present.len() == 1 { Rank::Best } else { Rank::Tied };
+        return ranks;
+    }
+    ranks[best] = if tied.is_empty() { Rank::Best } else { Rank::Tied };
+    for i in tied {
+        ranks[i] = Rank::Tied;
+    }
+    ranks
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// rliable's `metrics_test.py` arrays, as `[task][run]`.
+    fn x() -> Vec<Vec<f64>> {
+        vec![vec![1.0, 2.0, 1.0, 2.0], vec![2.0, 2.0, 1.0, 1.0]]
+    }
+    fn y() -> Vec<Vec<f64>> {
+        vec![vec![1.0, 2.0, 3.0], vec![1.0, 2.0, 3.0]]
+    }
+
+    #[test]
+    fn rliable_test_vectors() {
+        assert_eq!(aggregate_mean(&x()), 1.5);
+        assert_eq!(aggregate_iqm(&x()), 1.5);
+        assert_eq!(aggregate_mean(&y()), 2.0);
+        assert_eq!(aggregate_iqm(&y()), 2.0);
+        assert!((probability_of_improvement(&x(), &y()) - 1.0 / 3.0).abs() < 1e-15);
+        // Identical columns: ½.
+        assert_eq!(probability_of_improvement(&y(), &y()), 0.5);
+    }
+
+    #[test]
+    fn iqm_cuts_a_quarter_from_each_end_by_floor() {
+        // n = 10: k = 2 cut from each end → mean of 3..=8.
+        let v: Vec<f64> = (1..=10).map(f64::from).collect();
+        assert_eq!(iqm(&v), 5.5);
+        assert_eq!(iqm(&[1.0, 2.0, 3.0, 100.0, 4.0, 5.0, 6.0, 7.0]), 4.5);
+    }
+
+    #[test]
+    fn percentile_interpolates_linearly_as_numpy() {
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(percentile(&v, 50.0), 2.5);
+        assert!((percentile(&v, 2.5) - 1.075).abs() < 1e-12);
+        assert!((percentile(&v, 97.5) - 3.925).abs() < 1e-12);
+    }
+
+    #[test]
+    fn intervals_bracket_the_point_and_collapse_on_constants() {
+        let e = mean_estimate(&[1.0, 2.0, 3.0, 4.0, 10.0]);
+        assert!(e.low < e.point && e.point < e.high, "{e:?}");
+        assert_eq!(mean_estimate(&[2.0; 5]), Estimate { point: 2.0, low: 2.0, high: 2.0 });
+        let p = paired_estimate(&x(), &y(), probability_of_improvement);
+        assert!(p.low < p.point && p.point < p.high, "{p:?}");
+        // Deterministic: the same interval every time.
+        assert_eq!(p, paired_estimate(&x(), &y(), probability_of_improvement));
+    }
+
+    #[test]
+    fn bold_only_where_the_interval_separates() {
+        let a: &[f64] = &[10.0, 10.5, 11.0, 10.2, 10.8];
+        let b: &[f64] = &[5.0, 5.5, 6.0, 5.2, 5.8];
+        let c: &[f64] = &[10.1, 10.4, 10.9, 10.3, 10.6];
+        assert_eq!(rank_column(&[Some(a), Some(b)], true), vec![Rank::Best, Rank::Other]);
+        assert_eq!(rank_column(&[Some(a), Some(b)], false), vec![Rank::Other, Rank::Best]);
+        assert_eq!(rank_column(&[Some(a), Some(b), Some(c)], true), vec![Rank::Tied, Rank::Other, Rank::Tied]);
+        assert_eq!(rank_column(&[None, Some(b)], true), vec![Rank::Other, Rank::Best]);
+        // One seed per cell: no interval, so no cell is told apart.
+        assert_eq!(rank_column(&[Some(&[1.0][..]), Some(&[0.0][..])], true), vec![Rank::Tied, Rank::Other]);
+    }
+}
