@@ -13,6 +13,13 @@
 # (`make parity`). The smoke profile runs all 48 combinations once, briefly:
 # it checks that everything runs, and SAC on cartpole-swingup must already
 # beat the zero action there (tests/learning.rs).
+#
+# The short profile is what a 2-core machine can run (≈ 2.5 hours): the full
+# profile's networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k
+# steps, for the SAC rows of Tables I and II with 2 seeds (the `short_sac`
+# group) and one Vanilla seed of TD3, DDPG and D4PG on cartpole-swingup and
+# reacher-easy (`short_baselines`). At 100k steps the spread between seeds is
+# as large as the regularisers' effects the paper reports: read the intervals.
 experiment: dmcontrol
 description: >
   DMControl tasks with four off-policy algorithms, each without a smoothness
@@ -36,8 +43,27 @@ groups:
     algorithms: [sac, td3, ddpg, d4pg]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
+  short_sac:
+    label: "SAC, 100k steps"
+    only_in: [short]
+    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1]
+  short_baselines:
+    label: "Vanilla baselines, 100k steps"
+    only_in: [short]
+    tasks: [cartpole_swingup, reacher_easy]
+    algorithms: [td3, ddpg, d4pg]
+    regularisers: [vanilla]
+    seeds: [0]
 
 profiles:
+  # Runs on 2 cores in about 2.5 hours; see the head of this file.
+  short:
+    groups: [short_sac, short_baselines]
+    steps: 100000
+    eval_every: 10000
   # Every combination once, with 64×64 networks so that 10k steps take
   # seconds: enough for SAC to start swinging the cartpole up.
   smoke:
@@ -58,6 +84,21 @@ tables:
   - name: dmc_fluctuation
     caption: "Action fluctuation on DMControl, in units of 10^-2 (lower is smoother)"
     group: main
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100.0
+    decimals: 2
+  - name: dmc_short_reward
+    caption: "The average reward on DMControl at 100k steps (the short profile; higher is better)"
+    group: short_sac
+    more_groups: [short_baselines]
+    metric: score
+    higher_is_better: true
+    decimals: 1
+  - name: dmc_short_fluctuation
+    caption: "Action fluctuation on DMControl at 100k steps, in units of 10^-2 (the short profile)"
+    group: short_sac
+    more_groups: [short_baselines]
     metric: fluctuation
     higher_is_better: false
     scale: 100.0

@@ -28,8 +28,20 @@ groups:
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
+  # What a 2-core machine can run beside the DMControl short profile.
+  short_half_cheetah:
+    label: "SAC, 100k steps"
+    only_in: [short]
+    tasks: [half_cheetah]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0]
 
 profiles:
+  # SAC × 3 regularisers on HalfCheetah at 100k steps, one seed.
+  short:
+    groups: [short_half_cheetah]
+    steps: 100000
   # Every combination once, briefly, with 64×64 networks.
   smoke:
     steps: 10000
@@ -49,6 +61,19 @@ tables:
   - name: gym_fluctuation
     caption: "Action fluctuation on OpenAI Gym environments, SAC, in units of 10^-2 (lower is smoother)"
     group: main
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100.0
+    decimals: 2
+  - name: gym_short_reward
+    caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better)"
+    group: short_half_cheetah
+    metric: score
+    higher_is_better: true
+    decimals: 0
+  - name: gym_short_fluctuation
+    caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10^-2 (the short profile)"
+    group: short_half_cheetah
     metric: fluctuation
     higher_is_better: false
     scale: 100.0

@@ -64,6 +64,7 @@ defaults:
 
 groups:
   main:
+    label: "A = 1"
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
@@ -76,6 +77,7 @@ groups:
     seeds: [0, 1, 2]
   # The task's other reading (pos = the last prediction), 5 seeds.
   main_prediction_state:
+    label: "pos = last prediction"
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
@@ -86,6 +88,7 @@ groups:
   # amplitude and the action bound scaled together; λ_T = 1, 3 seeds
   # (amplitude 1 is the `main` group).
   scale_amplitude_0_1:
+    label: "A = 0.1"
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
@@ -93,6 +96,7 @@ groups:
     settings:
       tasks: {wave: {amplitude: 0.1, action_bound: 0.15}}
   scale_amplitude_10:
+    label: "A = 10"
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
@@ -130,8 +134,42 @@ tables:
     higher_is_better: true
     decimals: 2
     by_lambda_t: true
+  - name: wave_lambda_fluctuation
+    caption: "λ_T ablation, action fluctuation (lower is smoother)"
+    group: lambda_ablation
+    metric: fluctuation
+    higher_is_better: false
+    decimals: 3
+    by_lambda_t: true
+  - name: wave_prediction_state_reward
+    caption: "Trajectory tracking with pos = the agent's last prediction (the task's other reading), average reward"
+    group: main_prediction_state
+    metric: score
+    higher_is_better: true
+    decimals: 2
+  - name: wave_prediction_state_fluctuation
+    caption: "Trajectory tracking with pos = the agent's last prediction, action fluctuation"
+    group: main_prediction_state
+    metric: fluctuation
+    higher_is_better: false
+    decimals: 3
+  - name: wave_scale_reward
+    caption: "Action scale: amplitude and action bound scaled together, average reward (λ_T = 1)"
+    group: scale_amplitude_0_1
+    more_groups: [main, scale_amplitude_10]
+    metric: score
+    higher_is_better: true
+    decimals: 2
+  - name: wave_scale_fluctuation
+    caption: "Action scale: amplitude and action bound scaled together, action fluctuation (λ_T = 1)"
+    group: scale_amplitude_0_1
+    more_groups: [main, scale_amplitude_10]
+    metric: fluctuation
+    higher_is_better: false
+    decimals: 3
 
 figures:
   - {name: wave_tracking, kind: tracking, group: main}
   - {name: wave_learning_curves, kind: learning_curves, group: main}
   - {name: wave_lambda_ablation, kind: lambda_ablation, group: lambda_ablation}
+  - {name: wave_prediction_state_tracking, kind: tracking, group: main_prediction_state}

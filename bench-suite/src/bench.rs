@@ -2,7 +2,7 @@
 //! learner on one thread, beside the same SAC and TD3 updates in PyTorch and
 //! the matmul floor, all measured in one command.
 //!
-//! The shape is the SETUP-FACTS reference: observations 24, actions 6,
+//! The shape is a DMControl-sized one: observations 24, actions 6,
 //! 256×256 networks, batch 256. Update rates are medians of repeats. The
 //! floor is the update's FLOPs ([`crate::harness::update_flops`]) over the
 //! best GEMM rate measured here on a 256×256×256 product; the shape floor

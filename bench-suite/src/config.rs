@@ -147,6 +147,12 @@ pub struct Group {
     /// (e.g. `steps`); the same keys as `defaults`, applied after them.
     #[serde(default)]
     pub settings: Option<Overrides>,
+    /// How tables that list several groups name this one (default: its name).
+    #[serde(default)]
+    pub label: Option<String>,
+    /// The profiles under which this group expands (absent: the full run and every profile).
+    #[serde(default)]
+    pub only_in: Option<Vec<String>>,
 }
 
 /// Overrides of a profile or group (any subset of the keys).
@@ -216,6 +222,8 @@ pub struct Profile {
     pub seeds: Option<Vec<u64>>,
     /// λ_T values for the groups that sweep λ_T.
     pub lambda_t: Option<Vec<f64>>,
+    /// The groups this profile runs (absent: every group).
+    pub groups: Option<Vec<Spanned<String>>>,
 }
 
 /// A whole experiment file.
@@ -290,6 +298,10 @@ pub struct TableSpec {
     pub caption: String,
     /// The group whose runs fill it.
     pub group: String,
+    /// Further groups, each a section of rows after `group`'s (e.g. the same
+    /// comparison at other task constants).
+    #[serde(default)]
+    pub more_groups: Vec<String>,
     /// The metric.
     pub metric: Metric,
     /// Whether higher is better (bold marks the best per algorithm and column).
@@ -402,7 +414,7 @@ impl Experiment {
                 }
             }
         }
-        let refs = self.file.tables.iter().map(|t| ("tables", &t.name, &t.group));
+        let refs = self.file.tables.iter().flat_map(|t| std::iter::once(&t.group).chain(&t.more_groups).map(move |g| ("tables", &t.name, g)));
         let refs = refs.chain(self.file.figures.iter().map(|f| ("figures", &f.name, &f.group)));
         for (section, name, group) in refs {
             if self.file.groups.get(group).is_none() {
@@ -431,8 +443,25 @@ impl Experiment {
                 )
             })?,
         };
+        if let Some(names) = &prof.groups {
+            for n in names {
+                if !self.file.groups.contains_key(&n.value) {
+                    return Err(self.invalid(
+                        Some(&n.referenced),
+                        format!("profiles.{}.groups", profile.unwrap_or_default()),
+                        format!("no group named `{}` (groups: {})", n.value, self.file.groups.keys().cloned().collect::<Vec<_>>().join(", ")),
+                    ));
+                }
+            }
+        }
         let mut runs = Vec::new();
         for (group_name, g) in self.file.groups.iter() {
+            if prof.groups.as_ref().is_some_and(|names| !names.iter().any(|n| n.value == *group_name)) {
+                continue;
+            }
+            if g.only_in.as_ref().is_some_and(|only| !profile.is_some_and(|p| only.iter().any(|o| o == p))) {
+                continue;
+            }
             let mut settings = self.file.defaults.clone();
             if let Some(o) = &g.settings {
                 o.apply(&mut settings);

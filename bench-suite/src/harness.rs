@@ -20,7 +20,7 @@ use crate::results::{self, RunTiming};
 use crate::runner;
 
 /// Sustained FLOP rate of a SAC update on one core of this project's 2-core
-/// machine kind: 23 ms for the 0.60 GFLOP update of SETUP-FACTS.md
+/// machine kind: 23 ms for the 0.60 GFLOP update of the learner benchmark
 /// (obs 24, act 6, 256×256, batch 256).
 pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
 /// Fixed cost per update that does not scale with FLOPs (op dispatch,

@@ -110,3 +110,39 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
     }
     Ok(map)
 }
+
+/// The per-seed values of one key, in seed order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Samples {
+    /// Seeds.
+    pub seeds: Vec<u64>,
+    /// Best-evaluation returns.
+    pub score: Vec<f64>,
+    /// Action fluctuations.
+    pub fluctuation: Vec<f64>,
+    /// `Sm`.
+    pub smoothness: Vec<f64>,
+}
+
+/// The per-seed values of every key (what the intervals resample).
+pub fn samples(results: &[RunResult]) -> HashMap<Key, Samples> {
+    let mut sorted: Vec<&RunResult> = results.iter().collect();
+    sorted.sort_by_key(|r| r.spec.seed);
+    let mut map: HashMap<Key, Samples> = HashMap::new();
+    for r in sorted {
+        let key = Key {
+            experiment: r.spec.experiment.clone(),
+            group: r.spec.group.clone(),
+            task: r.spec.task.name().to_owned(),
+            algorithm: r.spec.algorithm.kind().name().to_owned(),
+            regulariser: r.spec.regulariser.kind().name().to_owned(),
+            lambda_t: lambda_key(r.spec.regulariser.lambda_t()),
+        };
+        let s = map.entry(key).or_default();
+        s.seeds.push(r.spec.seed);
+        s.score.push(r.best.return_mean);
+        s.fluctuation.push(r.best.fluctuation);
+        s.smoothness.push(r.best.smoothness);
+    }
+    map
+}

@@ -78,7 +78,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
     let (t, r) = (tasks_of(runs).len() as u32, regs_of(runs).len() as u32);
     match spec.kind {
         FigureKind::Tracking => (560 * t.max(1), 220 * r.max(1)),
-        FigureKind::LambdaAblation => (520 * r.max(1), 520 * t.max(1)),
+        FigureKind::LambdaAblation => (600 * r.max(1), 480 * t.max(1)),
         FigureKind::LearningCurves => (520 * t.max(1), 380),
     }
 }
@@ -95,9 +95,10 @@ where
     }
 }
 
-/// The recorded episode of the lowest seed among `runs` matching `pick`.
+/// The recorded evaluation episode of the best-scoring run among `runs`
+/// matching `pick` (its best policy's; the lowest seed among equals).
 fn trace_of<'a>(runs: &[&'a RunResult], pick: impl Fn(&RunResult) -> bool) -> Option<(&'a RunResult, Vec<f64>, Vec<f64>)> {
-    let r = runs.iter().copied().filter(|r| pick(r)).min_by_key(|r| r.spec.seed)?;
+    let r = runs.iter().copied().filter(|r| pick(r)).min_by(|a, b| b.best.return_mean.total_cmp(&a.best.return_mean).then(a.spec.seed.cmp(&b.spec.seed)))?;
     let tr = r.trajectories.first()?;
     let target = tr.info.get("target")?.clone();
     let pred = tr.actions.iter().map(|a| a[0]).collect();
@@ -141,25 +142,23 @@ where
     Ok(())
 }
 
+/// The λ_T ablation as the paper draws it: the predicted waves stacked over
+/// λ_T in 3D (step, λ_T rank, action), the reference in grey behind each, one
+/// panel per task and method (Grad-CAPS left, CAPS right).
 fn lambda_ablation<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
     let tasks = tasks_of(runs);
-    // The paper's order: Grad-CAPS left, CAPS right.
     let mut regs: Vec<_> = regs_of(runs).into_iter().filter(|r| *r != RegulariserKind::Vanilla).collect();
     regs.reverse();
     let panels = root.split_evenly((tasks.len(), regs.len()));
     for (i, task) in tasks.iter().enumerate() {
         for (j, reg) in regs.iter().enumerate() {
             let area = &panels[i * regs.len() + j];
-            let mut lambdas: BTreeMap<String, f64> = BTreeMap::new();
-            for r in runs.iter().filter(|r| r.spec.task == *task && r.spec.regulariser.kind() == *reg) {
-                if let Some(l) = r.spec.regulariser.lambda_t() {
-                    lambdas.insert(format!("{l:08.3}"), l);
-                }
-            }
-            let lambdas: Vec<f64> = lambdas.into_values().collect();
+            let mut lambdas: Vec<f64> = runs.iter().filter(|r| r.spec.task == *task && r.spec.regulariser.kind() == *reg).filter_map(|r| r.spec.regulariser.lambda_t()).collect();
+            lambdas.sort_by(f64::total_cmp);
+            lambdas.dedup();
             let traces: Vec<_> = lambdas
                 .iter()
                 .filter_map(|&l| trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg && r.spec.regulariser.lambda_t() == Some(l)).map(|t| (l, t)))
@@ -168,22 +167,35 @@ where
                 continue;
             }
             let n = traces.iter().map(|(_, t)| t.1.len()).max().unwrap_or(1) as f64;
-            let spacing = 3.0;
+            let (lo, hi) = traces.iter().flat_map(|(_, t)| t.1.iter().chain(&t.2)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+            let depth = traces.len() as f64;
             let mut chart = ChartBuilder::on(area)
-                .caption(format!("{} — {}: λ_T ablation", super::task_label(task.name()), reg.paper_label()), ("sans-serif", 15))
-                .margin(6)
-                .x_label_area_size(24)
-                .y_label_area_size(10)
-                .build_cartesian_2d(0f64..n, -2.0..spacing * traces.len() as f64)?;
-            chart.configure_mesh().disable_mesh().disable_y_axis().x_desc("step").draw()?;
+                .caption(format!("{} — {}", super::task_label(task.name()), reg.paper_label()), ("sans-serif", 16))
+                .margin(8)
+                .build_cartesian_3d(0f64..n, lo - 0.1..hi + 0.1, -0.5..depth - 0.5)?;
+            chart.with_projection(|mut p| {
+                p.pitch = 0.35;
+                p.yaw = 0.6;
+                p.scale = 0.85;
+                p.into_matrix()
+            });
+            let labels: Vec<String> = traces.iter().map(|(l, _)| format!("λT = {l}")).collect();
+            chart
+                .configure_axes()
+                .light_grid_style(BLACK.mix(0.08))
+                .max_light_lines(2)
+                .x_labels(5)
+                .z_labels(traces.len())
+                .x_formatter(&|x| format!("{x:.0}"))
+                .z_formatter(&|z| labels.get(z.round().max(0.0) as usize).cloned().unwrap_or_default())
+                .label_style(("sans-serif", 11))
+                .draw()?;
             let c = colour(*reg);
             for (k, (_, (_, target, pred))) in traces.iter().enumerate() {
-                let off = spacing * k as f64;
-                chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, y + off)), RGBColor(150, 150, 150).stroke_width(1)))?;
-                chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, y + off)), c.stroke_width(2)))?;
+                let z = k as f64;
+                chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, *y, z)), RGBColor(160, 160, 160).stroke_width(1)))?;
+                chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, *y, z)), c.stroke_width(2)))?;
             }
-            let labels = traces.iter().enumerate().map(|(k, (l, _))| Text::new(format!("λ_T = {l}"), (n * 0.01, spacing * k as f64 + 1.45), ("sans-serif", 13)));
-            chart.draw_series(labels)?;
         }
     }
     Ok(())

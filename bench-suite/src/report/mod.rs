@@ -15,8 +15,9 @@ use anyhow::Context;
 use serde::Deserialize;
 
 use crate::config::{Experiment, Group, Metric, TableSpec};
+use crate::regularisers::RegulariserKind;
 use crate::results::{self, RunResult};
-use aggregate::{Aggregate, Key, Stat};
+use aggregate::{Aggregate, Key, Samples, Stat};
 use table::{Cell, ColumnGroup, Table};
 
 /// One number the paper reports.
@@ -117,42 +118,71 @@ fn metric_of(a: &Aggregate, m: Metric) -> Stat {
     }
 }
 
+fn values_of(s: &Samples, m: Metric) -> &[f64] {
+    match m {
+        Metric::Score => &s.score,
+        Metric::Fluctuation => &s.fluctuation,
+        Metric::Smoothness => &s.smoothness,
+    }
+}
+
+/// The runs' data the tables are made of.
+pub struct TableData<'a> {
+    /// Mean ± std per key (polars).
+    pub aggregates: &'a HashMap<Key, Aggregate>,
+    /// Per-seed values per key (for intervals and ranks).
+    pub samples: &'a HashMap<Key, Samples>,
+    /// The runs (for the task constants of reference policies).
+    pub runs: &'a [&'a RunResult],
+}
+
+/// One cell of ours: `mean ± std [low, high]` (the 95 % bootstrap interval of the mean).
+fn our_text(stat: Stat, values: &[f64], spec: &TableSpec) -> String {
+    let e = stats::mean_estimate(values);
+    let d = spec.decimals;
+    format!("{} [{:.d$}, {:.d$}]", format_stat(stat.mean, Some(stat.std), spec.scale, d), e.low * spec.scale, e.high * spec.scale)
+}
+
+/// Cells of one column, bold and tie marks from [`stats::rank_column`].
+fn ranked_cells(column: &[Option<(Stat, &[f64])>], spec: &TableSpec) -> Vec<Cell> {
+    let values: Vec<Option<&[f64]>> = column.iter().map(|c| c.map(|(_, v)| v)).collect();
+    let ranks = stats::rank_column(&values, spec.higher_is_better);
+    column
+        .iter()
+        .zip(ranks)
+        .map(|(c, r)| match c {
+            Some((stat, v)) => Cell { text: our_text(*stat, v, spec), bold: r == stats::Rank::Best, tied: r == stats::Rank::Tied },
+            None => Cell::plain("–"),
+        })
+        .collect()
+}
+
 /// Builds an ablation table: a section per regulariser, a row per λ_T, a
 /// column per task (ours only: the paper gives the ablation as a figure).
-pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &HashMap<Key, Aggregate>) -> Table {
+/// Marks rank the λ_T values within each regulariser.
+pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, data: &TableData<'_>) -> Table {
     let name = &exp.file.experiment;
-    let better = |a: f64, b: f64| if spec.higher_is_better { a > b } else { a < b };
     let mut sections = Vec::new();
     for alg in &group.algorithms {
         for reg in group.regularisers.iter().filter(|r| **r != crate::regularisers::RegulariserKind::Vanilla) {
-            let mine: Vec<(&Key, Stat)> = aggs
+            let mine: Vec<(&Key, &Aggregate)> = data
+                .aggregates
                 .iter()
                 .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.algorithm == alg.name() && k.regulariser == reg.name())
-                .map(|(k, a)| (k, metric_of(a, spec.metric)))
                 .collect();
             let mut lambdas: Vec<f64> = mine.iter().filter_map(|(k, _)| k.lambda_t.parse().ok()).collect();
             lambdas.sort_by(f64::total_cmp);
             lambdas.dedup();
-            let cell = |task: &str, l: f64| mine.iter().find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l)).map(|(_, s)| *s);
-            let best: Vec<Option<f64>> = group
-                .tasks
-                .iter()
-                .map(|t| lambdas.iter().filter_map(|&l| cell(t.value.name(), l)).map(|s| s.mean).fold(None, |b: Option<f64>, m| Some(b.map_or(m, |b| if better(m, b) { m } else { b }))))
-                .collect();
+            let cell = |task: &str, l: f64| {
+                mine.iter()
+                    .find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l))
+                    .and_then(|(k, a)| data.samples.get(*k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
+            };
+            let columns: Vec<Vec<Cell>> = group.tasks.iter().map(|t| ranked_cells(&lambdas.iter().map(|&l| cell(t.value.name(), l)).collect::<Vec<_>>(), spec)).collect();
             let rows = lambdas
                 .iter()
-                .map(|&l| {
-                    let cells = group
-                        .tasks
-                        .iter()
-                        .enumerate()
-                        .map(|(j, t)| match cell(t.value.name(), l) {
-                            Some(s) => Cell { text: format_stat(s.mean, Some(s.std), spec.scale, spec.decimals), bold: best[j] == Some(s.mean) },
-                            None => Cell::plain("–"),
-                        })
-                        .collect();
-                    (format!("{} λ_T = {l}", reg.paper_label()), cells)
-                })
+                .enumerate()
+                .map(|(i, &l)| (format!("{} λ_T = {l}", reg.paper_label()), columns.iter().map(|c| c[i].clone()).collect()))
                 .collect::<Vec<_>>();
             if !rows.is_empty() {
                 sections.push(rows);
@@ -169,70 +199,183 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, agg
     }
 }
 
-/// Builds one table of the paper's layout, ours beside the paper's numbers.
-pub fn build_table(exp: &Experiment, spec: &TableSpec, group: &Group, aggs: &HashMap<Key, Aggregate>, paper: &[&PaperValue]) -> Table {
-    let name = &exp.file.experiment;
-    let find = |task: &str, alg: &str, reg: &str| {
-        aggs.iter()
-            .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.task == task && k.algorithm == alg && k.regulariser == reg)
-            .map(|(_, a)| metric_of(a, spec.metric))
-            .next()
-    };
-    let find_paper = |task: &str, alg: &str, reg: &str| {
-        paper.iter().find(|p| p.table == spec.name && p.task == task && p.algorithm == alg && p.regulariser == reg)
-    };
-    let better = |a: f64, b: f64| if spec.higher_is_better { a > b } else { a < b };
-    let single_alg = group.algorithms.len() == 1;
-    let mut sections = Vec::new();
-    for alg in &group.algorithms {
-        let alg = *alg;
-        // Best per column, ours and paper's, to mark in bold.
-        let mut best_ours: Vec<Option<f64>> = vec![None; group.tasks.len()];
-        let mut best_paper: Vec<Option<f64>> = vec![None; group.tasks.len()];
-        for reg in &group.regularisers {
-            for (j, t) in group.tasks.iter().map(|t| &t.value).enumerate() {
-                if let Some(s) = find(t.name(), alg.name(), reg.name())
-                    && best_ours[j].is_none_or(|b| better(s.mean, b))
-                {
-                    best_ours[j] = Some(s.mean);
-                }
-                if let Some(p) = find_paper(t.name(), alg.name(), reg.name())
-                    && best_paper[j].is_none_or(|b| better(p.mean, b))
-                {
-                    best_paper[j] = Some(p.mean);
-                }
-            }
-        }
-        let mut rows = Vec::new();
-        for reg in &group.regularisers {
-            let label = if single_alg { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
+/// The groups a table lists: its `group`, then `more_groups`.
+fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(&'a str, &'a Group)> {
+    std::iter::once(&spec.group).chain(&spec.more_groups).filter_map(|g| exp.file.groups.get(g).map(|grp| (g.as_str(), grp))).collect()
+}
+
+/// The reference policies' rows of a wave-tracking table: each policy's
+/// return (mean over every phase offset, so exact) and fluctuation, for the
+/// task constants of the group's runs.
+fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &TableData<'_>, paper_columns: bool) -> Vec<(String, Vec<Cell>)> {
+    let wave_tasks: Vec<envs::TaskId> = group.tasks.iter().map(|t| t.value).filter(|t| matches!(t, envs::TaskId::WaveSquare | envs::TaskId::WaveCosine)).collect();
+    if wave_tasks.len() != group.tasks.len() || matches!(spec.metric, Metric::Smoothness) {
+        return Vec::new();
+    }
+    let Some(params) = data.runs.iter().find(|r| r.spec.group == group_name).map(|r| r.spec.task_params.wave.clone()) else { return Vec::new() };
+    envs::ReferencePolicy::ALL
+        .iter()
+        .map(|&policy| {
             let mut cells = Vec::new();
-            for (j, t) in group.tasks.iter().map(|t| &t.value).enumerate() {
-                match find(t.name(), alg.name(), reg.name()) {
-                    Some(s) => cells.push(Cell { text: format_stat(s.mean, Some(s.std), spec.scale, spec.decimals), bold: best_ours[j] == Some(s.mean) }),
-                    None => cells.push(Cell::plain("–")),
-                }
-                match find_paper(t.name(), alg.name(), reg.name()) {
-                    Some(p) => cells.push(Cell { text: format_stat(p.mean, p.std, 1.0, spec.decimals), bold: best_paper[j] == Some(p.mean) }),
-                    None => cells.push(Cell::plain("–")),
+            for task in &wave_tasks {
+                let shape = if *task == envs::TaskId::WaveSquare { envs::WaveShape::Square } else { envs::WaveShape::Cosine };
+                let episodes = envs::WaveTracking::new(shape, params.clone()).reference_episodes(policy);
+                let value = match spec.metric {
+                    Metric::Score => crate::metrics::mean(&episodes.iter().map(|e| e.1).collect::<Vec<_>>()),
+                    _ => crate::metrics::action_fluctuation(&episodes.iter().map(|e| e.0.iter().map(|a| vec![*a]).collect()).collect::<Vec<_>>()),
+                };
+                cells.push(Cell::plain(format_stat(value, None, spec.scale, spec.decimals)));
+                if paper_columns {
+                    cells.push(Cell::plain("–"));
                 }
             }
-            rows.push((label, cells));
+            (format!("{} (reference)", policy.label()), cells)
+        })
+        .collect()
+}
+
+/// Builds one table of the paper's layout, ours beside the paper's numbers.
+/// Ours are marked by their intervals (bold: told apart from the runner-up;
+/// `=`: not told apart from the best); the paper's are printed as they are.
+pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, paper: &[&PaperValue]) -> Table {
+    let name = &exp.file.experiment;
+    let groups = table_groups(exp, spec);
+    let first = groups[0].1;
+    let find = |group: &str, task: &str, alg: &str, reg: &str| {
+        data.aggregates
+            .iter()
+            .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
+            .and_then(|(k, a)| data.samples.get(k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
+    };
+    let find_paper = |task: &str, alg: &str, reg: &str| paper.iter().find(|p| p.table == spec.name && p.task == task && p.algorithm == alg && p.regulariser == reg);
+    let single_alg = first.algorithms.len() == 1;
+    let several_groups = groups.len() > 1;
+    let mut sections = Vec::new();
+    for (group_name, group) in &groups {
+        let paper_columns = !several_groups;
+        for alg in &group.algorithms {
+            let columns: Vec<Vec<Cell>> = first
+                .tasks
+                .iter()
+                .map(|t| ranked_cells(&group.regularisers.iter().map(|r| find(group_name, t.value.name(), alg.name(), r.name())).collect::<Vec<_>>(), spec))
+                .collect();
+            let mut rows = Vec::new();
+            for (i, reg) in group.regularisers.iter().enumerate() {
+                let mut label = if single_alg { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
+                if several_groups {
+                    label = format!("{}: {label}", group.label.as_deref().unwrap_or(group_name));
+                }
+                let mut cells = Vec::new();
+                for (j, t) in first.tasks.iter().map(|t| &t.value).enumerate() {
+                    cells.push(columns[j][i].clone());
+                    if paper_columns {
+                        cells.push(match find_paper(t.name(), alg.name(), reg.name()) {
+                            Some(p) => Cell::plain(format_stat(p.mean, p.std, 1.0, spec.decimals)),
+                            None => Cell::plain("–"),
+                        });
+                    }
+                }
+                rows.push((label, cells));
+            }
+            sections.push(rows);
         }
-        sections.push(rows);
+        let refs = reference_rows(group_name, group, spec, data, paper_columns);
+        if !refs.is_empty() {
+            let refs = if several_groups { refs.into_iter().map(|(l, c)| (format!("{}: {l}", group.label.as_deref().unwrap_or(group_name)), c)).collect() } else { refs };
+            sections.push(refs);
+        }
     }
     let arrow = if spec.higher_is_better { "↑" } else { "↓" };
+    let sub_columns: Vec<String> = if several_groups { vec!["ours".into()] } else { vec!["ours".into(), "paper".into()] };
     Table {
         caption: spec.caption.clone(),
         label: format!("tab:{}", spec.name),
         row_header: if single_alg { "Method".into() } else { "Algorithm".into() },
-        groups: group
-            .tasks
-            .iter()
-            .map(|t| &t.value)
-            .map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.name())), columns: vec!["ours".into(), "paper".into()] })
-            .collect(),
+        groups: first.tasks.iter().map(|t| &t.value).map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.name())), columns: sub_columns.clone() }).collect(),
         sections,
+    }
+}
+
+/// The regulariser pairs whose probability of improvement a table reports.
+const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] =
+    [(RegulariserKind::GradCaps, RegulariserKind::Caps), (RegulariserKind::GradCaps, RegulariserKind::Vanilla), (RegulariserKind::Caps, RegulariserKind::Vanilla)];
+
+/// rliable's probability of improvement for the table's metric, per task and
+/// over all the table's tasks, with 95 % stratified-bootstrap intervals.
+/// "Better" follows the metric: higher reward, lower fluctuation. Bold where
+/// the interval excludes ½. `None` when the table has fewer than two
+/// regularisers.
+pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
+    let name = &exp.file.experiment;
+    let groups = table_groups(exp, spec);
+    let tasks: Vec<&str> = groups[0].1.tasks.iter().map(|t| t.value.name()).collect();
+    let sign = if spec.higher_is_better { 1.0 } else { -1.0 };
+    let values = |group: &str, task: &str, alg: &str, reg: RegulariserKind| -> Option<Vec<f64>> {
+        data.samples
+            .iter()
+            .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg.name())
+            .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| sign * v).collect())
+    };
+    // With a single seed on either side the interval is a point: never bold.
+    let cell = |e: stats::Estimate, seeds: usize| Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: seeds >= 2 && (e.low > 0.5 || e.high < 0.5), tied: false };
+    let mut sections = Vec::new();
+    for (group_name, group) in &groups {
+        for alg in &group.algorithms {
+            let mut rows = Vec::new();
+            for (x, y) in IMPROVEMENT_PAIRS {
+                if !group.regularisers.contains(&x) || !group.regularisers.contains(&y) {
+                    continue;
+                }
+                let per_task: Vec<Option<(Vec<f64>, Vec<f64>)>> = tasks.iter().map(|t| Some((values(group_name, t, alg.name(), x)?, values(group_name, t, alg.name(), y)?))).collect();
+                let mut cells: Vec<Cell> = per_task
+                    .iter()
+                    .map(|p| match p {
+                        Some((xs, ys)) => cell(stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement), xs.len().min(ys.len())),
+                        None => Cell::plain("–"),
+                    })
+                    .collect();
+                let all: Vec<(Vec<f64>, Vec<f64>)> = per_task.into_iter().flatten().collect();
+                cells.push(if all.len() == tasks.len() && tasks.len() > 1 {
+                    let seeds = all.iter().map(|(x, y)| x.len().min(y.len())).min().unwrap_or(0);
+                    let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = all.into_iter().unzip();
+                    cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement), seeds)
+                } else {
+                    Cell::plain("–")
+                });
+                let mut label = format!("P({} better than {})", x.paper_label(), y.paper_label());
+                if group.algorithms.len() > 1 {
+                    label = format!("{}: {label}", alg.paper_label());
+                }
+                if groups.len() > 1 {
+                    label = format!("{}: {label}", group.label.as_deref().unwrap_or(group_name));
+                }
+                rows.push((label, cells));
+            }
+            if !rows.is_empty() {
+                sections.push(rows);
+            }
+        }
+    }
+    if sections.is_empty() {
+        return None;
+    }
+    let mut columns: Vec<ColumnGroup> = tasks.iter().map(|t| ColumnGroup { title: task_label(t), columns: vec!["P".into()] }).collect();
+    columns.push(ColumnGroup { title: "all tasks".into(), columns: vec!["P".into()] });
+    let better = if spec.higher_is_better { "higher" } else { "lower" };
+    Some(Table {
+        caption: format!("Probability of improvement, {} ({better} is better), with 95 % stratified-bootstrap intervals", metric_name(spec.metric)),
+        label: format!("tab:{}_improvement", spec.name),
+        row_header: "Comparison".into(),
+        groups: columns,
+        sections,
+    })
+}
+
+fn metric_name(m: Metric) -> &'static str {
+    match m {
+        Metric::Score => "average reward",
+        Metric::Fluctuation => "action fluctuation",
+        Metric::Smoothness => "smoothness Sm",
     }
 }
 
@@ -254,6 +397,9 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let paper_files = load_paper(&paths.paper)?;
     let paper: Vec<&PaperValue> = paper_files.iter().flat_map(|f| &f.values).collect();
     let aggs = aggregate::aggregate(&runs)?;
+    let samples = aggregate::samples(&runs);
+    let all_runs: Vec<&RunResult> = runs.iter().collect();
+    let data = TableData { aggregates: &aggs, samples: &samples, runs: &all_runs };
     let mut summary = ReportSummary { runs: runs.len(), ..Default::default() };
 
     let tables_dir = paths.out.join("tables");
@@ -264,8 +410,12 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
 
     let mut md = String::from(
         "# Reproduced results\n\nGenerated by `bench-suite report` from the result files; do not edit by hand.\n\
-         Each cell is mean ± standard deviation over seeds (population std); *ours* are this suite's runs, \
-         *paper* the numbers printed in the Grad-CAPS paper. Bold marks the best value of each column and source.\n\n",
+         Each cell of ours is mean ± standard deviation over seeds (population std) and, in brackets, the 95 % \
+         bootstrap interval of the mean; *paper* are the numbers printed in the Grad-CAPS paper. \
+         **Bold**: the best mean of its column, told apart from the runner-up (the 95 % bootstrap interval of \
+         their difference excludes 0); ⁼: not told apart from the best. Rows marked *(reference)* are policies \
+         computed from the task itself. Probability-of-improvement tables follow rliable (Mann–Whitney \
+         form, stratified bootstrap, 2,000 replicates); bold where the interval excludes ½.\n\n",
     );
     let mut by_exp: BTreeMap<&str, Vec<&RunResult>> = BTreeMap::new();
     for r in &runs {
@@ -280,12 +430,19 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             if !exp_runs.iter().any(|r| r.spec.group == spec.group) {
                 continue;
             }
-            let t = if spec.by_lambda_t { build_lambda_table(exp, spec, group, &aggs) } else { build_table(exp, spec, group, &aggs, &paper) };
+            let t = if spec.by_lambda_t { build_lambda_table(exp, spec, group, &data) } else { build_table(exp, spec, &data, &paper) };
             let path = tables_dir.join(format!("{}.tex", spec.name));
             results::write_atomic(&path, table::render(&t, &table::Latex).as_bytes())?;
             summary.written.push(path);
             md += &table::render(&t, &table::Markdown);
             md += &format!("LaTeX: [`tables/{0}.tex`](tables/{0}.tex)\n\n", spec.name);
+            if let Some(t) = (!spec.by_lambda_t).then(|| build_improvement_table(exp, spec, &data)).flatten() {
+                let path = tables_dir.join(format!("{}_improvement.tex", spec.name));
+                results::write_atomic(&path, table::render(&t, &table::Latex).as_bytes())?;
+                summary.written.push(path);
+                md += &table::render(&t, &table::Markdown);
+                md += &format!("LaTeX: [`tables/{0}_improvement.tex`](tables/{0}_improvement.tex)\n\n", spec.name);
+            }
         }
         for fig in &exp.file.figures {
             let group_runs: Vec<&RunResult> = exp_runs.iter().copied().filter(|r| r.spec.group == fig.group).collect();
@@ -330,22 +487,27 @@ mod tests {
         let yaml = "experiment: e\ngroups:\n  abl:\n    tasks: [wave_cosine]\n    algorithms: [sac]\n    regularisers: [caps, grad_caps]\n    lambda_t: [0.5, 2.0]\n    seeds: [0]\n\
                     tables:\n  - {name: t, caption: c, group: abl, metric: score, higher_is_better: true, by_lambda_t: true}\n";
         let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
-        let stat = |mean| Stat { mean, std: 0.0, n: 1 };
+        // Two seeds each: CAPS's two λ_T are told apart, Grad-CAPS's are not.
         let mut aggs = HashMap::new();
-        for (reg, l, m) in [("caps", "0.5", -7.0), ("caps", "2", -9.0), ("grad_caps", "0.5", -8.0), ("grad_caps", "2", -7.5)] {
+        let mut samples = HashMap::new();
+        for (reg, l, v) in [("caps", "0.5", [-7.0, -7.2]), ("caps", "2", [-9.0, -9.2]), ("grad_caps", "0.5", [-8.0, -7.0]), ("grad_caps", "2", [-7.5, -7.3])] {
             let key = Key { experiment: "e".into(), group: "abl".into(), task: "wave_cosine".into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: l.into() };
-            aggs.insert(key, Aggregate { score: stat(m), fluctuation: stat(0.0), smoothness: stat(0.0) });
+            let mean = (v[0] + v[1]) / 2.0;
+            let stat = |mean, std| Stat { mean, std, n: 2 };
+            aggs.insert(key.clone(), Aggregate { score: stat(mean, (v[0] - mean).abs()), fluctuation: stat(0.0, 0.0), smoothness: stat(0.0, 0.0) });
+            samples.insert(key, Samples { seeds: vec![0, 1], score: v.to_vec(), fluctuation: vec![0.0; 2], smoothness: vec![0.0; 2] });
         }
         let spec = &exp.file.tables[0];
-        let t = build_lambda_table(&exp, spec, exp.file.groups.get("abl").unwrap(), &aggs);
-        let rows: Vec<(String, String, bool)> = t.sections.iter().flatten().map(|(l, c)| (l.clone(), c[0].text.clone(), c[0].bold)).collect();
+        let data = TableData { aggregates: &aggs, samples: &samples, runs: &[] };
+        let t = build_lambda_table(&exp, spec, exp.file.groups.get("abl").unwrap(), &data);
+        let rows: Vec<(String, String, bool, bool)> = t.sections.iter().flatten().map(|(l, c)| (l.clone(), c[0].text.clone(), c[0].bold, c[0].tied)).collect();
         assert_eq!(
             rows,
             vec![
-                ("CAPS λ_T = 0.5".into(), "-7.00 ± 0.00".into(), true),
-                ("CAPS λ_T = 2".into(), "-9.00 ± 0.00".into(), false),
-                ("Grad-CAPS λ_T = 0.5".into(), "-8.00 ± 0.00".into(), false),
-                ("Grad-CAPS λ_T = 2".into(), "-7.50 ± 0.00".into(), true),
+                ("CAPS λ_T = 0.5".into(), "-7.10 ± 0.10 [-7.20, -7.00]".into(), true, false),
+                ("CAPS λ_T = 2".into(), "-9.10 ± 0.10 [-9.20, -9.00]".into(), false, false),
+                ("Grad-CAPS λ_T = 0.5".into(), "-7.50 ± 0.50 [-8.00, -7.00]".into(), false, true),
+                ("Grad-CAPS λ_T = 2".into(), "-7.40 ± 0.10 [-7.50, -7.30]".into(), false, true),
             ]
         );
     }

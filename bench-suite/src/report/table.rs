@@ -9,12 +9,14 @@ pub struct Cell {
     pub text: String,
     /// Typeset in bold (the best value of its column).
     pub bold: bool,
+    /// Marked as tied with the best value of its column.
+    pub tied: bool,
 }
 
 impl Cell {
     /// A plain cell.
     pub fn plain(text: impl Into<String>) -> Self {
-        Self { text: text.into(), bold: false }
+        Self { text: text.into(), bold: false, tied: false }
     }
 }
 
@@ -124,6 +126,7 @@ impl Markup for Latex {
         let mut s = latex_escape(label);
         for c in cells {
             let text = latex_escape(&c.text);
+            let text = if c.tied { format!("{text}$^{{=}}$") } else { text };
             s += &if c.bold { format!(" & \\textbf{{{text}}}") } else { format!(" & {text}") };
         }
         s + " \\\\\n"
@@ -162,6 +165,7 @@ impl Markup for Markdown {
         let mut s = format!("| {} |", md_escape(label));
         for c in cells {
             let text = md_escape(&c.text);
+            let text = if c.tied { format!("{text} ⁼") } else { text };
             s += &if c.bold && !text.is_empty() { format!(" **{text}** |") } else { format!(" {text} |") };
         }
         s + "\n"
@@ -186,8 +190,8 @@ mod tests {
             row_header: "Method".into(),
             groups: vec![ColumnGroup { title: "Square_wave".into(), columns: vec!["ours".into(), "paper".into()] }],
             sections: vec![
-                vec![("Vanilla".into(), vec![Cell::plain("-1.0 ± 0.5"), Cell { text: "-2.0".into(), bold: true }])],
-                vec![("CAPS".into(), vec![Cell { text: "3".into(), bold: true }, Cell::plain("")])],
+                vec![("Vanilla".into(), vec![Cell::plain("-1.0 ± 0.5"), Cell { text: "-2.0".into(), bold: true, tied: false }])],
+                vec![("CAPS".into(), vec![Cell { text: "3".into(), bold: false, tied: true }, Cell::plain("")])],
             ],
         }
     }
@@ -196,7 +200,8 @@ mod tests {
     fn latex_hooks() {
         let t = sample();
         assert_eq!(Latex.row("A_b", &[Cell::plain("1 ± 2")]), "A\\_b & 1 $\\pm$ 2 \\\\\n");
-        assert_eq!(Latex.row("x", &[Cell { text: "5".into(), bold: true }]), "x & \\textbf{5} \\\\\n");
+        assert_eq!(Latex.row("x", &[Cell { text: "5".into(), bold: true, tied: false }]), "x & \\textbf{5} \\\\\n");
+        assert_eq!(Latex.row("x", &[Cell { text: "5".into(), bold: false, tied: true }]), "x & 5$^{=}$ \\\\\n");
         assert_eq!(Latex.header(&t), "Method & \\multicolumn{2}{c}{Square\\_wave} \\\\\n\\cmidrule(lr){2-3}\n & ours & paper \\\\\n\\midrule\n");
         assert!(Latex.begin(&t).contains("\\begin{tabular}{@{}lcc@{}}"));
         assert!(Latex.end(&t).contains("\\caption{Average reward $\\uparrow$}"));
@@ -208,7 +213,8 @@ mod tests {
     fn markdown_hooks() {
         let t = sample();
         assert_eq!(Markdown.header(&t), "| Method | Square_wave (ours) | Square_wave (paper) |\n|---|---:|---:|\n");
-        assert_eq!(Markdown.row("a|b", &[Cell { text: "1".into(), bold: true }, Cell::plain("")]), "| a\\|b | **1** |  |\n");
+        assert_eq!(Markdown.row("a|b", &[Cell { text: "1".into(), bold: true, tied: false }, Cell::plain("")]), "| a\\|b | **1** |  |\n");
+        assert_eq!(Markdown.row("a", &[Cell { text: "1".into(), bold: false, tied: true }]), "| a | 1 ⁼ |\n");
         assert_eq!(Markdown.section_break(&t), "| | | |\n");
     }
 }
