@@ -28,10 +28,18 @@ fn line_of(text: &str, needle: &str) -> u64 {
 fn the_shipped_experiment_parses_and_expands() {
     let exp = Experiment::parse(Path::new("wave_tracking.yaml"), GOOD).unwrap();
     let full = exp.expand(None).unwrap();
-    // 2 waves × 3 variants × 5 seeds + 2 waves × 2 regularisers × 7 λ_T × 1 seed.
-    assert_eq!(full.len(), 30 + 28);
+    // Main: 2 waves × 3 variants × 10 seeds; ablation: 2 waves × 2 regularisers × 7 λ_T × 3
+    // seeds; the other reading: 2 × 3 × 5; the scale test: 2 amplitudes × 2 × 3 × 3.
+    assert_eq!(full.len(), 60 + 84 + 30 + 36);
+    let count = |g: &str| full.iter().filter(|r| r.group == g).count();
+    assert_eq!((count("main"), count("lambda_ablation")), (60, 84));
     let smoke = exp.expand(Some("smoke")).unwrap();
-    assert_eq!(smoke.len(), 6 + 8);
+    assert_eq!(smoke.len(), 6 + 8 + 6 + 12);
+    // Group settings reach the task: the other reading, the scaled amplitudes.
+    use envs::WaveState;
+    assert!(full.iter().all(|r| (r.task_params.wave.state == WaveState::Prediction) == (r.group == "main_prediction_state")));
+    let amp = |g: &str| full.iter().find(|r| r.group == g).map(|r| (r.task_params.wave.amplitude, r.task_params.wave.action_bound)).unwrap();
+    assert_eq!((amp("main"), amp("scale_amplitude_0_1"), amp("scale_amplitude_10")), ((1.0, 1.5), (0.1, 0.15), (10.0, 15.0)));
     assert!(smoke.iter().all(|r| r.steps == 3000 && r.seed == 0));
     let ids: std::collections::BTreeSet<_> = full.iter().map(|r| &r.id).collect();
     assert_eq!(ids.len(), full.len(), "run ids must be unique");
@@ -90,6 +98,49 @@ fn table_naming_a_missing_group() {
 }
 
 #[test]
+fn names_that_would_leave_the_results_folder_are_refused() {
+    for (from, to, path) in [
+        ("experiment: wave_tracking", "experiment: ../x", "experiment"),
+        ("experiment: wave_tracking", "experiment: /tmp/x", "experiment"),
+        ("  lambda_ablation:\n", "  ../ablation:\n", "groups.../ablation"),
+        ("  lambda_ablation:\n", "  a/b:\n", "groups.a/b"),
+    ] {
+        let text = GOOD.replacen(from, to, 1);
+        let (line, got, message) = parse_err(&text);
+        assert_eq!(got, path);
+        assert_eq!(line, line_of(&text, to.trim_end()), "{message}");
+        assert!(message.contains("is not a plain name"), "{message}");
+    }
+}
+
+#[test]
+fn an_empty_axis_is_refused_at_its_group() {
+    let text = GOOD.replacen("    seeds: [0, 1, 2]\n", "    seeds: []\n", 1);
+    let (line, path, message) = parse_err(&text);
+    assert_eq!(path, "groups.lambda_ablation.seeds");
+    assert_eq!(line, line_of(&text, "  lambda_ablation:"));
+    assert!(message.contains("`seeds` is empty"), "{message}");
+}
+
+#[test]
+fn a_profile_naming_a_missing_group_is_refused_with_its_line() {
+    let text = GOOD.replacen("    lambda_t: [0.05, 3.0]\n", "    lambda_t: [0.05, 3.0]\n    groups: [main, mian]\n", 1);
+    let exp = Experiment::parse(Path::new("bad.yaml"), &text).unwrap();
+    match exp.expand(Some("smoke")).unwrap_err() {
+        ConfigError::Invalid { line, path, message, .. } => {
+            assert_eq!(line, line_of(&text, "groups: [main, mian]"));
+            assert_eq!(path, "profiles.smoke.groups");
+            assert!(message.contains("no group named `mian`"), "{message}");
+        }
+        other => panic!("{other}"),
+    }
+    // Naming groups restricts the profile to them.
+    let text = GOOD.replacen("    lambda_t: [0.05, 3.0]\n", "    lambda_t: [0.05, 3.0]\n    groups: [main]\n", 1);
+    let runs = Experiment::parse(Path::new("ok.yaml"), &text).unwrap().expand(Some("smoke")).unwrap();
+    assert_eq!(runs.len(), 6);
+}
+
+#[test]
 fn unknown_profile() {
     let exp = Experiment::parse(Path::new("x.yaml"), GOOD).unwrap();
     let err = exp.expand(Some("tiny")).unwrap_err().to_string();
@@ -136,6 +187,17 @@ fn dmcontrol_and_gym_plan_every_run() {
     };
     assert!(smoke.iter().all(|r| hidden(&r.algorithm) == vec![64, 64] && r.steps == 10_000));
     assert!(runs.iter().all(|r| hidden(&r.algorithm) == vec![256, 256]));
+    // The short profile: SAC on the four tasks × 3 regularisers × 2 seeds, one
+    // Vanilla seed of TD3, DDPG and D4PG on cartpole and reacher; full networks, 100k steps.
+    let short = dmc.expand(Some("short")).unwrap();
+    assert_eq!(short.len(), 24 + 6);
+    assert!(short.iter().all(|r| r.steps == 100_000 && hidden(&r.algorithm) == vec![256, 256] && r.group.starts_with("short_")));
+    assert_eq!(short.iter().filter(|r| r.algorithm.kind().name() == "sac").count(), 24);
+    // Its groups expand under that profile only.
+    assert!(runs.iter().chain(&smoke).all(|r| r.group == "main"));
+    let gym_short = gym.expand(Some("short")).unwrap();
+    assert_eq!(gym_short.len(), 3);
+    assert!(gym_short.iter().all(|r| r.task.name() == "half_cheetah" && r.steps == 100_000));
 
     let out = common::run(&["plan", "experiments/dmcontrol.yaml"], Path::new(env!("CARGO_MANIFEST_DIR")));
     assert!(out.status.success());

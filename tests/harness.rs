@@ -210,3 +210,48 @@ groups:
         }
     }
 }
+
+#[test]
+fn a_diverging_run_fails_with_a_reason_and_writes_no_result() {
+    let yaml = r#"experiment: diverge
+defaults:
+  steps: 600
+  learning_starts: 200
+  eval_every: 300
+  eval_episodes: 2
+  sac: {hidden: [16, 16], batch_size: 32, actor_lr: 1.0e6, critic_lr: 1.0e6, alpha_lr: 1.0e6}
+groups:
+  main:
+    tasks: [wave_cosine]
+    algorithms: [sac]
+    regularisers: [vanilla, grad_caps]
+    seeds: [0]
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("diverge.yaml"), yaml).unwrap();
+    let out = common::run(&["run", "diverge.yaml", "--jobs", "2", "--results", "r", "--quiet"], dir.path());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(!out.status.success(), "{stdout}");
+    assert!(stdout.contains("0 runs completed, 0 already complete, 2 failed"), "{stdout}");
+    let folder = dir.path().join("r/diverge");
+    for id in ["main-wave_cosine-sac-vanilla-s0", "main-wave_cosine-sac-grad_caps-s0"] {
+        assert!(!folder.join(format!("{id}.json")).exists(), "{id}: a diverged run has no result file");
+        let reason = std::fs::read_to_string(folder.join(format!("{id}.failed.txt"))).unwrap();
+        assert!(reason.contains("diverged: the") && reason.contains("at step"), "{reason}");
+    }
+    // `report` on a folder with no results is an error, not an empty report.
+    let out = common::run(&["report", "--results", "r", "--out", "out"], dir.path());
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("nothing to report"));
+    assert!(!dir.path().join("out/README.md").exists());
+}
+
+#[test]
+fn an_unwritable_results_folder_fails_before_anything_trains() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    std::fs::write(dir.path().join("blocked"), b"a file where the folder would be").unwrap();
+    let out = common::run(&["run", "tiny.yaml", "--results", "blocked", "--quiet"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("cannot be created"), "{err}");
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("runs completed"), "nothing may train first");
+}

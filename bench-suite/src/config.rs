@@ -397,7 +397,7 @@ impl Experiment {
             }
         })?;
         let exp = Self { path: path.to_owned(), file };
-        exp.validate()?;
+        exp.validate(text)?;
         Ok(exp)
     }
 
@@ -406,11 +406,43 @@ impl Experiment {
         ConfigError::Invalid { file: self.path.clone(), line, column, path, message }
     }
 
-    fn validate(&self) -> Result<(), ConfigError> {
+    /// An error at the first line of `text` that is the key `key` (the
+    /// file's own text, for values serde has no location for).
+    fn invalid_at_key(&self, text: &str, key: &str, path: String, message: String) -> ConfigError {
+        let found = text.lines().enumerate().find_map(|(i, line)| {
+            let trimmed = line.trim_start();
+            let name = trimmed.strip_prefix(key)?;
+            let name = name.trim_start_matches(['"', '\'']);
+            name.starts_with(':').then(|| (i as u64 + 1, (line.len() - trimmed.len()) as u64 + 1))
+        });
+        let (line, column) = found.unwrap_or((0, 0));
+        ConfigError::Invalid { file: self.path.clone(), line, column, path, message }
+    }
+
+    fn validate(&self, text: &str) -> Result<(), ConfigError> {
+        // Names become folder and file names: plain names only, so that no
+        // result is ever written outside the results folder.
+        let plain = |n: &str| !n.is_empty() && n != "." && n != ".." && n.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+        if !plain(&self.file.experiment) {
+            return Err(self.invalid_at_key(
+                text,
+                "experiment",
+                "experiment".into(),
+                format!("`{}` is not a plain name (letters, digits, `_`, `-`, `.`; not `..`): it names the results folder", self.file.experiment),
+            ));
+        }
         for (name, g) in self.file.groups.iter() {
+            if !plain(name) {
+                return Err(self.invalid_at_key(
+                    text,
+                    name,
+                    format!("groups.{name}"),
+                    format!("`{name}` is not a plain name (letters, digits, `_`, `-`, `.`; not `..`): it is part of every result file's name"),
+                ));
+            }
             for (axis, empty) in [("tasks", g.tasks.is_empty()), ("algorithms", g.algorithms.is_empty()), ("regularisers", g.regularisers.is_empty()), ("seeds", g.seeds.is_empty())] {
                 if empty {
-                    return Err(self.invalid(None, format!("groups.{name}.{axis}"), format!("`{axis}` is empty: the group would expand to no runs")));
+                    return Err(self.invalid_at_key(text, name, format!("groups.{name}.{axis}"), format!("`{axis}` is empty: the group would expand to no runs")));
                 }
             }
         }

@@ -154,6 +154,7 @@ pub struct SweepSummary {
 /// Runs every spec without a complete result, `jobs` at a time.
 pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progress: bool) -> anyhow::Result<SweepSummary> {
     crate::nn::use_one_compute_thread();
+    results::check_writable(results_dir, specs)?;
     let (done, pending): (Vec<_>, Vec<_>) = specs.iter().partition(|s| results::is_complete(results_dir, s));
     let mut summary = SweepSummary { skipped: done.len(), ..Default::default() };
     if !done.is_empty() {
@@ -190,8 +191,16 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
                 let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
                 bar.set_message(format!("{n}/{n_pending} runs"));
                 match &outcome {
-                    Ok(p) => tracing::info!("{}: done in {:.1} s -> {}", spec.id, start.elapsed().as_secs_f64(), p.display()),
-                    Err(e) => tracing::error!("{}: failed: {e}", spec.id),
+                    Ok(p) => {
+                        results::clear_failure(results_dir, spec);
+                        tracing::info!("{}: done in {:.1} s -> {}", spec.id, start.elapsed().as_secs_f64(), p.display());
+                    }
+                    Err(e) => {
+                        if let Err(w) = results::save_failure(results_dir, spec, e) {
+                            tracing::error!("{}: the failure could not be recorded: {w:#}", spec.id);
+                        }
+                        tracing::error!("{}: failed: {e}", spec.id);
+                    }
                 }
                 (spec.id.clone(), outcome)
             })

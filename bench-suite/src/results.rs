@@ -97,6 +97,33 @@ pub fn save(results: &Path, result: &RunResult, timing: &RunTiming) -> anyhow::R
     Ok(path)
 }
 
+/// Where a failed run's reason is written: beside where its result would be.
+pub fn failure_path(results: &Path, spec: &RunSpec) -> PathBuf {
+    results.join(&spec.experiment).join(format!("{}.failed.txt", spec.id))
+}
+
+/// Records why `spec` failed (never a result file: nothing non-finite is a score).
+pub fn save_failure(results: &Path, spec: &RunSpec, reason: &str) -> anyhow::Result<()> {
+    write_atomic(&failure_path(results, spec), format!("{reason}\n").as_bytes())
+}
+
+/// Removes a recorded failure of `spec`, once it has a result.
+pub fn clear_failure(results: &Path, spec: &RunSpec) {
+    let _ = std::fs::remove_file(failure_path(results, spec));
+}
+
+/// Fails unless every experiment folder of `specs` under `results` can be
+/// created and written, before anything trains.
+pub fn check_writable(results: &Path, specs: &[RunSpec]) -> anyhow::Result<()> {
+    let mut folders: Vec<PathBuf> = specs.iter().map(|s| results.join(&s.experiment)).collect();
+    folders.dedup();
+    for dir in folders {
+        std::fs::create_dir_all(&dir).with_context(|| format!("the results folder {} cannot be created", dir.display()))?;
+        tempfile::NamedTempFile::new_in(&dir).with_context(|| format!("the results folder {} is not writable", dir.display()))?;
+    }
+    Ok(())
+}
+
 /// Loads one result file.
 pub fn load(path: &Path) -> anyhow::Result<RunResult> {
     let text = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;

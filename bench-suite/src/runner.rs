@@ -99,13 +99,21 @@ impl EvalLog {
         Self { curve: Vec::new(), best: None }
     }
 
-    /// Evaluates `agent` after `step` training steps and keeps the best.
-    fn evaluate(&mut self, spec: &RunSpec, agent: &dyn Agent, env: &mut dyn Env, step: u64) {
+    /// Evaluates `agent` after `step` training steps and keeps the best;
+    /// an evaluation whose return or fluctuation is not finite ends the run.
+    fn evaluate(&mut self, spec: &RunSpec, agent: &dyn Agent, env: &mut dyn Env, step: u64) -> anyhow::Result<()> {
         let (point, traces) = evaluate(agent, env, spec.seed, spec.eval_episodes, spec.record_episodes, step);
+        anyhow::ensure!(
+            point.return_mean.is_finite() && point.fluctuation.is_finite(),
+            "diverged: the evaluation at step {step} has return {} and fluctuation {}",
+            point.return_mean,
+            point.fluctuation
+        );
         if self.best.as_ref().is_none_or(|(b, _)| point.return_mean > b.return_mean) {
             self.best = Some((point.clone(), traces));
         }
         self.curve.push(point);
+        Ok(())
     }
 
     /// The run's result; a run of zero steps is scored on its initial policy.
@@ -169,14 +177,22 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
             first = false;
         }
         if step >= spec.learning_starts {
-            agent.update(&mut replay, &mut learn_rng);
+            finite_update(agent.update(&mut replay, &mut learn_rng), step + 1)?;
         }
         if (step + 1) % spec.eval_every.max(1) == 0 || step + 1 == spec.steps {
-            log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1);
+            log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1)?;
             progress(step + 1);
         }
     }
     Ok(log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns))
+}
+
+/// Ends the run with the quantity that went non-finite, and where.
+fn finite_update(stats: crate::agents::UpdateStats, step: u64) -> anyhow::Result<()> {
+    for (name, v) in [("critic loss", stats.critic_loss), ("actor loss", stats.actor_loss), ("regulariser term", stats.regulariser_loss)] {
+        anyhow::ensure!(v.is_finite(), "diverged: the {name} is {v} at step {step}");
+    }
+    Ok(())
 }
 
 /// A transition an actor thread recorded.
@@ -291,7 +307,7 @@ fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: Repl
                     });
                     env_steps += 1;
                     if env_steps > spec.learning_starts {
-                        agent.update(&mut replay, &mut learn_rng);
+                        finite_update(agent.update(&mut replay, &mut learn_rng), env_steps)?;
                     }
                 }
                 train_returns.extend(out.episode_returns.iter().map(|r| (env_steps, *r)));
@@ -300,7 +316,7 @@ fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: Repl
                 while next_eval <= env_steps {
                     next_eval += spec.eval_every.max(1);
                 }
-                log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps);
+                log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps)?;
                 progress(env_steps);
             }
         }

@@ -393,6 +393,7 @@ pub fn load_experiments(dir: &Path) -> anyhow::Result<Vec<Experiment>> {
 /// Writes tables, figures and `README.md` under `paths.out`.
 pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let runs = results::load_all(&paths.results).with_context(|| "no results to report on: run `bench-suite run` first")?;
+    anyhow::ensure!(!runs.is_empty(), "no result files under {}: nothing to report (run `bench-suite run` first)", paths.results.display());
     let experiments = load_experiments(&paths.experiments)?;
     let paper_files = load_paper(&paths.paper)?;
     let paper: Vec<&PaperValue> = paper_files.iter().flat_map(|f| &f.values).collect();
