@@ -255,3 +255,38 @@ fn an_unwritable_results_folder_fails_before_anything_trains() {
     assert!(!out.status.success() && err.contains("cannot be created"), "{err}");
     assert!(!String::from_utf8_lossy(&out.stdout).contains("runs completed"), "nothing may train first");
 }
+
+#[test]
+fn the_committed_reports_are_made_from_the_committed_results() {
+    // `bench-suite report` with no flags reads every committed result
+    // (reports/results/); here into a fresh folder, compared byte for byte
+    // with the committed reports/.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    if !root.join("reports/results").exists() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("reports");
+    run_ok(&["report", "--out", out.to_str().unwrap()], root);
+    let mut made = Vec::new();
+    for sub in ["", "tables", "figures"] {
+        for e in std::fs::read_dir(out.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                made.push(Path::new(sub).join(p.file_name().unwrap()));
+            }
+        }
+    }
+    assert!(made.iter().any(|p| p == Path::new("README.md")));
+    for rel in &made {
+        let committed = std::fs::read(root.join("reports").join(rel)).unwrap_or_default();
+        assert!(committed == std::fs::read(out.join(rel)).unwrap(), "reports/{} differs from what `bench-suite report` makes of the committed results: run `make report`", rel.display());
+    }
+    // Nothing stale: every committed table and figure is one the report makes.
+    for sub in ["tables", "figures"] {
+        for e in std::fs::read_dir(root.join("reports").join(sub)).unwrap() {
+            let name = Path::new(sub).join(e.unwrap().file_name());
+            assert!(made.contains(&name), "reports/{} is not made by the report any more", name.display());
+        }
+    }
+}

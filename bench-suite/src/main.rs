@@ -41,7 +41,8 @@ enum Command {
         /// Runs in parallel (one libtorch thread each).
         #[arg(long, default_value_t = default_jobs())]
         jobs: usize,
-        /// Results folder [default: results/<profile>, results/full without one].
+        /// Results folder [default: reports/results/full without a profile, reports/results/short
+        /// for `short` (both committed), results/<profile> for any other].
         #[arg(long)]
         results: Option<PathBuf>,
         /// Hide the progress bar.
@@ -53,10 +54,11 @@ enum Command {
         /// Profile whose results to read (sets the default --results and --out).
         #[arg(long)]
         profile: Option<String>,
-        /// Results folder [default: results/<profile>, results/full without one].
+        /// Results folder [default: every committed result, reports/results/, without a profile;
+        /// the profile's results folder (as `run`'s) with one].
         #[arg(long)]
         results: Option<PathBuf>,
-        /// Output folder [default: reports/ for the full profile, reports/<profile>/ otherwise].
+        /// Output folder [default: reports/ without a profile, reports/<profile>/ with one].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Folder of experiment files.
@@ -166,8 +168,15 @@ fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
+/// The profiles whose results are kept in the repository (`reports/results/<profile>/`);
+/// every other profile's go to the ignored `results/<profile>/`.
+const COMMITTED_PROFILES: [&str; 2] = ["full", "short"];
+
 fn results_dir(profile: &Option<String>, explicit: Option<PathBuf>) -> PathBuf {
-    explicit.unwrap_or_else(|| PathBuf::from("results").join(profile.as_deref().unwrap_or("full")))
+    explicit.unwrap_or_else(|| {
+        let p = profile.as_deref().unwrap_or("full");
+        if COMMITTED_PROFILES.contains(&p) { PathBuf::from("reports/results").join(p) } else { PathBuf::from("results").join(p) }
+    })
 }
 
 fn main() -> ExitCode {
@@ -245,7 +254,8 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 None => PathBuf::from("reports"),
                 Some(p) => PathBuf::from("reports").join(p),
             });
-            let paths = report::ReportPaths { results: results_dir(&profile, results), experiments, paper, out };
+            let results = results.unwrap_or_else(|| if profile.is_none() { PathBuf::from("reports/results") } else { results_dir(&profile, None) });
+            let paths = report::ReportPaths { results, experiments, paper, out };
             let summary = report::make_report(&paths).context("making the report")?;
             println!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
             Ok(ExitCode::SUCCESS)

@@ -4,6 +4,7 @@
 //! Raw data first: everything here reads result files only, so reports can
 //! be remade at any time without rerunning anything.
 pub mod aggregate;
+pub mod claims;
 pub mod stats;
 pub mod figures;
 pub mod table;
@@ -50,13 +51,29 @@ pub struct PaperFile {
     pub values: Vec<PaperValue>,
 }
 
-/// Reads every `*.yaml` under `dir` as a [`PaperFile`].
+/// The claims audit's file in the paper folder ([`claims`]).
+pub const CLAIMS_FILE: &str = "claims.yaml";
+
+/// Short names of regularisers (YAML name to the paper's label).
+pub fn short_label(reg: &str) -> &str {
+    match reg {
+        "vanilla" => "Vanilla",
+        "caps" => "CAPS",
+        "grad_caps" => "Grad-CAPS",
+        other => other,
+    }
+}
+
+/// Reads every `*.yaml` under `dir` but the claims as a [`PaperFile`].
 pub fn load_paper(dir: &Path) -> anyhow::Result<Vec<PaperFile>> {
     let mut out = Vec::new();
     if !dir.exists() {
         return Ok(out);
     }
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)?.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|e| e == "yaml")).collect();
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml") && p.file_name().is_some_and(|n| n != CLAIMS_FILE))
+        .collect();
     paths.sort();
     for p in paths {
         let text = std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
@@ -118,7 +135,7 @@ fn metric_of(a: &Aggregate, m: Metric) -> Stat {
     }
 }
 
-fn values_of(s: &Samples, m: Metric) -> &[f64] {
+pub(crate) fn values_of(s: &Samples, m: Metric) -> &[f64] {
     match m {
         Metric::Score => &s.score,
         Metric::Fluctuation => &s.fluctuation,
@@ -418,6 +435,11 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
          computed from the task itself. Probability-of-improvement tables follow rliable (Mann–Whitney \
          form, stratified bootstrap, 2,000 replicates); bold where the interval excludes ½.\n\n",
     );
+    let claims = claims::load(&paths.paper.join(CLAIMS_FILE))?;
+    let specs: Vec<(&Experiment, &TableSpec)> = experiments.iter().flat_map(|e| e.file.tables.iter().map(move |t| (e, t))).collect();
+    if !claims.is_empty() {
+        md += &claims::audit_markdown(&claims, &specs, &paper, &samples);
+    }
     let mut by_exp: BTreeMap<&str, Vec<&RunResult>> = BTreeMap::new();
     for r in &runs {
         by_exp.entry(r.spec.experiment.as_str()).or_default().push(r);

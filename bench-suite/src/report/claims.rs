@@ -1,0 +1,352 @@
+//! The claims audit: the paper's sentences as checkable statements about its
+//! tables (`reports/paper/claims.yaml`), each checked against the paper's own
+//! numbers and against ours.
+//!
+//! Against the paper's numbers a claim is checked on the means it prints.
+//! Against ours it is checked with the intervals: a comparison holds only
+//! where the 95 % bootstrap interval of the difference excludes 0, fails
+//! where it excludes 0 the other way, and is "not told apart" otherwise.
+use std::collections::HashMap;
+use std::path::Path;
+
+use anyhow::Context;
+use serde::Deserialize;
+
+use super::aggregate::{Key, Samples};
+use super::stats;
+use super::{PaperValue, values_of};
+use crate::config::{Experiment, TableSpec};
+
+/// What a claim says about a table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClaimKind {
+    /// `regulariser` has the best value of every column (task) of every algorithm.
+    Best,
+    /// `regulariser` has the worst value of every column.
+    Worst,
+    /// `regulariser` is better than `than` in every column.
+    Better,
+    /// Across λ_T (a `by_lambda_t` table), the spread of `regulariser`'s means
+    /// (largest − smallest) is smaller than that of `than`, in every column.
+    LessSensitiveToLambda,
+}
+
+/// One of the paper's claims.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Claim {
+    /// The paper's sentence, quoted.
+    pub sentence: String,
+    /// Where it is (e.g. "§IV-A").
+    pub section: String,
+    /// The suite table whose cells decide it.
+    pub table: String,
+    /// Restrict to these tasks (default: every task of the table).
+    #[serde(default)]
+    pub tasks: Vec<String>,
+    /// What it says.
+    pub kind: ClaimKind,
+    /// The regulariser it is about.
+    pub regulariser: String,
+    /// The regulariser it is compared with (`better`, `less_sensitive_to_lambda`).
+    #[serde(default)]
+    pub than: Option<String>,
+}
+
+/// `reports/paper/claims.yaml`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClaimsFile {
+    /// The claims, in the paper's order.
+    pub claims: Vec<Claim>,
+}
+
+/// Reads the claims file, if there is one.
+pub fn load(path: &Path) -> anyhow::Result<Vec<Claim>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let file: ClaimsFile = serde_saphyr::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(file.claims)
+}
+
+/// The verdict on one claim from one source.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    /// "holds", "does not hold", "not told apart", "no numbers".
+    pub outcome: &'static str,
+    /// The cells that decide it, as text.
+    pub evidence: String,
+}
+
+fn verdict(outcome: &'static str, evidence: Vec<String>) -> Verdict {
+    Verdict { outcome, evidence: evidence.join("; ") }
+}
+
+/// Combines per-comparison outcomes: any failure fails, else any tie ties.
+/// The evidence is the comparisons that decide it: the failing ones, else
+/// the ties, else a count of those that hold.
+fn combine(outcomes: &[&'static str], evidence: Vec<String>) -> Verdict {
+    if outcomes.is_empty() {
+        return verdict("no numbers", evidence);
+    }
+    let o = if outcomes.contains(&"does not hold") {
+        "does not hold"
+    } else if outcomes.contains(&"not told apart") {
+        "not told apart"
+    } else {
+        "holds"
+    };
+    const SHOWN: usize = 4;
+    let deciding: Vec<String> = outcomes.iter().zip(evidence).filter(|(x, _)| **x == o).map(|(_, e)| e).collect();
+    let n = deciding.len();
+    let mut shown: Vec<String> = deciding.into_iter().take(SHOWN).collect();
+    if n > SHOWN {
+        shown.push(format!("and {} more", n - SHOWN));
+    }
+    if o == "holds" && n > 1 {
+        shown = vec![format!("all {n} comparisons, e.g. {}", shown[0])];
+    }
+    verdict(o, shown)
+}
+
+fn better_sign(spec: &TableSpec) -> f64 {
+    if spec.higher_is_better { 1.0 } else { -1.0 }
+}
+
+/// The claim against the paper's printed means.
+pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&PaperValue]) -> Verdict {
+    let sign = better_sign(spec);
+    let mut outcomes = Vec::new();
+    let mut evidence = Vec::new();
+    let reg = claim.regulariser.as_str();
+    if claim.kind == ClaimKind::LessSensitiveToLambda {
+        return verdict("no numbers", vec!["the paper shows the ablation as a figure only".into()]);
+    }
+    let mut algorithms: Vec<&str> = paper.iter().filter(|p| p.table == spec.name).map(|p| p.algorithm.as_str()).collect();
+    algorithms.sort();
+    algorithms.dedup();
+    for alg in algorithms {
+        for task in tasks {
+            let column: Vec<&PaperValue> = paper.iter().copied().filter(|p| p.table == spec.name && p.algorithm == alg && &p.task == task).collect();
+            let Some(mine) = column.iter().find(|p| p.regulariser == reg) else { continue };
+            let ok = match claim.kind {
+                ClaimKind::Better => match column.iter().find(|p| Some(&p.regulariser) == claim.than.as_ref()) {
+                    Some(o) => sign * mine.mean > sign * o.mean,
+                    None => continue,
+                },
+                ClaimKind::Best => column.iter().all(|p| p.regulariser == reg || sign * mine.mean > sign * p.mean),
+                _ => column.iter().all(|p| p.regulariser == reg || sign * mine.mean < sign * p.mean),
+            };
+            outcomes.push(if ok { "holds" } else { "does not hold" });
+            let cells: Vec<String> = column.iter().map(|p| format!("{} {}", super::short_label(&p.regulariser), p.mean)).collect();
+            evidence.push(format!("{}{}: {}", alg_prefix(alg), super::task_label(task), cells.join(", ")));
+        }
+    }
+    combine(&outcomes, evidence)
+}
+
+fn alg_prefix(alg: &str) -> String {
+    if alg == "sac" { String::new() } else { format!("{} ", alg.to_uppercase()) }
+}
+
+/// The claim against our runs, with intervals.
+pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[String], samples: &HashMap<Key, Samples>) -> Verdict {
+    let name = &exp.file.experiment;
+    let sign = better_sign(spec);
+    let metric = spec.metric;
+    let cell = |task: &str, alg: &str, reg: &str, lambda: Option<&str>| -> Option<Vec<f64>> {
+        samples
+            .iter()
+            .find(|(k, _)| k.experiment == *name && k.group == spec.group && k.task == task && k.algorithm == alg && k.regulariser == reg && lambda.is_none_or(|l| k.lambda_t == l))
+            .map(|(_, s)| values_of(s, metric).to_vec())
+    };
+    let Some(group) = exp.file.groups.get(&spec.group) else { return verdict("no numbers", vec![]) };
+    let mut outcomes = Vec::new();
+    let mut evidence = Vec::new();
+    // `x` better than `y`, by the interval of the difference of means.
+    let compare = |x: &[f64], y: &[f64]| -> &'static str {
+        if x.len() < 2 || y.len() < 2 {
+            return "not told apart";
+        }
+        let d = stats::difference_of_means(x, y);
+        let (lo, hi) = if sign > 0.0 { (d.low, d.high) } else { (-d.high, -d.low) };
+        if lo > 0.0 {
+            "holds"
+        } else if hi < 0.0 {
+            "does not hold"
+        } else {
+            "not told apart"
+        }
+    };
+    let fmt = |v: &[f64]| format!("{:.3}", stats::mean(v) * spec.scale);
+    for alg in &group.algorithms {
+        let alg = alg.name();
+        for task in tasks {
+            let (regulariser, than) = (&claim.regulariser, claim.than.as_deref().unwrap_or(""));
+            match claim.kind {
+                ClaimKind::Better => {
+                    let (Some(x), Some(y)) = (cell(task, alg, regulariser, None), cell(task, alg, than, None)) else { continue };
+                    outcomes.push(compare(&x, &y));
+                    evidence.push(format!("{}{}: {} {} vs {} {} (P = {:.2})", alg_prefix(alg), super::task_label(task), super::short_label(regulariser), fmt(&x), super::short_label(than), fmt(&y), poi(&x, &y, sign)));
+                }
+                ClaimKind::Best | ClaimKind::Worst => {
+                    let Some(x) = cell(task, alg, regulariser, None) else { continue };
+                    let best = claim.kind == ClaimKind::Best;
+                    let mut column = Vec::new();
+                    for other in group.regularisers.iter().map(|r| r.name()).filter(|r| *r != regulariser.as_str()) {
+                        let Some(y) = cell(task, alg, other, None) else { continue };
+                        column.push(if best { compare(&x, &y) } else { compare(&y, &x) });
+                        evidence.push(format!("{}{}: {} {} vs {} {}", alg_prefix(alg), super::task_label(task), super::short_label(regulariser), fmt(&x), super::short_label(other), fmt(&y)));
+                    }
+                    outcomes.extend(column);
+                }
+                ClaimKind::LessSensitiveToLambda => {
+                    let spread_cells = |reg: &str| -> Vec<Vec<f64>> {
+                        let mut ls: Vec<(f64, Vec<f64>)> = samples
+                            .iter()
+                            .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.task == *task && k.algorithm == alg && k.regulariser == reg)
+                            .filter_map(|(k, s)| Some((k.lambda_t.parse::<f64>().ok()?, values_of(s, metric).to_vec())))
+                            .collect();
+                        ls.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        ls.into_iter().map(|(_, v)| v).collect()
+                    };
+                    let (x, y) = (spread_cells(regulariser), spread_cells(than));
+                    if x.len() < 2 || y.len() < 2 {
+                        continue;
+                    }
+                    // spread(than) − spread(regulariser), each λ_T's seeds resampled.
+                    let e = stats::paired_estimate(&y, &x, |a, b| spread(a) - spread(b));
+                    outcomes.push(if x.iter().chain(&y).any(|c| c.len() < 2) {
+                        "not told apart"
+                    } else if e.low > 0.0 {
+                        "holds"
+                    } else if e.high < 0.0 {
+                        "does not hold"
+                    } else {
+                        "not told apart"
+                    });
+                    evidence.push(format!(
+                        "{}{}: spread over λ_T {} {:.3} vs {} {:.3} (difference [{:.3}, {:.3}])",
+                        alg_prefix(alg),
+                        super::task_label(task),
+                        super::short_label(regulariser),
+                        spread(&x) * spec.scale,
+                        super::short_label(than),
+                        spread(&y) * spec.scale,
+                        e.low * spec.scale,
+                        e.high * spec.scale
+                    ));
+                }
+            }
+        }
+    }
+    combine(&outcomes, evidence)
+}
+
+/// Largest minus smallest of the cells' means.
+fn spread(cells: &[Vec<f64>]) -> f64 {
+    let means: Vec<f64> = cells.iter().map(|c| stats::mean(c)).collect();
+    means.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - means.iter().cloned().fold(f64::INFINITY, f64::min)
+}
+
+fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
+    let s = |v: &[f64]| vec![v.iter().map(|a| sign * a).collect::<Vec<f64>>()];
+    stats::probability_of_improvement(&s(x), &s(y))
+}
+
+/// The audit as a Markdown table, one row per claim whose table this
+/// report has (`specs`: every experiment's tables, by name).
+pub fn audit_markdown(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> String {
+    let mut md = String::from(
+        "## Claims audit\n\nEach of the paper's claims, checked against the numbers it prints (means) and against ours \
+         (95 % bootstrap intervals of the differences: *not told apart* where an interval includes 0).\n\n\
+         | § | claim | paper's numbers | ours | the cells that decide it (ours) |\n|---|---|---|---|---|\n",
+    );
+    for c in claims {
+        let Some((exp, spec)) = specs.iter().find(|(_, s)| s.name == c.table) else { continue };
+        let tasks: Vec<String> = if c.tasks.is_empty() {
+            exp.file.groups.get(&spec.group).map(|g| g.tasks.iter().map(|t| t.value.name().to_owned()).collect()).unwrap_or_default()
+        } else {
+            c.tasks.clone()
+        };
+        let p = check_paper(c, spec, &tasks, paper);
+        let o = check_ours(c, exp, spec, &tasks, samples);
+        let paper_text = if p.evidence.is_empty() { p.outcome.to_owned() } else { format!("{} ({})", p.outcome, p.evidence) };
+        md += &format!("| {} | {} | {paper_text} | **{}** | {} |\n", c.section, c.sentence.replace('|', "\\|"), o.outcome, o.evidence);
+    }
+    md + "\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn key(reg: &str, task: &str, lambda: &str) -> Key {
+        Key { experiment: "e".into(), group: "g".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: lambda.into() }
+    }
+
+    fn samples(cells: &[(&str, &str, &str, &[f64])]) -> HashMap<Key, Samples> {
+        cells.iter().map(|(r, t, l, v)| (key(r, t, l), Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), fluctuation: v.to_vec(), smoothness: v.to_vec() })).collect()
+    }
+
+    fn experiment(by_lambda: bool) -> Experiment {
+        let lambda = if by_lambda { "    lambda_t: [0.1, 1.0]\n" } else { "" };
+        let yaml = format!(
+            "experiment: e\ngroups:\n  g:\n    tasks: [wave_square, wave_cosine]\n    algorithms: [sac]\n    regularisers: [vanilla, caps, grad_caps]\n{lambda}    seeds: [0]\n\
+             tables:\n  - {{name: t, caption: c, group: g, metric: score, higher_is_better: true}}\n"
+        );
+        Experiment::parse(Path::new("e.yaml"), &yaml).unwrap()
+    }
+
+    fn claim(yaml: &str) -> Claim {
+        serde_saphyr::from_str(yaml).unwrap()
+    }
+
+    #[test]
+    fn best_holds_fails_or_ties_by_the_intervals() {
+        let exp = experiment(false);
+        let spec = &exp.file.tables[0];
+        let tasks = vec!["wave_square".to_owned(), "wave_cosine".to_owned()];
+        let c = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps}");
+        let clear = samples(&[
+            ("grad_caps", "wave_square", "1", &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", "1", &[1.0, 1.1, 1.2]),
+            ("vanilla", "wave_square", "-", &[2.0, 2.1, 2.2]),
+            ("grad_caps", "wave_cosine", "1", &[5.0, 5.1, 5.2]),
+            ("caps", "wave_cosine", "1", &[1.0, 1.1, 1.2]),
+            ("vanilla", "wave_cosine", "-", &[2.0, 2.1, 2.2]),
+        ]);
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &clear).outcome, "holds");
+        let mut tie = clear.clone();
+        tie.insert(key("vanilla", "wave_cosine", "-"), Samples { seeds: vec![0, 1, 2], score: vec![4.0, 5.1, 6.2], ..Default::default() });
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &tie).outcome, "not told apart");
+        let mut lose = clear.clone();
+        lose.insert(key("caps", "wave_square", "1"), Samples { seeds: vec![0, 1, 2], score: vec![9.0, 9.1, 9.2], ..Default::default() });
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &lose).outcome, "does not hold");
+        // The paper's printed means: a tie in a column is not "best".
+        let pv = |reg: &str, task: &str, mean: f64| PaperValue { table: "t".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), mean, std: None };
+        let paper = [pv("grad_caps", "wave_square", -14.3), pv("vanilla", "wave_square", -14.3), pv("caps", "wave_square", -18.6)];
+        let refs: Vec<&PaperValue> = paper.iter().collect();
+        assert_eq!(check_paper(&c, spec, &tasks, &refs).outcome, "does not hold");
+    }
+
+    #[test]
+    fn lambda_sensitivity_compares_spreads() {
+        let exp = experiment(true);
+        let spec = &exp.file.tables[0];
+        let tasks = vec!["wave_square".to_owned()];
+        let c = claim("{sentence: s, section: x, table: t, kind: less_sensitive_to_lambda, regulariser: grad_caps, than: caps}");
+        let s = samples(&[
+            ("grad_caps", "wave_square", "0.1", &[5.0, 5.1, 5.2]),
+            ("grad_caps", "wave_square", "1", &[5.1, 5.2, 5.3]),
+            ("caps", "wave_square", "0.1", &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", "1", &[1.0, 1.1, 1.2]),
+        ]);
+        let v = check_ours(&c, &exp, spec, &tasks, &s);
+        assert_eq!(v.outcome, "holds", "{v:?}");
+        assert!(v.evidence.contains("spread over λ_T Grad-CAPS 0.100 vs CAPS 4.000"), "{}", v.evidence);
+    }
+}
