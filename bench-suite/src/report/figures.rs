@@ -79,7 +79,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
     match spec.kind {
         FigureKind::Tracking => (560 * t.max(1), 220 * r.max(1)),
         FigureKind::LambdaAblation => (600 * r.max(1), 480 * t.max(1)),
-        FigureKind::LearningCurves => (520 * t.max(1), 380),
+        FigureKind::LearningCurves => (560 * t.max(1), 420),
     }
 }
 
@@ -119,24 +119,31 @@ where
             let n = target.len() as f64;
             let lo = target.iter().chain(&pred).cloned().fold(f64::INFINITY, f64::min) - 0.1;
             let hi = target.iter().chain(&pred).cloned().fold(f64::NEG_INFINITY, f64::max) + 0.1;
-            let title = format!("{} — {} (seed {}, return {:.1})", super::task_label(task.name()), reg.paper_label(), r.spec.seed, r.trajectories[0].rewards.iter().sum::<f64>());
+            // The reference in black, the agent in its method's colour: said in
+            // the title, so that no legend covers the curves.
+            let title = format!(
+                "{} — {} (seed {}, return {:.1}; black: reference)",
+                super::task_label(task.name()),
+                reg.paper_label(),
+                r.spec.seed,
+                r.trajectories[0].rewards.iter().sum::<f64>()
+            );
             let mut chart = ChartBuilder::on(area)
                 .caption(title, ("sans-serif", 15))
-                .margin(6)
-                .x_label_area_size(24)
-                .y_label_area_size(36)
+                .margin(8)
+                .x_label_area_size(38)
+                .y_label_area_size(44)
                 .build_cartesian_2d(0f64..n, lo..hi)?;
-            chart.configure_mesh().light_line_style(WHITE.mix(0.0)).x_desc("step").draw()?;
             chart
-                .draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, *y)), BLACK.stroke_width(1)))?
-                .label("reference")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+                .configure_mesh()
+                .light_line_style(WHITE.mix(0.0))
+                .x_desc("step")
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_label_formatter(&|y| format!("{y:.1}"))
+                .draw()?;
+            chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, *y)), BLACK.stroke_width(1)))?;
             let c = colour(*reg);
-            chart
-                .draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, *y)), c.stroke_width(2)))?
-                .label("agent")
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
-            chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw()?;
+            chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, *y)), c.stroke_width(2)))?;
         }
     }
     Ok(())
@@ -201,6 +208,9 @@ where
     Ok(())
 }
 
+/// Evaluation return against training steps: per method the mean over seeds
+/// with its 95 % bootstrap band (`report::stats`), one panel per task; the
+/// legend sits in a strip above the chart, clear of the curves.
 fn learning_curves<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -216,29 +226,49 @@ where
                 curves.entry(r.spec.regulariser.kind()).or_default().entry(p.step).or_default().push(p.return_mean);
             }
         }
-        let means: Vec<(RegulariserKind, Vec<(f64, f64)>)> =
-            regs.iter().filter_map(|reg| curves.get(reg).map(|c| (*reg, c.iter().map(|(s, v)| (*s as f64, crate::metrics::mean(v))).collect()))).collect();
-        let all = means.iter().flat_map(|(_, v)| v.iter());
-        let (xmax, lo, hi) = all.fold((1.0f64, f64::INFINITY, f64::NEG_INFINITY), |(x, lo, hi), (s, y)| (x.max(*s), lo.min(*y), hi.max(*y)));
+        // (step, mean, band low, band high)
+        let bands: Vec<(RegulariserKind, Vec<(f64, f64, f64, f64)>)> = regs
+            .iter()
+            .filter_map(|reg| {
+                curves.get(reg).map(|c| {
+                    let pts = c
+                        .iter()
+                        .map(|(s, v)| {
+                            let e = super::stats::mean_estimate(v);
+                            (*s as f64, e.point, e.low, e.high)
+                        })
+                        .collect();
+                    (*reg, pts)
+                })
+            })
+            .collect();
+        let all = bands.iter().flat_map(|(_, v)| v.iter());
+        let (xmax, lo, hi) = all.fold((1.0f64, f64::INFINITY, f64::NEG_INFINITY), |(x, lo, hi), p| (x.max(p.0), lo.min(p.2), hi.max(p.3)));
         if !lo.is_finite() {
             continue;
         }
-        let pad = ((hi - lo) * 0.05).max(1e-3);
-        let mut chart = ChartBuilder::on(&panels[j])
-            .caption(format!("{}: evaluation return (mean over seeds)", super::task_label(task.name())), ("sans-serif", 15))
-            .margin(8)
-            .x_label_area_size(28)
-            .y_label_area_size(48)
-            .build_cartesian_2d(0f64..xmax, (lo - pad)..(hi + pad))?;
-        chart.configure_mesh().x_desc("environment steps").draw()?;
-        for (reg, pts) in &means {
+        let (legend, plot) = panels[j].split_vertically(28);
+        for (k, (reg, _)) in bands.iter().enumerate() {
+            let (x, y) = (60 + 120 * k as i32, 14);
             let c = colour(*reg);
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
-                .label(reg.paper_label())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+            legend.draw(&PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)))?;
+            legend.draw(&Text::new(reg.paper_label(), (x + 28, y - 7), ("sans-serif", 13)))?;
         }
-        chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw()?;
+        let pad = ((hi - lo) * 0.05).max(1e-3);
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(format!("{}: evaluation return (mean, 95 % band over seeds)", super::task_label(task.name())), ("sans-serif", 15))
+            .margin(8)
+            .x_label_area_size(38)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0f64..xmax, (lo - pad)..(hi + pad))?;
+        let steps = |x: &f64| if xmax >= 10_000.0 { format!("{:.0}k", x / 1000.0) } else { format!("{x:.0}") };
+        chart.configure_mesh().x_desc("environment steps").x_label_formatter(&steps).draw()?;
+        for (reg, pts) in &bands {
+            let c = colour(*reg);
+            let outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.3)).chain(pts.iter().rev().map(|p| (p.0, p.2))).collect();
+            chart.draw_series(std::iter::once(Polygon::new(outline, c.mix(0.18).filled())))?;
+            chart.draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), c.stroke_width(2)))?;
+        }
     }
     Ok(())
 }
