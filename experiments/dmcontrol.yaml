@@ -95,6 +95,20 @@ tables:
     metric: score
     higher_is_better: true
     decimals: 1
+  - name: dmc_short_reward_fresh
+    caption: "DMControl at 100k steps: the best policy re-evaluated on 10 fresh episodes (not selected on them)"
+    group: short_sac
+    more_groups: [short_baselines]
+    metric: score_on_fresh_seeds
+    higher_is_better: true
+    decimals: 1
+  - name: dmc_short_reward_final
+    caption: "DMControl at 100k steps: the final policy's average reward"
+    group: short_sac
+    more_groups: [short_baselines]
+    metric: final_score
+    higher_is_better: true
+    decimals: 1
   - name: dmc_short_fluctuation
     caption: "Action fluctuation on DMControl at 100k steps, in units of 10^-2 (the short profile)"
     group: short_sac

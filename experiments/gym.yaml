@@ -71,6 +71,18 @@ tables:
     metric: score
     higher_is_better: true
     decimals: 0
+  - name: gym_short_reward_fresh
+    caption: "HalfCheetah at 100k steps: the best policy re-evaluated on 10 fresh episodes"
+    group: short_half_cheetah
+    metric: score_on_fresh_seeds
+    higher_is_better: true
+    decimals: 0
+  - name: gym_short_reward_final
+    caption: "HalfCheetah at 100k steps: the final policy's average reward"
+    group: short_half_cheetah
+    metric: final_score
+    higher_is_better: true
+    decimals: 0
   - name: gym_short_fluctuation
     caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10^-2 (the short profile)"
     group: short_half_cheetah

@@ -290,3 +290,40 @@ fn the_committed_reports_are_made_from_the_committed_results() {
         }
     }
 }
+
+#[test]
+fn the_best_checkpoint_is_re_evaluated_on_fresh_episodes() {
+    // With every episode starting at phase 0, fresh seeds give the same
+    // episodes: the re-evaluation must then reproduce the best evaluation
+    // exactly, which it does only if the best policy was put back.
+    let yaml = r#"experiment: fresh
+defaults:
+  steps: 1600
+  learning_starts: 200
+  eval_every: 100
+  eval_episodes: 1
+  sac: {hidden: [16, 16], batch_size: 32, actor_lr: 3.0e-3, critic_lr: 3.0e-3}
+  tasks: {wave: {random_phase: false}}
+groups:
+  main:
+    tasks: [wave_cosine, wave_square]
+    algorithms: [sac]
+    regularisers: [vanilla]
+    seeds: [0, 1]
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("fresh.yaml"), yaml).unwrap();
+    run_ok(&["run", "fresh.yaml", "--results", "r", "--quiet"], dir.path());
+    let mut best_before_last = 0;
+    for (name, bytes) in result_files(&dir.path().join("r/fresh")) {
+        let r: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+        let (best, fresh, last) = (&r["best"], &r["best_on_fresh_seeds"], r["curve"].as_array().unwrap().last().unwrap());
+        assert_eq!(fresh["step"], best["step"], "{name}");
+        assert_eq!(fresh["return_mean"], best["return_mean"], "{name}");
+        if best["step"] != last["step"] {
+            assert_ne!(best["return_mean"], last["return_mean"], "{name}");
+            best_before_last += 1;
+        }
+    }
+    assert!(best_before_last > 0, "the test needs a run whose best evaluation is not its last");
+}

@@ -286,6 +286,10 @@ pub enum Metric {
     Fluctuation,
     /// The CAPS paper's `Sm` at the best evaluation.
     Smoothness,
+    /// The best evaluation's policy re-evaluated on fresh episodes.
+    ScoreOnFreshSeeds,
+    /// The last evaluation's average return.
+    FinalScore,
 }
 
 /// A report table: rows are the group's algorithms × regularisers, columns its tasks.

@@ -56,8 +56,14 @@ pub struct RunResult {
     pub spec: RunSpec,
     /// Every evaluation, in order.
     pub curve: Vec<EvalPoint>,
-    /// The best evaluation by mean return: the run's score.
+    /// The best evaluation by mean return: the run's score (the paper's
+    /// "best policy" protocol; optimistic, since it is selected on the
+    /// episodes it is measured on).
     pub best: EvalPoint,
+    /// The best evaluation's policy evaluated again on fresh episodes (absent
+    /// in result files written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_on_fresh_seeds: Option<EvalPoint>,
     /// Recorded episodes of the best evaluation.
     pub trajectories: Vec<EpisodeTrace>,
     /// `(step, return)` of each finished training episode.

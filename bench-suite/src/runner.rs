@@ -29,6 +29,12 @@ pub fn eval_seed(seed: u64, j: usize) -> u64 {
     1_000_000 + seed * 1_000 + j as u64
 }
 
+/// The seed of episode `j` of the best checkpoint's re-evaluation: seeds no
+/// evaluation during training used, so its score is not selected on them.
+pub fn fresh_eval_seed(seed: u64, j: usize) -> u64 {
+    1_000_000_000 + seed * 1_000 + j as u64
+}
+
 /// Builds the agent a spec names.
 pub fn make_agent(spec: &RunSpec, env: &dyn Env) -> anyhow::Result<Box<dyn Agent>> {
     let mut rng = run_rng(spec.seed, STREAM_INIT);
@@ -45,11 +51,16 @@ pub fn make_agent(spec: &RunSpec, env: &dyn Env) -> anyhow::Result<Box<dyn Agent
 /// Runs `episodes` deterministic episodes; returns the evaluation point
 /// and the traces of the first `record` episodes.
 pub fn evaluate(agent: &dyn Agent, env: &mut dyn Env, seed: u64, episodes: usize, record: usize, step: u64) -> (EvalPoint, Vec<EpisodeTrace>) {
+    evaluate_on(agent, env, &|j| eval_seed(seed, j), episodes, record, step)
+}
+
+/// [`evaluate`] on the episodes `seed_of(0..episodes)`.
+fn evaluate_on(agent: &dyn Agent, env: &mut dyn Env, seed_of: &dyn Fn(usize) -> u64, episodes: usize, record: usize, step: u64) -> (EvalPoint, Vec<EpisodeTrace>) {
     let mut returns = Vec::with_capacity(episodes);
     let mut all_actions = Vec::with_capacity(episodes);
     let mut traces = Vec::new();
     for j in 0..episodes {
-        let ep_seed = eval_seed(seed, j);
+        let ep_seed = seed_of(j);
         let mut obs = env.reset(ep_seed);
         let mut ret = 0.0;
         let mut actions = Vec::new();
@@ -88,15 +99,17 @@ pub fn evaluate(agent: &dyn Agent, env: &mut dyn Env, seed: u64, episodes: usize
     (point, traces)
 }
 
-/// The evaluations of a run so far, and the best of them (the run's score).
+/// The evaluations of a run so far, the best of them (the run's score), and
+/// the policy that scored it.
 struct EvalLog {
     curve: Vec<EvalPoint>,
     best: Option<(EvalPoint, Vec<EpisodeTrace>)>,
+    best_policy: Option<tch::Tensor>,
 }
 
 impl EvalLog {
     fn new() -> Self {
-        Self { curve: Vec::new(), best: None }
+        Self { curve: Vec::new(), best: None, best_policy: None }
     }
 
     /// Evaluates `agent` after `step` training steps and keeps the best;
@@ -111,18 +124,25 @@ impl EvalLog {
         );
         if self.best.as_ref().is_none_or(|(b, _)| point.return_mean > b.return_mean) {
             self.best = Some((point.clone(), traces));
+            self.best_policy = Some(agent.policy_parameters().copy());
         }
         self.curve.push(point);
         Ok(())
     }
 
     /// The run's result; a run of zero steps is scored on its initial policy.
+    /// The best checkpoint is put back into the agent and evaluated again on
+    /// fresh episodes ([`fresh_eval_seed`]), the unselected estimate of its score.
     fn finish(mut self, spec: &RunSpec, agent: &dyn Agent, env: &mut dyn Env, train_returns: Vec<(u64, f64)>) -> RunResult {
         if self.best.is_none() {
             self.best = Some(evaluate(agent, env, spec.seed, spec.eval_episodes, spec.record_episodes, 0));
         }
         let (best, trajectories) = self.best.expect("set above");
-        RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve: self.curve, best, trajectories, train_returns }
+        if let Some(p) = &self.best_policy {
+            tch::no_grad(|| agent.policy_parameters().shallow_clone().copy_(p));
+        }
+        let (fresh, _) = evaluate_on(agent, env, &|j| fresh_eval_seed(spec.seed, j), spec.eval_episodes, 0, best.step);
+        RunResult { format: RESULT_FORMAT, spec: spec.clone(), curve: self.curve, best, best_on_fresh_seeds: Some(fresh), trajectories, train_returns }
     }
 }
 

@@ -173,6 +173,10 @@ impl D4pg {
 }
 
 impl Agent for D4pg {
+    fn policy_parameters(&self) -> &Tensor {
+        &self.actor.params.values
+    }
+
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
         let a = self.exploit(obs);
         self.noise.perturb(a, rng)

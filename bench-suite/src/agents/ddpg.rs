@@ -120,6 +120,10 @@ impl Ddpg {
 }
 
 impl Agent for Ddpg {
+    fn policy_parameters(&self) -> &Tensor {
+        &self.actor.params.values
+    }
+
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
         let a = self.exploit(obs);
         self.noise.perturb(a, rng)

@@ -129,6 +129,10 @@ pub trait Agent {
     fn exploit(&self, obs: &[f64]) -> Vec<f64>;
     /// One gradient update from the replay buffer (which it may re-prioritise).
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats;
+    /// The acting network's parameters, as one flat buffer: what
+    /// [`Agent::exploit`] computes with. Copying it out and back is a
+    /// checkpoint of the policy.
+    fn policy_parameters(&self) -> &Tensor;
     /// Called by the environment loop when a new episode starts (resets
     /// temporally correlated exploration noise).
     fn episode_start(&mut self) {}

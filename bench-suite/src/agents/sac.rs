@@ -325,7 +325,8 @@ pub struct Sac {
     regulariser: RegulariserConfig,
     device: Device,
     actor: Actor,
-    actor_vs: nn::VarStore,
+    /// Owns the actor's variables (their values live in `actor_params`).
+    _actor_vs: nn::VarStore,
     actor_params: FlatParams,
     actor_opt: Adam,
     critic: WithTarget<TwinCritic>,
@@ -376,7 +377,7 @@ impl Sac {
             regulariser,
             device,
             actor,
-            actor_vs,
+            _actor_vs: actor_vs,
             actor_params,
             critic,
             log_alpha,
@@ -392,13 +393,13 @@ impl Sac {
         f64::try_from(&self.log_alpha.values).expect("one value").exp()
     }
 
-    /// The actor's variables (for checkpoints and tests).
-    pub fn actor_vars(&self) -> &nn::VarStore {
-        &self.actor_vs
-    }
 }
 
 impl Agent for Sac {
+    fn policy_parameters(&self) -> &Tensor {
+        &self.actor_params.values
+    }
+
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
         tch::no_grad(|| first_row(&self.actor.sample(&self.actor.net.forward(&obs_tensor(obs, self.device)), rng).action))
     }
@@ -600,10 +601,10 @@ mod tests {
         let mut rb = ReplayBuffer::new(10, 2, 1);
         rb.push(&Transition { obs: &[0.1, 0.1], action: &[0.1], reward: 1.0, next_obs: &[0.2, 0.2], terminated: false, truncated: false, first_in_episode: true });
         let before: Vec<f64> = a.critic.vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
-        let actor_before = f64::try_from(a.actor_vs.trainable_variables()[0].sum(Kind::Double)).unwrap();
+        let actor_before = f64::try_from(a.actor_params.values.sum(Kind::Double)).unwrap();
         a.update(&mut rb, &mut run_rng(0, 2));
         let after: Vec<f64> = a.critic.vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
-        let actor_after = f64::try_from(a.actor_vs.trainable_variables()[0].sum(Kind::Double)).unwrap();
+        let actor_after = f64::try_from(a.actor_params.values.sum(Kind::Double)).unwrap();
         assert_eq!(before, after);
         assert_ne!(actor_before, actor_after);
     }

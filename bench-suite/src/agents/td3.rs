@@ -109,6 +109,10 @@ impl Td3 {
 }
 
 impl Agent for Td3 {
+    fn policy_parameters(&self) -> &Tensor {
+        &self.actor.params.values
+    }
+
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
         let a = self.exploit(obs);
         self.noise.perturb(a, rng)

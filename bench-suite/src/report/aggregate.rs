@@ -46,6 +46,10 @@ pub struct Aggregate {
     pub fluctuation: Stat,
     /// Frequency-weighted smoothness `Sm`.
     pub smoothness: Stat,
+    /// The best policy's return on fresh episodes (runs that recorded it).
+    pub score_on_fresh_seeds: Stat,
+    /// The last evaluation's return.
+    pub final_score: Stat,
 }
 
 /// Formats λ_T for [`Key::lambda_t`].
@@ -68,17 +72,20 @@ pub fn runs_frame(results: &[RunResult]) -> PolarsResult<DataFrame> {
         "score" => x(&|r| r.best.return_mean),
         "fluctuation" => x(&|r| r.best.fluctuation),
         "smoothness" => x(&|r| r.best.smoothness),
+        "score_on_fresh_seeds" => results.iter().map(|r| r.best_on_fresh_seeds.as_ref().map(|p| p.return_mean)).collect::<Vec<Option<f64>>>(),
+        "final_score" => results.iter().map(|r| r.curve.last().map(|p| p.return_mean)).collect::<Vec<Option<f64>>>(),
     )
 }
 
 /// Mean ± std over seeds of every key.
 pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>> {
     let keys = ["experiment", "group", "task", "algorithm", "regulariser", "lambda_t"];
-    let metrics = ["score", "fluctuation", "smoothness"];
+    let metrics = ["score", "fluctuation", "smoothness", "score_on_fresh_seeds", "final_score"];
     let mut aggs = Vec::new();
     for m in metrics {
         aggs.push(col(m).mean().alias(format!("{m}_mean")));
         aggs.push(col(m).std(0).alias(format!("{m}_std")));
+        aggs.push(col(m).count().alias(format!("{m}_n")));
     }
     aggs.push(col("seed").count().alias("n"));
     let out = runs_frame(results)?.lazy().group_by(keys.map(col)).agg(aggs).collect()?;
@@ -90,12 +97,11 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
         Ok(out.column(name)?.cast(&DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(0.0)).collect())
     };
     let cols: Vec<Vec<String>> = keys.iter().map(|k| text(k)).collect::<PolarsResult<_>>()?;
-    let n = num("n")?;
     let stat = |m: &str| -> PolarsResult<Vec<Stat>> {
-        let (mean, std) = (num(&format!("{m}_mean"))?, num(&format!("{m}_std"))?);
+        let (mean, std, n) = (num(&format!("{m}_mean"))?, num(&format!("{m}_std"))?, num(&format!("{m}_n"))?);
         Ok(mean.iter().zip(&std).zip(&n).map(|((&mean, &std), &n)| Stat { mean, std, n: n as u32 }).collect())
     };
-    let (score, fluct, smooth) = (stat("score")?, stat("fluctuation")?, stat("smoothness")?);
+    let (score, fluct, smooth, fresh, last) = (stat("score")?, stat("fluctuation")?, stat("smoothness")?, stat("score_on_fresh_seeds")?, stat("final_score")?);
     let mut map = HashMap::new();
     for i in 0..out.height() {
         let key = Key {
@@ -106,7 +112,7 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
             regulariser: cols[4][i].clone(),
             lambda_t: cols[5][i].clone(),
         };
-        map.insert(key, Aggregate { score: score[i], fluctuation: fluct[i], smoothness: smooth[i] });
+        map.insert(key, Aggregate { score: score[i], fluctuation: fluct[i], smoothness: smooth[i], score_on_fresh_seeds: fresh[i], final_score: last[i] });
     }
     Ok(map)
 }
@@ -122,6 +128,10 @@ pub struct Samples {
     pub fluctuation: Vec<f64>,
     /// `Sm`.
     pub smoothness: Vec<f64>,
+    /// The best policy's return on fresh episodes, of the runs that recorded it.
+    pub score_on_fresh_seeds: Vec<f64>,
+    /// The last evaluation's return.
+    pub final_score: Vec<f64>,
 }
 
 /// The per-seed values of every key (what the intervals resample).
@@ -143,6 +153,8 @@ pub fn samples(results: &[RunResult]) -> HashMap<Key, Samples> {
         s.score.push(r.best.return_mean);
         s.fluctuation.push(r.best.fluctuation);
         s.smoothness.push(r.best.smoothness);
+        s.score_on_fresh_seeds.extend(r.best_on_fresh_seeds.as_ref().map(|p| p.return_mean));
+        s.final_score.extend(r.curve.last().map(|p| p.return_mean));
     }
     map
 }

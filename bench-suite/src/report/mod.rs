@@ -132,6 +132,8 @@ fn metric_of(a: &Aggregate, m: Metric) -> Stat {
         Metric::Score => a.score,
         Metric::Fluctuation => a.fluctuation,
         Metric::Smoothness => a.smoothness,
+        Metric::ScoreOnFreshSeeds => a.score_on_fresh_seeds,
+        Metric::FinalScore => a.final_score,
     }
 }
 
@@ -140,6 +142,8 @@ pub(crate) fn values_of(s: &Samples, m: Metric) -> &[f64] {
         Metric::Score => &s.score,
         Metric::Fluctuation => &s.fluctuation,
         Metric::Smoothness => &s.smoothness,
+        Metric::ScoreOnFreshSeeds => &s.score_on_fresh_seeds,
+        Metric::FinalScore => &s.final_score,
     }
 }
 
@@ -238,8 +242,8 @@ fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &Tabl
                 let shape = if *task == envs::TaskId::WaveSquare { envs::WaveShape::Square } else { envs::WaveShape::Cosine };
                 let episodes = envs::WaveTracking::new(shape, params.clone()).reference_episodes(policy);
                 let value = match spec.metric {
-                    Metric::Score => crate::metrics::mean(&episodes.iter().map(|e| e.1).collect::<Vec<_>>()),
-                    _ => crate::metrics::action_fluctuation(&episodes.iter().map(|e| e.0.iter().map(|a| vec![*a]).collect()).collect::<Vec<_>>()),
+                    Metric::Fluctuation => crate::metrics::action_fluctuation(&episodes.iter().map(|e| e.0.iter().map(|a| vec![*a]).collect()).collect::<Vec<_>>()),
+                    _ => crate::metrics::mean(&episodes.iter().map(|e| e.1).collect::<Vec<_>>()),
                 };
                 cells.push(Cell::plain(format_stat(value, None, spec.scale, spec.decimals)));
                 if paper_columns {
@@ -393,6 +397,8 @@ fn metric_name(m: Metric) -> &'static str {
         Metric::Score => "average reward",
         Metric::Fluctuation => "action fluctuation",
         Metric::Smoothness => "smoothness Sm",
+        Metric::ScoreOnFreshSeeds => "the best policy's reward on fresh episodes",
+        Metric::FinalScore => "final reward",
     }
 }
 
