@@ -173,3 +173,5 @@ figures:
   - {name: wave_learning_curves, kind: learning_curves, group: main}
   - {name: wave_lambda_ablation, kind: lambda_ablation, group: lambda_ablation}
   - {name: wave_prediction_state_tracking, kind: tracking, group: main_prediction_state}
+  - {name: wave_scale_0_1_tracking, kind: tracking, group: scale_amplitude_0_1}
+  - {name: wave_scale_10_tracking, kind: tracking, group: scale_amplitude_10}

@@ -1,5 +1,10 @@
 //! Learning against a threshold: SAC on the wave task, on a small budget,
 //! must beat the zero-action policy by a clear margin — with each regulariser.
+//!
+//! These check that the learners learn at all, in seconds, so they run the
+//! wave task's `prediction` reading, which every learner brings to about the
+//! one-step lag within 3000 steps. The `phase` reading (the experiment's
+//! default) asks for the whole wave and is given 20k steps there.
 use std::path::Path;
 
 use bench_suite::config::Experiment;
@@ -13,6 +18,7 @@ defaults:
   eval_every: 500
   eval_episodes: 5
   sac: {hidden: [64, 64], batch_size: 128}
+  tasks: {wave: {state: prediction}}
 groups:
   main:
     tasks: [wave_cosine, wave_square]
@@ -49,6 +55,7 @@ defaults:
   td3: {hidden: [64, 64], batch_size: 128}
   ddpg: {hidden: [64, 64], batch_size: 128}
   d4pg: {hidden: [64, 64], batch_size: 128, actor_lr: 3.0e-4, critic_lr: 3.0e-4, v_min: -60.0, v_max: 5.0, actors: 2, actor_sync_period: 50}
+  tasks: {wave: {state: prediction}}
 groups:
   main:
     tasks: [wave_cosine]

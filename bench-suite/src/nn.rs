@@ -494,6 +494,17 @@ fn uniform(shape: &[i64], bound: f64, rng: &mut RunRng) -> Tensor {
     Tensor::from_slice(&v).reshape(shape)
 }
 
+/// Scales `grads` (a flat gradient buffer) in place so that its Euclidean
+/// norm is at most `max` (TensorFlow's `clip_by_global_norm` over one network).
+pub fn clip_grad_norm(grads: &Tensor, max: f64) {
+    let norm = f64::try_from(grads.norm()).unwrap_or(f64::NAN);
+    if norm > max {
+        tch::no_grad(|| {
+            let _ = grads.shallow_clone().g_mul_scalar_(max / norm);
+        });
+    }
+}
+
 /// Standard-normal noise of `shape` from the run's RNG.
 pub fn standard_normal(shape: &[i64], rng: &mut RunRng, device: Device) -> Tensor {
     let n: i64 = shape.iter().product();
@@ -841,6 +852,17 @@ mod tests {
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() <= tol * (1.0 + w.abs()), "got {g}, want {w}");
         }
+    }
+
+    #[test]
+    fn clipping_by_global_norm_by_hand() {
+        // (3, 4) has norm 5: clipped to 1 it is (0.6, 0.8); to 10 it is unchanged.
+        let g = Tensor::from_slice(&[3.0f32, 4.0]);
+        clip_grad_norm(&g, 10.0);
+        assert_eq!(Vec::<f32>::try_from(&g).unwrap(), vec![3.0, 4.0]);
+        clip_grad_norm(&g, 1.0);
+        let v = Vec::<f32>::try_from(&g).unwrap();
+        assert!((v[0] - 0.6).abs() < 1e-7 && (v[1] - 0.8).abs() < 1e-7, "{v:?}");
     }
 
     #[test]

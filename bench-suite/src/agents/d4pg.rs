@@ -18,7 +18,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyPolicy};
 use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, RegulariserStates, UpdateStats};
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, grad, leaf};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::{PriorityConfig, ReplayBuffer};
 
@@ -56,6 +56,13 @@ pub struct D4pgConfig {
     pub actors: usize,
     /// Environment steps each actor takes between parameter synchronisations.
     pub actor_sync_period: u64,
+    /// Clip the critic's and the actor's gradients, each by its global norm,
+    /// to this (Acme's D4PG learner: 40); absent: no clipping.
+    pub clip_grad_norm: Option<f64>,
+    /// Take the actor step on the critic after this update's critic step;
+    /// Acme's default (false) takes both steps from the critic as it was
+    /// before the update.
+    pub actor_on_updated_critic: bool,
 }
 
 impl Default for D4pgConfig {
@@ -75,6 +82,8 @@ impl Default for D4pgConfig {
             prioritized: None,
             actors: 4,
             actor_sync_period: 100,
+            clip_grad_norm: Some(40.0),
+            actor_on_updated_critic: false,
         }
     }
 }
@@ -114,8 +123,10 @@ impl CategoricalSupport {
 pub fn categorical_projection(next_probs: &Tensor, returns: &Tensor, discounts: &Tensor, support: &CategoricalSupport) -> Tensor {
     let tz = (returns + discounts * &support.z).clamp(support.v_min, support.v_max);
     let b = (tz - support.v_min) / support.delta();
-    let lower = b.floor();
-    let upper = b.ceil();
+    // Clamped: rounding can put `b` a hair past the last atom.
+    let last = (support.z.size()[1] - 1) as f64;
+    let lower = b.floor().clamp(0.0, last);
+    let upper = b.ceil().clamp(0.0, last);
     // Where b lands on an atom, lower == upper and both weights below are 0:
     // all of the mass goes to that atom.
     let on_atom = lower.eq_tensor(&upper).to_kind(Kind::Float);
@@ -153,7 +164,7 @@ impl D4pg {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
         Ok(Self {
-            actor_step: DeterministicActorStep::new(&actor, config.actor_lr),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr).with_clip_grad_norm(config.clip_grad_norm),
             critic_opt: Adam::new(&critic.params, config.critic_lr),
             critic_tape: Tape::default(),
             target_tape: Tape::default(),
@@ -169,6 +180,17 @@ impl D4pg {
             critic,
             updates: 0,
         })
+    }
+}
+
+impl D4pg {
+    /// The actor step: `J = −E[mean of Z(s, π(s))]` plus the regulariser.
+    fn actor_update(&mut self, b: &crate::replay::Batch, replay: &ReplayBuffer, rng: &mut RunRng) -> (f64, f64) {
+        let states = RegulariserStates::sample(&self.regulariser, b, replay, self.config.batch_size, rng, self.device);
+        let window = states.window();
+        let support = &self.support;
+        let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
+        self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &b.obs, &self.regulariser, &window, rng)
     }
 }
 
@@ -216,23 +238,29 @@ impl Agent for D4pg {
             let next_probs = critic.target.forward_taped(&nb.bootstrap_obs, &next_action, &mut self.critic_tape).softmax(-1, Kind::Float);
             categorical_projection(&next_probs, &nb.returns, &nb.bootstrap_discount, &self.support)
         });
+        // Acme takes the actor step on the critic as it was before this update.
+        let actor_first = !c.actor_on_updated_critic;
+        let mut actor_losses = if actor_first { Some(self.actor_update(b, replay, rng)) } else { None };
+
+        let (critic, c) = (&self.critic, &self.config);
         let logits = leaf(&tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tape)));
         let cross_entropy = -(target * logits.log_softmax(-1, Kind::Float)).sum_dim_intlist(-1, true, Kind::Float);
         let critic_loss = (&cross_entropy * &nb.weights).mean(Kind::Float);
         let grad_logits = grad(&critic_loss, &logits);
         tch::no_grad(|| critic.online.backward_weights(&mut self.critic_tape, &grad_logits, &critic.params));
+        if let Some(max) = c.clip_grad_norm {
+            clip_grad_norm(&self.critic.params.grads, max);
+        }
         self.critic_opt.step(&mut self.critic.params);
         if c.prioritized.is_some() {
             let priorities = Vec::<f64>::try_from(cross_entropy.detach().to_kind(Kind::Double).flatten(0, -1)).unwrap_or_default();
             replay.update_priorities(&nb.slots, &priorities);
         }
-
-        // J = −E[mean of Z(s, π(s))].
-        let states = RegulariserStates::sample(&self.regulariser, b, replay, c.batch_size, rng, self.device);
-        let window = states.window();
-        let support = &self.support;
-        let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
-        let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &b.obs, &self.regulariser, &window, rng);
+        if !actor_first {
+            actor_losses = Some(self.actor_update(b, replay, rng));
+        }
+        let (actor_loss, regulariser_loss) = actor_losses.expect("the actor step ran");
+        let c = &self.config;
 
         self.updates += 1;
         if self.updates.is_multiple_of(c.target_update_period.max(1)) {
@@ -286,6 +314,24 @@ mod tests {
         close(&project(&[0.2, 0.2, 0.2, 0.2, 0.2], -7.0, 1.0), &[1.0, 0.0, 0.0, 0.0, 0.0]);
         // Partly out: mass ½ at 2 with r = 1 (→ 3, clipped to 2) and ½ at −2 (→ −1).
         close(&project(&[0.5, 0.0, 0.0, 0.0, 0.5], 1.0, 1.0), &[0.0, 0.5, 0.0, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn projection_stays_on_the_support_at_its_ends() {
+        // r + γz past v_max (and v_min) lands on the end atoms, never beyond.
+        let support = CategoricalSupport::new(-1.0, 1.0, 3, Device::Cpu);
+        let p = Tensor::from_slice(&[0.2f32, 0.3, 0.5]).reshape([1, 3]);
+        for r in [1.0e-7f32, 5.0, -5.0] {
+            let m = categorical_projection(&p, &Tensor::from_slice(&[r]).reshape([1, 1]), &Tensor::from_slice(&[1.0f32]).reshape([1, 1]), &support);
+            let v = Vec::<f32>::try_from(m.view([-1])).unwrap();
+            assert!((v.iter().sum::<f32>() - 1.0).abs() < 1e-6, "{r}: {v:?}");
+        }
+    }
+
+    #[test]
+    fn acme_defaults_clip_at_40_and_step_the_actor_on_the_critic_before_its_update() {
+        let c = D4pgConfig::default();
+        assert_eq!((c.clip_grad_norm, c.actor_on_updated_critic), (Some(40.0), false));
     }
 
     #[test]

@@ -16,7 +16,7 @@ use std::cell::RefCell;
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, grad, leaf, vjp};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::{Batch, ReplayBuffer, StateTriples};
 use exploration::{Exploration, NoisyPolicy};
@@ -216,6 +216,7 @@ pub(crate) fn regulariser_step(
 #[derive(Debug)]
 pub(crate) struct DeterministicActorStep {
     opt: Adam,
+    clip_grad_norm: Option<f64>,
     actor: Tape,
     critic: Tape,
     regulariser: Tape,
@@ -224,7 +225,13 @@ pub(crate) struct DeterministicActorStep {
 impl DeterministicActorStep {
     /// The step for `actor`, with Adam at learning rate `lr`.
     pub(crate) fn new(actor: &WithTarget<DeterministicActor>, lr: f64) -> Self {
-        Self { opt: Adam::new(&actor.params, lr), actor: Tape::default(), critic: Tape::default(), regulariser: Tape::default() }
+        Self { opt: Adam::new(&actor.params, lr), clip_grad_norm: None, actor: Tape::default(), critic: Tape::default(), regulariser: Tape::default() }
+    }
+
+    /// Clips the actor's gradient by its global norm before each step.
+    pub(crate) fn with_clip_grad_norm(mut self, max: Option<f64>) -> Self {
+        self.clip_grad_norm = max;
+        self
     }
 
     /// One step: the objective on `states`, the regulariser on `window`;
@@ -250,6 +257,9 @@ impl DeterministicActorStep {
         let grad_pre = vjp(&action, &grad_action, &pre);
         tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), None));
         let reg = regulariser_step(regulariser, &policy.net, &|p| policy.head(p), &actor.params, window, rng, &mut self.regulariser);
+        if let Some(max) = self.clip_grad_norm {
+            clip_grad_norm(&actor.params.grads, max);
+        }
         self.opt.step(&mut actor.params);
         (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)
     }

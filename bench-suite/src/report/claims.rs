@@ -289,7 +289,7 @@ mod tests {
     }
 
     fn samples(cells: &[(&str, &str, &str, &[f64])]) -> HashMap<Key, Samples> {
-        cells.iter().map(|(r, t, l, v)| (key(r, t, l), Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), fluctuation: v.to_vec(), smoothness: v.to_vec() })).collect()
+        cells.iter().map(|(r, t, l, v)| (key(r, t, l), Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), fluctuation: v.to_vec(), smoothness: v.to_vec(), ..Default::default() })).collect()
     }
 
     fn experiment(by_lambda: bool) -> Experiment {

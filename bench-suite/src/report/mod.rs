@@ -523,8 +523,8 @@ mod tests {
             let key = Key { experiment: "e".into(), group: "abl".into(), task: "wave_cosine".into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: l.into() };
             let mean = (v[0] + v[1]) / 2.0;
             let stat = |mean, std| Stat { mean, std, n: 2 };
-            aggs.insert(key.clone(), Aggregate { score: stat(mean, (v[0] - mean).abs()), fluctuation: stat(0.0, 0.0), smoothness: stat(0.0, 0.0) });
-            samples.insert(key, Samples { seeds: vec![0, 1], score: v.to_vec(), fluctuation: vec![0.0; 2], smoothness: vec![0.0; 2] });
+            aggs.insert(key.clone(), Aggregate { score: stat(mean, (v[0] - mean).abs()), fluctuation: stat(0.0, 0.0), smoothness: stat(0.0, 0.0), score_on_fresh_seeds: stat(0.0, 0.0), final_score: stat(0.0, 0.0) });
+            samples.insert(key, Samples { seeds: vec![0, 1], score: v.to_vec(), fluctuation: vec![0.0; 2], smoothness: vec![0.0; 2], ..Default::default() });
         }
         let spec = &exp.file.tables[0];
         let data = TableData { aggregates: &aggs, samples: &samples, runs: &[] };
