@@ -374,3 +374,71 @@ impl ActorCopy {
         self.noise.reset();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nn::{run_rng, standard_normal};
+    use crate::regularisers::{CapsConfig, GradCapsConfig};
+    use tch::Kind;
+
+    /// The whole gradient of `J + λ·L_reg` on the actor's flat parameters,
+    /// as DDPG, TD3 and D4PG take it (hand-written passes, CPU kernels),
+    /// against autograd through the plain tensor forward of the same actor
+    /// and critic on the same batch, for every regulariser and both kinds of
+    /// objective (a scalar critic's mean, a categorical critic's support mean).
+    #[test]
+    fn the_whole_actor_gradient_matches_autograd() {
+        let (obs_dim, act_dim, batch) = (3i64, 2i64, 16i64);
+        let regularisers = [
+            RegulariserConfig::Vanilla,
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, ..CapsConfig::default() }),
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1 }),
+            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() }),
+        ];
+        let support = crate::agents::d4pg::CategoricalSupport::new(-2.0, 2.0, 5, Device::Cpu);
+        for outputs in [1i64, 5] {
+            let objective = |q: &Tensor| if outputs == 1 { -q.mean(Kind::Float) } else { -support.mean(&q.softmax(-1, Kind::Float)).mean(Kind::Float) };
+            for reg in &regularisers {
+                let mut rng = run_rng(11, 0);
+                let mut actor = WithTarget::new(Device::Cpu, &mut rng, |vs, rng| DeterministicActor::new(&vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), rng)).unwrap();
+                let critic = WithTarget::new(Device::Cpu, &mut rng, |vs, rng| Critic::new(&vs.root(), obs_dim, act_dim, &[8, 8], outputs, rng)).unwrap();
+                let states: Vec<Tensor> = (0..4).map(|_| standard_normal(&[batch, obs_dim], &mut rng, Device::Cpu)).collect();
+                let window = StateWindow { prev: Some(&states[1]), current: &states[2], next: &states[3] };
+                let draws = run_rng(12, 0);
+
+                let before = actor.params.values.copy();
+                let mut step = DeterministicActorStep::new(&actor, 1e-3);
+                step.run(&mut actor, &critic.online, &objective, &states[0], reg, &window, &mut draws.clone());
+                let ours = actor.params.grads.copy();
+                tch::no_grad(|| actor.params.values.shallow_clone().copy_(&before));
+
+                // Autograd: the same actor as plain, trainable variables.
+                let ref_vs = nn::VarStore::new(Device::Cpu);
+                let reference = DeterministicActor::new(&ref_vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), &mut run_rng(0, 0));
+                let mut vars: Vec<(String, Tensor)> = ref_vs.variables().into_iter().collect();
+                vars.sort_by(|a, b| a.0.cmp(&b.0));
+                let mut offset = 0;
+                tch::no_grad(|| {
+                    for (_, v) in &vars {
+                        let n = v.numel() as i64;
+                        v.shallow_clone().copy_(&before.narrow(0, offset, n).view(v.size().as_slice()));
+                        offset += n;
+                    }
+                });
+                let leaves: Vec<Tensor> = vars.iter().map(|(_, t)| t.shallow_clone()).collect();
+                let pi = |s: &Tensor| reference.forward(s);
+                let j = objective(&critic.online.forward(&states[0], &pi(&states[0])));
+                let total = match regularisers::loss(reg, &pi, &window, &mut draws.clone()) {
+                    Some(l) => j + l,
+                    None => j,
+                };
+                let want: Vec<Tensor> = Tensor::run_backward(&[total], &leaves, false, false).into_iter().map(|g| g.flatten(0, -1)).collect();
+                let want = Tensor::cat(&want, 0);
+                let err = f64::try_from((&ours - &want).abs().max()).unwrap();
+                let scale = f64::try_from(want.abs().max()).unwrap();
+                assert!(err <= 1e-5 * scale.max(1.0), "{reg:?}, {outputs} outputs: max |Δ∇| = {err:e} (largest {scale:e})");
+            }
+        }
+    }
+}
