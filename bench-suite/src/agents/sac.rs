@@ -17,7 +17,7 @@ use rand::Rng;
 use super::{Agent, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
 use crate::kernels;
 use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, obs_tensor, standard_normal};
-use crate::regularisers::RegulariserConfig;
+use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
 
 const LOG_STD_MIN: f64 = -5.0;
@@ -395,6 +395,30 @@ impl Sac {
 
 }
 
+impl Sac {
+    /// Writes `∇_θ J_π` on `obs` into the actor's gradient buffer.
+    fn policy_gradient_step(&mut self, obs: &Tensor, alpha: f64, rng: &mut RunRng) -> PolicyObjective {
+        let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
+        let batch = obs.size()[0] as f64;
+        tch::no_grad(|| {
+            let out = actor.net.forward_taped(obs, &mut tapes.actor);
+            let pi = actor.sample(&out, rng);
+            let (q1_pi, q2_pi) = critic.online.forward_taped(obs, &pi.action, &mut tapes.critics);
+            let policy = PolicyObjective::of(&pi.log_prob, &q1_pi, &q2_pi, alpha);
+            let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &policy.q1_smaller, -1.0 / batch);
+            let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
+            actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
+            policy
+        })
+    }
+
+    /// Adds the regulariser's gradient on `window` to the actor's; returns its value.
+    fn regulariser_gradient_step(&mut self, window: &StateWindow<'_>, rng: &mut RunRng) -> f64 {
+        let actor = &self.actor;
+        regulariser_step(&self.regulariser, &actor.net, &|o| actor.deterministic(o), &self.actor_params, window, rng, &mut self.tapes.regulariser)
+    }
+}
+
 impl Agent for Sac {
     fn policy_parameters(&self) -> &Tensor {
         &self.actor_params.values
@@ -436,21 +460,9 @@ impl Agent for Sac {
         // train them), each sample through the smaller critic only, which is
         // all the minimum's gradient reaches; the squashed Gaussian's
         // derivative is written out in `policy_gradient`.
-        let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
-        let batch = b.obs.size()[0] as f64;
-        let policy = tch::no_grad(|| {
-            let out = actor.net.forward_taped(&b.obs, &mut tapes.actor);
-            let pi = actor.sample(&out, rng);
-            let (q1_pi, q2_pi) = critic.online.forward_taped(&b.obs, &pi.action, &mut tapes.critics);
-            let policy = PolicyObjective::of(&pi.log_prob, &q1_pi, &q2_pi, alpha);
-            let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &policy.q1_smaller, -1.0 / batch);
-            let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
-            actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
-            policy
-        });
-        let states = RegulariserStates::sample(&self.regulariser, &b, replay, c.batch_size, rng, self.device);
-        let window = states.window();
-        let regulariser_loss = regulariser_step(&self.regulariser, &actor.net, &|o| actor.deterministic(o), &self.actor_params, &window, rng, &mut tapes.regulariser);
+        let policy = self.policy_gradient_step(&b.obs, alpha, rng);
+        let states = RegulariserStates::sample(&self.regulariser, &b, replay, self.config.batch_size, rng, self.device);
+        let regulariser_loss = self.regulariser_gradient_step(&states.window(), rng);
         self.actor_opt.step(&mut self.actor_params);
         self.timer.lap("actor step (regulariser included)");
 
@@ -528,6 +540,64 @@ mod tests {
             if x.abs() > 3.0 {
                 assert!((1.0 - ours * ours - (1.0 - libm * libm)).abs() <= 1.2e-7, "1 − tanh²({x})");
             }
+        }
+    }
+
+    /// The whole gradient of `J_π + λ·L_reg` on the actor's flat parameters,
+    /// as the update takes it, against autograd through the tensor ops of
+    /// the same actor and critics, same draws, for every regulariser.
+    #[test]
+    fn the_whole_actor_gradient_matches_autograd() {
+        use crate::regularisers::{CapsConfig, GradCapsConfig};
+        let regularisers = [
+            RegulariserConfig::Vanilla,
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, ..CapsConfig::default() }),
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1 }),
+            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() }),
+        ];
+        for reg in regularisers {
+            let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };
+            let mut a = Sac::new(cfg.clone(), reg.clone(), 3, &[-1.5, -0.5], &[1.5, 2.0], Device::Cpu, &mut run_rng(5, 1)).unwrap();
+            let mut data = run_rng(6, 0);
+            let states: Vec<Tensor> = (0..4).map(|_| crate::nn::standard_normal(&[24, 3], &mut data, Device::Cpu)).collect();
+            let window = StateWindow { prev: Some(&states[1]), current: &states[2], next: &states[3] };
+            let alpha = 0.3;
+            let draws = run_rng(7, 0);
+            let mut r = draws.clone();
+            a.policy_gradient_step(&states[0], alpha, &mut r);
+            a.regulariser_gradient_step(&window, &mut r);
+            let ours = a.actor_params.grads.copy();
+
+            // The same actor as plain, trainable variables.
+            let ref_vs = nn::VarStore::new(Device::Cpu);
+            let net = Mlp::new(&ref_vs.root(), 3, &cfg.hidden, 4, &mut run_rng(0, 0));
+            let mut vars: Vec<(String, Tensor)> = ref_vs.variables().into_iter().collect();
+            vars.sort_by(|x, y| x.0.cmp(&y.0));
+            let mut offset = 0;
+            tch::no_grad(|| {
+                for (_, v) in &vars {
+                    let n = v.numel() as i64;
+                    v.shallow_clone().copy_(&a.actor_params.values.narrow(0, offset, n).view(v.size().as_slice()));
+                    offset += n;
+                }
+            });
+            let leaves: Vec<Tensor> = vars.iter().map(|(_, t)| t.shallow_clone()).collect();
+            let want = crate::kernels::with_tensor_ops(|| {
+                let mut r = draws.clone();
+                let pi = a.actor.sample(&net.forward(&states[0]), &mut r);
+                let (q1, q2) = a.critic.online.forward(&states[0], &pi.action);
+                let j = (&pi.log_prob * alpha - q1.minimum(&q2)).mean(Kind::Float);
+                let policy = |s: &Tensor| a.actor.deterministic(&net.forward(s));
+                let total = match crate::regularisers::loss(&reg, &policy, &window, &mut r) {
+                    Some(l) => j + l,
+                    None => j,
+                };
+                let g: Vec<Tensor> = Tensor::run_backward(&[total], &leaves, false, false).into_iter().map(|g| g.flatten(0, -1)).collect();
+                Tensor::cat(&g, 0)
+            });
+            let err = f64::try_from((&ours - &want).abs().max()).unwrap();
+            let scale = f64::try_from(want.abs().max()).unwrap();
+            assert!(err <= 1e-5 * scale.max(1.0), "{reg:?}: max |Δ∇| = {err:e} (largest {scale:e})");
         }
     }
 
