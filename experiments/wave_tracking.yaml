@@ -126,7 +126,7 @@ tables:
     group: main
     metric: fluctuation
     higher_is_better: false
-    decimals: 3
+    decimals: 4
   - name: wave_lambda_reward
     caption: "λ_T ablation, average reward (higher is better; the paper shows it as a figure)"
     group: lambda_ablation
@@ -139,7 +139,7 @@ tables:
     group: lambda_ablation
     metric: fluctuation
     higher_is_better: false
-    decimals: 3
+    decimals: 4
     by_lambda_t: true
   - name: wave_prediction_state_reward
     caption: "Trajectory tracking with pos = the agent's last prediction (the task's other reading), average reward"
@@ -152,7 +152,7 @@ tables:
     group: main_prediction_state
     metric: fluctuation
     higher_is_better: false
-    decimals: 3
+    decimals: 4
   - name: wave_scale_reward
     caption: "Action scale: amplitude and action bound scaled together, average reward (λ_T = 1)"
     group: scale_amplitude_0_1
@@ -166,7 +166,7 @@ tables:
     more_groups: [main, scale_amplitude_10]
     metric: fluctuation
     higher_is_better: false
-    decimals: 3
+    decimals: 4
 
 figures:
   - {name: wave_tracking, kind: tracking, group: main}
