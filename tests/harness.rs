@@ -95,7 +95,9 @@ fn report_writes_tables_figures_and_readme_beside_the_paper() {
     assert!(out.contains("6 runs read"), "{out}");
     let tex = std::fs::read_to_string(d.join("out/tables/tiny_reward.tex")).unwrap();
     assert!(tex.contains("\\toprule") && tex.contains("\\bottomrule") && tex.contains("Grad-CAPS"), "{tex}");
-    assert!(tex.contains("\\textbf{-14.20 $\\pm$ 1.80}"), "the paper's number, best of its column:\n{tex}");
+    // The paper's numbers are printed as they are (no bold: they have no seeds to rank).
+    assert!(tex.contains(" & -14.20 $\\pm$ 1.80"), "the paper's number beside ours:\n{tex}");
+    assert!(tex.contains("one-step lag (reference) & -8.00"), "the reference policies:\n{tex}");
     let md = std::fs::read_to_string(d.join("out/README.md")).unwrap();
     assert!(md.contains("| Vanilla |") && md.contains("-14.20 ± 1.80"), "{md}");
     for f in ["tiny_tracking.png", "tiny_tracking.svg", "tiny_curves.png", "tiny_curves.svg"] {

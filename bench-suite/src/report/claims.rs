@@ -229,7 +229,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         "not told apart"
                     });
                     evidence.push(format!(
-                        "{}{}: spread over λ_T {} {:.3} vs {} {:.3} (difference [{:.3}, {:.3}])",
+                        "{}{}: spread over λ_T {} {:.3} vs {} {:.3} (the second minus the first: [{:.3}, {:.3}])",
                         alg_prefix(alg),
                         super::task_label(task),
                         super::short_label(regulariser),
