@@ -494,6 +494,25 @@ fn uniform(shape: &[i64], bound: f64, rng: &mut RunRng) -> Tensor {
     Tensor::from_slice(&v).reshape(shape)
 }
 
+/// Copies a flat buffer in [`FlatParams`]'s layout (the variables in name
+/// order) into `vs`'s variables, and returns them in that order: a network
+/// of plain, trainable variables with the values of an adopted one, for
+/// holding hand-written gradients to autograd.
+#[cfg(test)]
+pub(crate) fn load_flat(vs: &nn::VarStore, values: &Tensor) -> Vec<Tensor> {
+    let mut vars: Vec<(String, Tensor)> = vs.variables().into_iter().collect();
+    vars.sort_by(|a, b| a.0.cmp(&b.0));
+    let mut offset = 0;
+    tch::no_grad(|| {
+        for (_, v) in &vars {
+            let n = v.numel() as i64;
+            v.shallow_clone().copy_(&values.narrow(0, offset, n).view(v.size().as_slice()));
+            offset += n;
+        }
+    });
+    vars.into_iter().map(|(_, v)| v).collect()
+}
+
 /// Scales `grads` (a flat gradient buffer) in place so that its Euclidean
 /// norm is at most `max` (TensorFlow's `clip_by_global_norm` over one network).
 pub fn clip_grad_norm(grads: &Tensor, max: f64) {

@@ -416,17 +416,7 @@ mod tests {
                 // Autograd: the same actor as plain, trainable variables.
                 let ref_vs = nn::VarStore::new(Device::Cpu);
                 let reference = DeterministicActor::new(&ref_vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), &mut run_rng(0, 0));
-                let mut vars: Vec<(String, Tensor)> = ref_vs.variables().into_iter().collect();
-                vars.sort_by(|a, b| a.0.cmp(&b.0));
-                let mut offset = 0;
-                tch::no_grad(|| {
-                    for (_, v) in &vars {
-                        let n = v.numel() as i64;
-                        v.shallow_clone().copy_(&before.narrow(0, offset, n).view(v.size().as_slice()));
-                        offset += n;
-                    }
-                });
-                let leaves: Vec<Tensor> = vars.iter().map(|(_, t)| t.shallow_clone()).collect();
+                let leaves = crate::nn::load_flat(&ref_vs, &before);
                 let pi = |s: &Tensor| reference.forward(s);
                 let j = objective(&critic.online.forward(&states[0], &pi(&states[0])));
                 let total = match regularisers::loss(reg, &pi, &window, &mut draws.clone()) {

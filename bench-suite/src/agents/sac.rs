@@ -571,17 +571,7 @@ mod tests {
             // The same actor as plain, trainable variables.
             let ref_vs = nn::VarStore::new(Device::Cpu);
             let net = Mlp::new(&ref_vs.root(), 3, &cfg.hidden, 4, &mut run_rng(0, 0));
-            let mut vars: Vec<(String, Tensor)> = ref_vs.variables().into_iter().collect();
-            vars.sort_by(|x, y| x.0.cmp(&y.0));
-            let mut offset = 0;
-            tch::no_grad(|| {
-                for (_, v) in &vars {
-                    let n = v.numel() as i64;
-                    v.shallow_clone().copy_(&a.actor_params.values.narrow(0, offset, n).view(v.size().as_slice()));
-                    offset += n;
-                }
-            });
-            let leaves: Vec<Tensor> = vars.iter().map(|(_, t)| t.shallow_clone()).collect();
+            let leaves = crate::nn::load_flat(&ref_vs, &a.actor_params.values);
             let want = crate::kernels::with_tensor_ops(|| {
                 let mut r = draws.clone();
                 let pi = a.actor.sample(&net.forward(&states[0]), &mut r);
