@@ -208,9 +208,26 @@ where
     Ok(())
 }
 
+/// The mean returns of the wave task's reference policies (none for other tasks).
+fn wave_references(task: envs::TaskId, params: &envs::TaskParams) -> Vec<(&'static str, f64)> {
+    let shape = match task {
+        envs::TaskId::WaveSquare => envs::WaveShape::Square,
+        envs::TaskId::WaveCosine => envs::WaveShape::Cosine,
+        _ => return Vec::new(),
+    };
+    envs::ReferencePolicy::ALL
+        .iter()
+        .map(|&p| {
+            let episodes = envs::WaveTracking::new(shape, params.wave.clone()).reference_episodes(p);
+            (p.label(), episodes.iter().map(|e| e.1).sum::<f64>() / episodes.len() as f64)
+        })
+        .collect()
+}
+
 /// Evaluation return against training steps: per method the mean over seeds
-/// with its 95 % bootstrap band (`report::stats`), one panel per task; the
-/// legend sits in a strip above the chart, clear of the curves.
+/// with its 95 % bootstrap band (`report::stats`), one panel per task, and on
+/// the wave task its reference policies' returns as grey lines; the legend
+/// sits in a strip above the chart, clear of the curves.
 fn learning_curves<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -242,8 +259,12 @@ where
                 })
             })
             .collect();
+        // The wave task's reference policies as horizontal lines (those that
+        // fall inside the curves' range, so that they do not squash them).
+        let references = runs.iter().find(|r| r.spec.task == *task).map(|r| wave_references(*task, &r.spec.task_params)).unwrap_or_default();
         let all = bands.iter().flat_map(|(_, v)| v.iter());
         let (xmax, lo, hi) = all.fold((1.0f64, f64::INFINITY, f64::NEG_INFINITY), |(x, lo, hi), p| (x.max(p.0), lo.min(p.2), hi.max(p.3)));
+        let (lo, hi) = references.iter().filter(|(_, v)| *v >= lo - (hi - lo) && *v <= hi + (hi - lo)).fold((lo, hi), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
         if !lo.is_finite() {
             continue;
         }
@@ -263,6 +284,10 @@ where
             .build_cartesian_2d(0f64..xmax, (lo - pad)..(hi + pad))?;
         let steps = |x: &f64| if xmax >= 10_000.0 { format!("{:.0}k", x / 1000.0) } else { format!("{x:.0}") };
         chart.configure_mesh().x_desc("environment steps").x_label_formatter(&steps).draw()?;
+        for (label, v) in references.iter().filter(|(_, v)| (lo - pad..=hi + pad).contains(v)) {
+            chart.draw_series(LineSeries::new([(0.0, *v), (xmax, *v)], RGBColor(120, 120, 120).stroke_width(1)))?;
+            chart.draw_series(std::iter::once(Text::new(format!("{label} {v:.2}"), (xmax * 0.02, *v), ("sans-serif", 12))))?;
+        }
         for (reg, pts) in &bands {
             let c = colour(*reg);
             let outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.3)).chain(pts.iter().rev().map(|p| (p.0, p.2))).collect();
