@@ -329,3 +329,16 @@ groups:
     }
     assert!(best_before_last > 0, "the test needs a run whose best evaluation is not its last");
 }
+
+#[test]
+#[cfg(target_os = "linux")]
+fn result_files_take_the_umask_s_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let umask = status.lines().find_map(|l| l.strip_prefix("Umask:")).map(|v| u32::from_str_radix(v.trim(), 8).unwrap()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    run_ok(&["run", "tiny.yaml", "--profile", "smoke", "--results", "r", "--quiet"], dir.path());
+    let mode = std::fs::metadata(dir.path().join("r/tiny/main-wave_cosine-sac-vanilla-s0.json")).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o666 & !umask, "mode {mode:o} with umask {umask:o}");
+}

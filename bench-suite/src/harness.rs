@@ -168,6 +168,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     );
     let finished = AtomicU64::new(0);
     let n_pending = pending.len();
+    let sweep_start = Instant::now();
     bar.set_message(format!("0/{n_pending} runs"));
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).start_handler(|_| crate::nn::use_one_compute_thread()).build()?;
     let outcomes: Vec<(String, Result<PathBuf, String>)> = pool.install(|| {
@@ -193,7 +194,11 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
                 match &outcome {
                     Ok(p) => {
                         results::clear_failure(results_dir, spec);
-                        tracing::info!("{}: done in {:.1} s -> {}", spec.id, start.elapsed().as_secs_f64(), p.display());
+                        // One line per run, with the count and an ETA: what a log
+                        // without a progress bar (nohup, Slurm) shows.
+                        let elapsed = sweep_start.elapsed().as_secs_f64();
+                        let eta = elapsed / n as f64 * (n_pending as u64 - n) as f64;
+                        tracing::info!("{}: done in {:.1} s ({n}/{n_pending} runs, ETA {:.0} min) -> {}", spec.id, start.elapsed().as_secs_f64(), eta / 60.0, p.display());
                     }
                     Err(e) => {
                         if let Err(w) = results::save_failure(results_dir, spec, e) {
