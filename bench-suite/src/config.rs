@@ -372,7 +372,12 @@ pub struct Experiment {
     pub path: PathBuf,
     /// Its contents.
     pub file: ExperimentFile,
+    /// Its text (to locate errors found after parsing).
+    text: String,
 }
+
+/// The largest replay buffer a run may ask for, in bytes.
+const MAX_REPLAY_BYTES: f64 = 16.0 * (1u64 << 30) as f64;
 
 impl Experiment {
     /// Reads and validates `path`.
@@ -400,7 +405,7 @@ impl Experiment {
                 message: tidy_message(&e.to_string(), path),
             }
         })?;
-        let exp = Self { path: path.to_owned(), file };
+        let exp = Self { path: path.to_owned(), file, text: text.to_owned() };
         exp.validate(text)?;
         Ok(exp)
     }
@@ -423,7 +428,74 @@ impl Experiment {
         ConfigError::Invalid { file: self.path.clone(), line, column, path, message }
     }
 
+    /// Range checks on one resolved run: every number a run would choke on,
+    /// located at the first line of the field's key. `group` names where the
+    /// settings came from (defaults, the group's settings, the profile).
+    fn check_run(&self, spec: &RunSpec, profile: Option<&str>) -> Result<(), ConfigError> {
+        let origin = match profile {
+            Some(p) => format!("group `{}` under profile `{p}`", spec.group),
+            None => format!("group `{}`", spec.group),
+        };
+        let fail = |key: &str, path: String, what: String| Err(self.invalid_at_key(&self.text, key, path, format!("{what} (the value {origin} gets from defaults, its settings and the profile)")));
+        let alg = spec.algorithm.kind().name();
+        for (key, v, min) in [("steps", spec.steps, 1), ("eval_every", spec.eval_every, 1), ("eval_episodes", spec.eval_episodes as u64, 1)] {
+            if v < min {
+                return fail(key, key.into(), format!("`{key}` is {v}: it must be at least {min}"));
+            }
+        }
+        let batch = spec.algorithm.batch_size();
+        if batch == 0 {
+            return fail("batch_size", format!("{alg}.batch_size"), "`batch_size` is 0".into());
+        }
+        if spec.buffer_size < batch {
+            return fail("buffer_size", "buffer_size".into(), format!("`buffer_size` {} is smaller than the batch ({batch})", spec.buffer_size));
+        }
+        let shape = spec.task.shape();
+        let bytes = spec.buffer_size as f64 * ((2 * shape.obs_dim + shape.act_dim + 3) * 4 + 48) as f64;
+        if bytes > MAX_REPLAY_BYTES {
+            return fail("buffer_size", "buffer_size".into(), format!("`buffer_size` {} would take {:.0} GiB of memory on {} (at most {:.0} GiB)", spec.buffer_size, bytes / (1u64 << 30) as f64, spec.task.name(), MAX_REPLAY_BYTES / (1u64 << 30) as f64));
+        }
+        if let Some(w) = spec.algorithm.hidden().iter().find(|w| **w < 1) {
+            return fail("hidden", format!("{alg}.hidden"), format!("a hidden width of {w}: widths must be at least 1"));
+        }
+        let (lrs, gamma, tau): (Vec<(&str, f64)>, f64, Option<f64>) = match &spec.algorithm {
+            AlgorithmConfig::Sac(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr), ("alpha_lr", c.alpha_lr)], c.gamma, Some(c.tau)),
+            AlgorithmConfig::Td3(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr)], c.gamma, Some(c.tau)),
+            AlgorithmConfig::Ddpg(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr)], c.gamma, Some(c.tau)),
+            AlgorithmConfig::D4pg(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr)], c.gamma, None),
+        };
+        for (key, lr) in lrs {
+            if !(lr.is_finite() && lr > 0.0) {
+                return fail(key, format!("{alg}.{key}"), format!("`{key}` is {lr}: a learning rate must be positive and finite"));
+            }
+        }
+        if !(gamma > 0.0 && gamma <= 1.0) {
+            return fail("gamma", format!("{alg}.gamma"), format!("`gamma` is {gamma}: it must be in (0, 1]"));
+        }
+        if let Some(t) = tau.filter(|t| !(*t > 0.0 && *t <= 1.0)) {
+            return fail("tau", format!("{alg}.tau"), format!("`tau` is {t}: it must be in (0, 1]"));
+        }
+        if let Some(l) = spec.regulariser.lambda_t().filter(|l| !(l.is_finite() && *l >= 0.0)) {
+            return fail("lambda_t", "lambda_t".into(), format!("λ_T is {l}: it must be finite and at least 0"));
+        }
+        if spec.device == DeviceKind::Cuda && !tch::Cuda::is_available() {
+            return fail("device", "device".into(), "`device: cuda`, but no CUDA device is usable here (the set-up fetches libtorch's CPU part)".into());
+        }
+        Ok(())
+    }
+
     fn validate(&self, text: &str) -> Result<(), ConfigError> {
+        for (name, g) in self.file.groups.iter() {
+            let mut seen = std::collections::BTreeSet::new();
+            if let Some(s) = g.seeds.iter().find(|s| !seen.insert(**s)) {
+                return Err(self.invalid_at_key(text, name, format!("groups.{name}.seeds"), format!("seed {s} is listed twice: it would be trained twice into one file")));
+            }
+            if let Some(ls) = &g.lambda_t {
+                if let Some(l) = ls.iter().enumerate().find(|(i, l)| ls[..*i].iter().any(|m| m == *l)).map(|(_, l)| l) {
+                    return Err(self.invalid_at_key(text, name, format!("groups.{name}.lambda_t"), format!("λ_T {l} is listed twice")));
+                }
+            }
+        }
         // Names become folder and file names: plain names only, so that no
         // result is ever written outside the results folder.
         let plain = |n: &str| !n.is_empty() && n != "." && n != ".." && n.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
@@ -504,6 +576,9 @@ impl Experiment {
             }
             prof.overrides.apply(&mut settings);
             let seeds = prof.seeds.as_ref().unwrap_or(&g.seeds);
+            if let Some(s) = seeds.iter().enumerate().find(|(i, s)| seeds[..*i].contains(s)).map(|(_, s)| s) {
+                return Err(self.invalid_at_key(&self.text, "seeds", format!("profiles.{}.seeds", profile.unwrap_or_default()), format!("seed {s} is listed twice")));
+            }
             let lambdas: Vec<Option<f64>> = match &g.lambda_t {
                 None => vec![None],
                 Some(v) => prof.lambda_t.as_ref().unwrap_or(v).iter().map(|&l| Some(l)).collect(),
@@ -514,7 +589,9 @@ impl Experiment {
                         let lambda_axis: &[Option<f64>] = if reg == RegulariserKind::Vanilla { &[None] } else { &lambdas };
                         for &lambda in lambda_axis {
                             for &seed in seeds {
-                                runs.push(self.resolve(group_name, &settings, task, *alg, reg, lambda, seed));
+                                let run = self.resolve(group_name, &settings, task, *alg, reg, lambda, seed);
+                                self.check_run(&run, profile)?;
+                                runs.push(run);
                             }
                         }
                     }
