@@ -81,6 +81,7 @@ tables:
     metric: score
     higher_is_better: true
     decimals: 2
+    aggregate_normaliser: 0.001
   - name: dmc_fluctuation
     caption: "Action fluctuation on DMControl, in units of 10^-2 (lower is smoother)"
     group: main
@@ -95,6 +96,7 @@ tables:
     metric: score
     higher_is_better: true
     decimals: 1
+    aggregate_normaliser: 0.001
   - name: dmc_short_reward_fresh
     caption: "DMControl at 100k steps: the best policy re-evaluated on 10 fresh episodes (not selected on them)"
     group: short_sac

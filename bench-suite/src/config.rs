@@ -321,6 +321,11 @@ pub struct TableSpec {
     /// algorithm × regulariser; for ablations, which the paper shows only as figures.
     #[serde(default)]
     pub by_lambda_t: bool,
+    /// Also aggregate across the table's tasks, rliable's way (IQM and mean
+    /// with stratified-bootstrap intervals), of the values multiplied by this
+    /// (DMControl: 0.001, so that 1 is the best possible episode).
+    #[serde(default)]
+    pub aggregate_normaliser: Option<f64>,
 }
 
 fn one() -> f64 {

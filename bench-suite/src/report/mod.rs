@@ -392,6 +392,45 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
     })
 }
 
+/// rliable's aggregates across the table's tasks, per algorithm and
+/// regulariser of its first group: IQM and mean of the normalised values
+/// (`aggregate_normaliser`), with 95 % stratified-bootstrap intervals. Only
+/// rows with runs on every task.
+pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
+    let scale = spec.aggregate_normaliser?;
+    let name = &exp.file.experiment;
+    let (group_name, group) = table_groups(exp, spec)[0];
+    let tasks: Vec<&str> = group.tasks.iter().map(|t| t.value.name()).collect();
+    let mut rows = Vec::new();
+    for alg in &group.algorithms {
+        for reg in &group.regularisers {
+            let scores: Option<Vec<Vec<f64>>> = tasks
+                .iter()
+                .map(|t| {
+                    data.samples
+                        .iter()
+                        .find(|(k, _)| k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == alg.name() && k.regulariser == reg.name())
+                        .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| v * scale).collect())
+                })
+                .collect();
+            let Some(scores) = scores else { continue };
+            let cell = |e: stats::Estimate| Cell::plain(format!("{:.3} [{:.3}, {:.3}]", e.point, e.low, e.high));
+            let label = if group.algorithms.len() > 1 { format!("{} - {}", alg.paper_label(), reg.paper_label()) } else { reg.paper_label().to_owned() };
+            rows.push((label, vec![cell(stats::estimate(&scores, stats::aggregate_iqm)), cell(stats::estimate(&scores, stats::aggregate_mean))]));
+        }
+    }
+    if rows.is_empty() {
+        return None;
+    }
+    Some(Table {
+        caption: format!("{}: aggregates over {} tasks of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)", metric_name(spec.metric), tasks.len()),
+        label: format!("tab:{}_aggregate", spec.name),
+        row_header: "Method".into(),
+        groups: vec![ColumnGroup { title: "IQM".into(), columns: vec!["ours".into()] }, ColumnGroup { title: "mean".into(), columns: vec!["ours".into()] }],
+        sections: vec![rows],
+    })
+}
+
 fn metric_name(m: Metric) -> &'static str {
     match m {
         Metric::Score => "average reward",
@@ -465,6 +504,13 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             summary.written.push(path);
             md += &table::render(&t, &table::Markdown);
             md += &format!("LaTeX: [`tables/{0}.tex`](tables/{0}.tex)\n\n", spec.name);
+            if let Some(t) = build_aggregate_table(exp, spec, &data) {
+                let path = tables_dir.join(format!("{}_aggregate.tex", spec.name));
+                results::write_atomic(&path, table::render(&t, &table::Latex).as_bytes())?;
+                summary.written.push(path);
+                md += &table::render(&t, &table::Markdown);
+                md += &format!("LaTeX: [`tables/{0}_aggregate.tex`](tables/{0}_aggregate.tex)\n\n", spec.name);
+            }
             if let Some(t) = (!spec.by_lambda_t).then(|| build_improvement_table(exp, spec, &data)).flatten() {
                 let path = tables_dir.join(format!("{}_improvement.tex", spec.name));
                 results::write_atomic(&path, table::render(&t, &table::Latex).as_bytes())?;
