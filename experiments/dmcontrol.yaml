@@ -44,14 +44,14 @@ groups:
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
   short_sac:
-    label: "SAC, 100k steps"
+    label: "2 seeds"
     only_in: [short]
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1]
   short_baselines:
-    label: "Vanilla baselines, 100k steps"
+    label: "1 seed"
     only_in: [short]
     tasks: [cartpole_swingup, reacher_easy]
     algorithms: [td3, ddpg, d4pg]

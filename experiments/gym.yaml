@@ -30,7 +30,7 @@ groups:
     seeds: [0, 1, 2, 3, 4]
   # What a 2-core machine can run beside the DMControl short profile.
   short_half_cheetah:
-    label: "SAC, 100k steps"
+    label: "1 seed"
     only_in: [short]
     tasks: [half_cheetah]
     algorithms: [sac]

@@ -269,7 +269,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
             .and_then(|(k, a)| data.samples.get(k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
     };
     let find_paper = |task: &str, alg: &str, reg: &str| paper.iter().find(|p| p.table == spec.name && p.task == task && p.algorithm == alg && p.regulariser == reg);
-    let single_alg = first.algorithms.len() == 1;
+    let single_alg = groups.iter().all(|(_, g)| g.algorithms.len() == 1 && g.algorithms == first.algorithms);
     let several_groups = groups.len() > 1;
     let mut sections = Vec::new();
     for (group_name, group) in &groups {

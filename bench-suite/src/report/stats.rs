@@ -135,8 +135,13 @@ pub fn rank_column(cells: &[Option<&[f64]>], higher_is_better: bool) -> Vec<Rank
             tied.push(i);
         }
     }
-    if present.len() == 1 || best_xs.len() < 2 {
-        ranks[best] = if present.len() == 1 { Rank::Best } else { Rank::Tied };
+    // A cell alone in its column has nothing to be told apart from; with
+    // one seed there is no interval.
+    if present.len() == 1 {
+        return ranks;
+    }
+    if best_xs.len() < 2 {
+        ranks[best] = Rank::Tied;
         return ranks;
     }
     ranks[best] = if tied.is_empty() { Rank::Best } else { Rank::Tied };
@@ -204,7 +209,7 @@ mod tests {
         assert_eq!(rank_column(&[Some(a), Some(b)], true), vec![Rank::Best, Rank::Other]);
         assert_eq!(rank_column(&[Some(a), Some(b)], false), vec![Rank::Other, Rank::Best]);
         assert_eq!(rank_column(&[Some(a), Some(b), Some(c)], true), vec![Rank::Tied, Rank::Other, Rank::Tied]);
-        assert_eq!(rank_column(&[None, Some(b)], true), vec![Rank::Other, Rank::Best]);
+        assert_eq!(rank_column(&[None, Some(b)], true), vec![Rank::Other, Rank::Other]);
         // One seed per cell: no interval, so no cell is told apart.
         assert_eq!(rank_column(&[Some(&[1.0][..]), Some(&[0.0][..])], true), vec![Rank::Tied, Rank::Other]);
     }
