@@ -181,7 +181,8 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
             "not told apart"
         }
     };
-    let fmt = |v: &[f64]| format!("{:.3}", stats::mean(v) * spec.scale);
+    let d = spec.decimals;
+    let fmt = |v: &[f64]| format!("{:.d$}", stats::mean(v) * spec.scale);
     for alg in &group.algorithms {
         let alg = alg.name();
         for task in tasks {
