@@ -15,7 +15,7 @@ use anyhow::Context;
 use rand::Rng;
 use tch::{Device, Kind, Tensor};
 
-use crate::agents::{Agent, AlgorithmConfig, D4pg, D4pgConfig, Ddpg, DdpgConfig, Sac, SacConfig, Td3, Td3Config};
+use crate::agents::{Agent, AlgorithmConfig, Phase, D4pg, D4pgConfig, Ddpg, DdpgConfig, Sac, SacConfig, Td3, Td3Config};
 use crate::config::{DeviceKind, RunSpec};
 use crate::nn::run_rng;
 use crate::regularisers::RegulariserConfig;
@@ -223,13 +223,13 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
     }
     // Passes per phase (see harness::update_passes): target A + 2C, critic step 6C, actor step 3A + 3C.
     let (ta, tc) = pass_seconds(&spec_for(AlgorithmConfig::Sac(SacConfig::default())));
-    let phase_floor = |p: &str| match p {
-        "Bellman target (no grad)" => Some(ta + 2.0 * tc),
-        "critic step (target update included)" => Some(6.0 * tc),
-        "actor step (regulariser included)" => Some(3.0 * ta + 3.0 * tc),
+    let phase_floor = |p: Phase| match p {
+        Phase::BellmanTarget => Some(ta + 2.0 * tc),
+        Phase::CriticStep => Some(6.0 * tc),
+        Phase::ActorStep => Some(3.0 * ta + 3.0 * tc),
         _ => None,
     };
-    let sac_phases = sac.timer.totals().iter().map(|(p, t)| (*p, t / n_profiled as f64, phase_floor(p))).collect();
+    let sac_phases = sac.timer.totals().iter().map(|(p, t)| (p.label(), t / n_profiled as f64, phase_floor(*p))).collect();
     // The floor is the best the machine does: the better of the rates
     // measured before and after the learners.
     let gemm = gemm_before.max(gemm_rate());

@@ -272,7 +272,38 @@ impl DeterministicActorStep {
 pub struct PhaseTimer {
     enabled: bool,
     last: Option<std::time::Instant>,
-    totals: Vec<(&'static str, f64)>,
+    totals: Vec<(Phase, f64)>,
+}
+
+/// The phases of an update the learner benchmark times.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Sampling the replay.
+    SampleBatch,
+    /// The Bellman target, without gradient.
+    BellmanTarget,
+    /// The critic step, its target update included.
+    CriticStep,
+    /// The actor step, the regulariser included.
+    ActorStep,
+    /// SAC's temperature step.
+    TemperatureStep,
+    /// Reading the losses back.
+    LossReadBack,
+}
+
+impl Phase {
+    /// As the benchmark prints it.
+    pub fn label(self) -> &'static str {
+        match self {
+            Phase::SampleBatch => "sample batch",
+            Phase::BellmanTarget => "Bellman target (no grad)",
+            Phase::CriticStep => "critic step (target update included)",
+            Phase::ActorStep => "actor step (regulariser included)",
+            Phase::TemperatureStep => "temperature step",
+            Phase::LossReadBack => "loss read-back",
+        }
+    }
 }
 
 impl PhaseTimer {
@@ -289,7 +320,7 @@ impl PhaseTimer {
     }
 
     /// Adds the time since the last mark to `phase`.
-    pub fn lap(&mut self, phase: &'static str) {
+    pub fn lap(&mut self, phase: Phase) {
         let Some(last) = self.last else { return };
         let now = std::time::Instant::now();
         let dt = (now - last).as_secs_f64();
@@ -301,7 +332,7 @@ impl PhaseTimer {
     }
 
     /// Seconds per phase, in first-seen order.
-    pub fn totals(&self) -> &[(&'static str, f64)] {
+    pub fn totals(&self) -> &[(Phase, f64)] {
         &self.totals
     }
 }

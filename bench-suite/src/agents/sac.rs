@@ -14,7 +14,7 @@ use tch::{Device, Kind, Tensor, nn};
 
 use rand::Rng;
 
-use super::{Agent, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
+use super::{Agent, Phase, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
 use crate::kernels;
 use crate::nn::{ActionScale, Adam, FlatParams, GradWrite, Mlp, RunRng, Tape, TwinCritic, WithTarget, first_row, obs_tensor, standard_normal};
 use crate::regularisers::{RegulariserConfig, StateWindow};
@@ -438,7 +438,7 @@ impl Agent for Sac {
         let b = replay.sample(c.batch_size, rng, self.device);
         let alpha = self.alpha();
                 let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
-        self.timer.lap("sample batch");
+        self.timer.lap(Phase::SampleBatch);
 
         // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
         let next_q_value = tch::no_grad(|| {
@@ -446,14 +446,14 @@ impl Agent for Sac {
             let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next.action, &mut tapes.critics);
             soft_bellman_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, &next.log_prob, alpha, c.gamma)
         });
-        self.timer.lap("Bellman target (no grad)");
+        self.timer.lap(Phase::BellmanTarget);
 
         // Critic step: J_Q = mse(Q₁, y) + mse(Q₂, y).
         let qf_loss = critic.online.mse_backward(&mut tapes.critics[0], &b.obs, &b.actions, &next_q_value, &critic.params);
         // The targets' Polyak update, θ̄ ← τθ + (1 − τ)θ̄, rides on Adam's pass:
         // the critics do not change again in this update.
         self.critic.step_and_soft_update(&mut self.critic_opt, c.tau);
-        self.timer.lap("critic step (target update included)");
+        self.timer.lap(Phase::CriticStep);
 
         // Policy step: J_π = E[α·log π(a|s) − min_k Q_k(s, a)], a = tanh(μ + σε).
         // The critics give ∂J/∂a (no weight gradients: the step does not
@@ -464,7 +464,7 @@ impl Agent for Sac {
         let states = RegulariserStates::sample(&self.regulariser, &b, replay, self.config.batch_size, rng, self.device);
         let regulariser_loss = self.regulariser_gradient_step(&states.window(), rng);
         self.actor_opt.step(&mut self.actor_params);
-        self.timer.lap("actor step (regulariser included)");
+        self.timer.lap(Phase::ActorStep);
 
         // Temperature: J(α) = E[−α(log π + H̄)]; with α = exp(log α),
         // ∂J/∂log α = −α·E[log π + H̄].
@@ -472,10 +472,10 @@ impl Agent for Sac {
             let _ = self.log_alpha.grads.fill_(-alpha * (policy.mean_log_pi + self.target_entropy));
             opt.step(&mut self.log_alpha);
         }
-        self.timer.lap("temperature step");
+        self.timer.lap(Phase::TemperatureStep);
 
         let stats = UpdateStats { critic_loss: f64::try_from(&qf_loss).unwrap_or(f64::NAN), actor_loss: policy.loss + regulariser_loss, regulariser_loss };
-        self.timer.lap("loss read-back");
+        self.timer.lap(Phase::LossReadBack);
         stats
     }
 }
