@@ -1,6 +1,6 @@
 # The Grad-CAPS reproducibility suite.
 #   make setup       pinned native dependencies from PyPI into .deps/ (idempotent)
-#   make test        set-up + every Rust test + the smoke profile of every experiment
+#   make test        rustfmt check + set-up + every Rust test + the smoke profile of every experiment
 #                    + parity with dm_control/gymnasium when .venv-parity exists  (what CI runs)
 #   make parity      the MuJoCo tasks step for step against the references (after `make parity-setup`)
 #   make reproduce   every experiment's full profile, then the report  (PROFILE=smoke for the quick one)
@@ -17,7 +17,7 @@ EXPERIMENTS := $(sort $(wildcard experiments/*.yaml))
 PROFILE_FLAG := $(if $(PROFILE),--profile $(PROFILE),)
 SMOKE_DIR := $(TARGET_DIR)/make-test-smoke
 
-.PHONY: setup build test unit-tests smoke reproduce report bench bench-setup parity parity-setup parity-if-present
+.PHONY: setup build test unit-tests smoke fmt-check reproduce report bench bench-setup parity parity-setup parity-if-present
 PARITY_PY := .venv-parity/bin/python
 PARITY_PINS := dm-control==1.0.50 mujoco==3.17.0 gymnasium[mujoco]==1.4.0
 
@@ -42,7 +42,11 @@ smoke: build
 	  test -s $(SMOKE_DIR)/reports/$$f || { echo "smoke: $$f was not written"; exit 1; }; done
 	@echo "smoke: tables and figures written under $(SMOKE_DIR)/reports"
 
-test: unit-tests smoke parity-if-present
+# Formatting (rustfmt.toml): checked first, it costs a second.
+fmt-check:
+	$(CARGO) fmt --all -- --check
+
+test: fmt-check unit-tests smoke parity-if-present
 
 # The references the MuJoCo tasks are checked against, from PyPI (≈ 530 MB), in .venv-parity/.
 parity-setup:

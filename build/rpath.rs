@@ -6,9 +6,7 @@ fn main() {
     println!("cargo::rerun-if-env-changed=LIBTORCH");
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     // torch-sys exports the folder it linked against (`links = "tch"`).
-    let torch_lib = std::env::var("DEP_TCH_LIBTORCH_LIB").ok().or_else(|| {
-        std::env::var("LIBTORCH").ok().map(|root| format!("{root}/lib"))
-    });
+    let torch_lib = std::env::var("DEP_TCH_LIBTORCH_LIB").ok().or_else(|| std::env::var("LIBTORCH").ok().map(|root| format!("{root}/lib")));
     if let Some(dir) = torch_lib {
         println!("cargo::rustc-link-arg=-Wl,-rpath,{dir}");
     }

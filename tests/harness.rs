@@ -145,7 +145,8 @@ fn rollout_of_a_mujoco_task_stops_at_termination_and_init_states_cover_seeds() {
     // Reacher: the target is task state outside qpos, reported in `extra`.
     std::fs::write(dir.path().join("a.json"), "[[0.1, -0.2], [3.0, 3.0]]").unwrap();
     run_ok(&["rollout", "--task", "reacher_easy", "--seed", "1", "--actions", "a.json", "--out", "o.jsonl"], dir.path());
-    let lines: Vec<serde_json::Value> = std::fs::read_to_string(dir.path().join("o.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<serde_json::Value> =
+        std::fs::read_to_string(dir.path().join("o.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(lines.len(), 3);
     let init = &lines[0]["init"];
     assert_eq!(init["qpos"].as_array().unwrap().len(), 2);
@@ -155,13 +156,15 @@ fn rollout_of_a_mujoco_task_stops_at_termination_and_init_states_cover_seeds() {
     let zeros = serde_json::to_string(&vec![vec![0.0; 17]; 500]).unwrap();
     std::fs::write(dir.path().join("z.json"), zeros).unwrap();
     run_ok(&["rollout", "--task", "humanoid", "--seed", "0", "--actions", "z.json", "--out", "h.jsonl"], dir.path());
-    let lines: Vec<serde_json::Value> = std::fs::read_to_string(dir.path().join("h.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<serde_json::Value> =
+        std::fs::read_to_string(dir.path().join("h.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert!(lines.len() < 200, "{} lines", lines.len());
     assert_eq!(lines.last().unwrap()["terminated"], true);
     assert!(lines[1..lines.len() - 1].iter().all(|l| l["terminated"] == false));
 
     run_ok(&["init-states", "--task", "cartpole_swingup", "--seeds", "20", "--out", "i.jsonl"], dir.path());
-    let states: Vec<serde_json::Value> = std::fs::read_to_string(dir.path().join("i.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let states: Vec<serde_json::Value> =
+        std::fs::read_to_string(dir.path().join("i.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(states.len(), 20);
     assert_eq!(states[7]["seed"], 7);
     // hinge = π + 0.01·N(0, 1): the pole hangs down in every initial state.
@@ -282,7 +285,11 @@ fn the_committed_reports_are_made_from_the_committed_results() {
     assert!(made.iter().any(|p| p == Path::new("README.md")));
     for rel in &made {
         let committed = std::fs::read(root.join("reports").join(rel)).unwrap_or_default();
-        assert!(committed == std::fs::read(out.join(rel)).unwrap(), "reports/{} differs from what `bench-suite report` makes of the committed results: run `make report`", rel.display());
+        assert!(
+            committed == std::fs::read(out.join(rel)).unwrap(),
+            "reports/{} differs from what `bench-suite report` makes of the committed results: run `make report`",
+            rel.display()
+        );
     }
     // Nothing stale: every committed table and figure is one the report makes.
     for sub in ["tables", "figures"] {

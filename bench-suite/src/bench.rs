@@ -15,7 +15,7 @@ use anyhow::Context;
 use rand::Rng;
 use tch::{Device, Kind, Tensor};
 
-use crate::agents::{Agent, AlgorithmConfig, Phase, D4pg, D4pgConfig, Ddpg, DdpgConfig, Sac, SacConfig, Td3, Td3Config};
+use crate::agents::{Agent, AlgorithmConfig, D4pg, D4pgConfig, Ddpg, DdpgConfig, Phase, Sac, SacConfig, Td3, Td3Config};
 use crate::config::{DeviceKind, RunSpec};
 use crate::nn::run_rng;
 use crate::regularisers::RegulariserConfig;
@@ -135,9 +135,7 @@ pub fn linear_rate(batch: i64, k: i64, n: i64) -> f64 {
 fn pass_seconds(spec: &RunSpec) -> (f64, f64) {
     let p = crate::harness::update_passes(spec, ACT_DIM);
     let b = spec.algorithm.batch_size() as i64;
-    let time = |shapes: Vec<(usize, usize)>| {
-        shapes.iter().map(|&(i, o)| 2.0 * (b as f64) * (i * o) as f64 / linear_rate(b, i as i64, o as i64)).sum::<f64>()
-    };
+    let time = |shapes: Vec<(usize, usize)>| shapes.iter().map(|&(i, o)| 2.0 * (b as f64) * (i * o) as f64 / linear_rate(b, i as i64, o as i64)).sum::<f64>();
     (time(crate::harness::layer_shapes(spec, OBS_DIM, p.actor_out)), time(crate::harness::layer_shapes(spec, OBS_DIM + ACT_DIM, p.critic_out)))
 }
 
@@ -361,7 +359,8 @@ pub fn env(steps: usize, repeats: usize, python: &Path, script: &Path) -> anyhow
         for _ in 0..repeats {
             let (mut t_ours, mut t_floor) = (0.0, 0.0);
             for _ in 0..steps.div_ceil(BLOCK) {
-                let actions: Vec<Vec<f64>> = (0..BLOCK).map(|_| spec.low.iter().zip(&spec.high).map(|(l, h)| rng.random_range(l.max(-1.0)..=h.min(1.0))).collect()).collect();
+                let actions: Vec<Vec<f64>> =
+                    (0..BLOCK).map(|_| spec.low.iter().zip(&spec.high).map(|(l, h)| rng.random_range(l.max(-1.0)..=h.min(1.0))).collect()).collect();
                 let start_state = env.state();
                 let mut reset_after = Vec::new();
                 let t = Instant::now();
@@ -413,11 +412,21 @@ pub fn env(steps: usize, repeats: usize, python: &Path, script: &Path) -> anyhow
             ours.push(t_ours / n * 1e6);
             floor.push(t_floor / n * 1e6);
         }
-        rows.push(EnvRow { task: task.name(), substeps: raw.as_ref().map_or(0, |r| r.1), ours_us: median(&mut ours), floor_us: raw.as_ref().map(|_| median(&mut floor)), python_us: None });
+        rows.push(EnvRow {
+            task: task.name(),
+            substeps: raw.as_ref().map_or(0, |r| r.1),
+            ours_us: median(&mut ours),
+            floor_us: raw.as_ref().map(|_| median(&mut floor)),
+            python_us: None,
+        });
     }
     let python_note = if python.exists() {
         let run = || -> anyhow::Result<serde_json::Value> {
-            let out = Command::new(python).arg(script).args(["--steps", &steps.to_string(), "--repeats", &repeats.to_string()]).output().with_context(|| format!("running {}", python.display()))?;
+            let out = Command::new(python)
+                .arg(script)
+                .args(["--steps", &steps.to_string(), "--repeats", &repeats.to_string()])
+                .output()
+                .with_context(|| format!("running {}", python.display()))?;
             anyhow::ensure!(out.status.success(), "{} failed: {}", script.display(), String::from_utf8_lossy(&out.stderr));
             serde_json::from_slice(&out.stdout).context("reading the reference's JSON")
         };
@@ -444,7 +453,11 @@ fn median(xs: &mut [f64]) -> f64 {
 impl std::fmt::Display for EnvReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(f, "environment benchmark: µs per agent step (median of repeats), random actions in the bounds, 1 thread")?;
-        writeln!(f, "{:<18} {:>8} {:>9} {:>13} {:>11} {:>10} {:>14}", "task", "substeps", "ours µs", "mj_step floor", "ours/floor", "Python µs", "Python/ours")?;
+        writeln!(
+            f,
+            "{:<18} {:>8} {:>9} {:>13} {:>11} {:>10} {:>14}",
+            "task", "substeps", "ours µs", "mj_step floor", "ours/floor", "Python µs", "Python/ours"
+        )?;
         for r in &self.rows {
             let (floor, ratio) = match r.floor_us {
                 Some(fl) => (format!("{fl:.2}"), format!("{:.2}x", r.ours_us / fl)),

@@ -13,8 +13,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
 use indexmap::IndexMap;
+use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
 use crate::agents::{AlgorithmConfig, AlgorithmKind, D4pgConfig, DdpgConfig, SacConfig, Td3Config};
@@ -402,13 +402,7 @@ impl Experiment {
         });
         let file = parsed.map_err(|e| {
             let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
-            ConfigError::Invalid {
-                file: path.to_owned(),
-                line,
-                column,
-                path: tidy_path(&field_path),
-                message: tidy_message(&e.to_string(), path),
-            }
+            ConfigError::Invalid { file: path.to_owned(), line, column, path: tidy_path(&field_path), message: tidy_message(&e.to_string(), path) }
         })?;
         let exp = Self { path: path.to_owned(), file, text: text.to_owned() };
         exp.validate(text)?;
@@ -441,7 +435,9 @@ impl Experiment {
             Some(p) => format!("group `{}` under profile `{p}`", spec.group),
             None => format!("group `{}`", spec.group),
         };
-        let fail = |key: &str, path: String, what: String| Err(self.invalid_at_key(&self.text, key, path, format!("{what} (the value {origin} gets from defaults, its settings and the profile)")));
+        let fail = |key: &str, path: String, what: String| {
+            Err(self.invalid_at_key(&self.text, key, path, format!("{what} (the value {origin} gets from defaults, its settings and the profile)")))
+        };
         let alg = spec.algorithm.kind().name();
         for (key, v, min) in [("steps", spec.steps, 1), ("eval_every", spec.eval_every, 1), ("eval_episodes", spec.eval_episodes as u64, 1)] {
             if v < min {
@@ -458,7 +454,17 @@ impl Experiment {
         let shape = spec.task.shape();
         let bytes = spec.buffer_size as f64 * ((2 * shape.obs_dim + shape.act_dim + 3) * 4 + 48) as f64;
         if bytes > MAX_REPLAY_BYTES {
-            return fail("buffer_size", "buffer_size".into(), format!("`buffer_size` {} would take {:.0} GiB of memory on {} (at most {:.0} GiB)", spec.buffer_size, bytes / (1u64 << 30) as f64, spec.task.name(), MAX_REPLAY_BYTES / (1u64 << 30) as f64));
+            return fail(
+                "buffer_size",
+                "buffer_size".into(),
+                format!(
+                    "`buffer_size` {} would take {:.0} GiB of memory on {} (at most {:.0} GiB)",
+                    spec.buffer_size,
+                    bytes / (1u64 << 30) as f64,
+                    spec.task.name(),
+                    MAX_REPLAY_BYTES / (1u64 << 30) as f64
+                ),
+            );
         }
         if let Some(w) = spec.algorithm.hidden().iter().find(|w| **w < 1) {
             return fail("hidden", format!("{alg}.hidden"), format!("a hidden width of {w}: widths must be at least 1"));
@@ -493,7 +499,12 @@ impl Experiment {
         for (name, g) in self.file.groups.iter() {
             let mut seen = std::collections::BTreeSet::new();
             if let Some(s) = g.seeds.iter().find(|s| !seen.insert(**s)) {
-                return Err(self.invalid_at_key(text, name, format!("groups.{name}.seeds"), format!("seed {s} is listed twice: it would be trained twice into one file")));
+                return Err(self.invalid_at_key(
+                    text,
+                    name,
+                    format!("groups.{name}.seeds"),
+                    format!("seed {s} is listed twice: it would be trained twice into one file"),
+                ));
             }
             if let Some(ls) = &g.lambda_t {
                 if let Some(l) = ls.iter().enumerate().find(|(i, l)| ls[..*i].iter().any(|m| m == *l)).map(|(_, l)| l) {
@@ -521,9 +532,19 @@ impl Experiment {
                     format!("`{name}` is not a plain name (letters, digits, `_`, `-`, `.`; not `..`): it is part of every result file's name"),
                 ));
             }
-            for (axis, empty) in [("tasks", g.tasks.is_empty()), ("algorithms", g.algorithms.is_empty()), ("regularisers", g.regularisers.is_empty()), ("seeds", g.seeds.is_empty())] {
+            for (axis, empty) in [
+                ("tasks", g.tasks.is_empty()),
+                ("algorithms", g.algorithms.is_empty()),
+                ("regularisers", g.regularisers.is_empty()),
+                ("seeds", g.seeds.is_empty()),
+            ] {
                 if empty {
-                    return Err(self.invalid_at_key(text, name, format!("groups.{name}.{axis}"), format!("`{axis}` is empty: the group would expand to no runs")));
+                    return Err(self.invalid_at_key(
+                        text,
+                        name,
+                        format!("groups.{name}.{axis}"),
+                        format!("`{axis}` is empty: the group would expand to no runs"),
+                    ));
                 }
             }
         }
@@ -549,10 +570,7 @@ impl Experiment {
                 self.invalid(
                     None,
                     "profiles".into(),
-                    format!(
-                        "no profile named `{p}` (profiles in this file: {})",
-                        self.file.profiles.keys().cloned().collect::<Vec<_>>().join(", ")
-                    ),
+                    format!("no profile named `{p}` (profiles in this file: {})", self.file.profiles.keys().cloned().collect::<Vec<_>>().join(", ")),
                 )
             })?,
         };
@@ -582,7 +600,12 @@ impl Experiment {
             prof.overrides.apply(&mut settings);
             let seeds = prof.seeds.as_ref().unwrap_or(&g.seeds);
             if let Some(s) = seeds.iter().enumerate().find(|(i, s)| seeds[..*i].contains(s)).map(|(_, s)| s) {
-                return Err(self.invalid_at_key(&self.text, "seeds", format!("profiles.{}.seeds", profile.unwrap_or_default()), format!("seed {s} is listed twice")));
+                return Err(self.invalid_at_key(
+                    &self.text,
+                    "seeds",
+                    format!("profiles.{}.seeds", profile.unwrap_or_default()),
+                    format!("seed {s} is listed twice"),
+                ));
             }
             let lambdas: Vec<Option<f64>> = match &g.lambda_t {
                 None => vec![None],

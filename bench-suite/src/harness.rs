@@ -162,10 +162,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     }
     let total_steps: u64 = pending.iter().map(|s| s.steps).sum();
     let bar = if show_progress { ProgressBar::new(total_steps) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps, ETA {eta} {msg}")
-            .expect("a valid template"),
-    );
+    bar.set_style(ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} steps, ETA {eta} {msg}").expect("a valid template"));
     let finished = AtomicU64::new(0);
     let n_pending = pending.len();
     let sweep_start = Instant::now();
@@ -198,7 +195,13 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
                         // without a progress bar (nohup, Slurm) shows.
                         let elapsed = sweep_start.elapsed().as_secs_f64();
                         let eta = elapsed / n as f64 * (n_pending as u64 - n) as f64;
-                        tracing::info!("{}: done in {:.1} s ({n}/{n_pending} runs, ETA {:.0} min) -> {}", spec.id, start.elapsed().as_secs_f64(), eta / 60.0, p.display());
+                        tracing::info!(
+                            "{}: done in {:.1} s ({n}/{n_pending} runs, ETA {:.0} min) -> {}",
+                            spec.id,
+                            start.elapsed().as_secs_f64(),
+                            eta / 60.0,
+                            p.display()
+                        );
                     }
                     Err(e) => {
                         if let Err(w) = results::save_failure(results_dir, spec, e) {

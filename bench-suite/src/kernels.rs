@@ -199,7 +199,13 @@ pub fn exp(x: f32) -> f32 {
     let pow2 = |k: i32| f32::from_bits(((k + 127) as u32) << 23);
     let (n1, n2) = (n_int >> 1, n_int - (n_int >> 1));
     let scaled = er * pow2(n1) * pow2(n2);
-    if x < -87.336_55 { 0.0 } else if x > 88.722_83 { f32::INFINITY } else { scaled }
+    if x < -87.336_55 {
+        0.0
+    } else if x > 88.722_83 {
+        f32::INFINITY
+    } else {
+        scaled
+    }
 }
 
 /// `ln x` within about one unit in the last place for positive normal `x`,
@@ -512,7 +518,11 @@ mod tests {
         };
         let (x_ours, q_ours) = run(bias_relu_dot_rows);
         assert_eq!((x_ours.clone(), q_ours.clone()), run(bias_relu_dot_rows_portable));
-        let relu: Vec<f32> = Vec::<f32>::try_from(x.flatten(0, -1)).unwrap().chunks(37).flat_map(|r| r.iter().zip(&b).map(|(v, b)| (v + b).max(0.0)).collect::<Vec<_>>()).collect();
+        let relu: Vec<f32> = Vec::<f32>::try_from(x.flatten(0, -1))
+            .unwrap()
+            .chunks(37)
+            .flat_map(|r| r.iter().zip(&b).map(|(v, b)| (v + b).max(0.0)).collect::<Vec<_>>())
+            .collect();
         assert_eq!(x_ours, relu);
         for (r, q) in q_ours.iter().enumerate() {
             let want: f64 = relu[r * 37..(r + 1) * 37].iter().zip(&w).map(|(v, w)| (*v as f64) * (*w as f64)).sum::<f64>() + 0.25;
@@ -531,7 +541,14 @@ mod tests {
         let w = Tensor::from_slice(&[2.0f32, 3.0]).reshape([1, 2]);
         let prev = Tensor::zeros([1, 2], (Kind::Float, Device::Cpu));
         let bias_grad = Tensor::from_slice(&[1.0f32, 1.0]);
-        backprop_relu(Mat::of(&Tensor::from_slice(&[-1.0f32]).reshape([1, 1])), Mat::of(&w), Mat::of(&x), Some(&[1]), Mat::of(&prev), Some((Mat::slot(&bias_grad, 0, 1, 2), true)));
+        backprop_relu(
+            Mat::of(&Tensor::from_slice(&[-1.0f32]).reshape([1, 1])),
+            Mat::of(&w),
+            Mat::of(&x),
+            Some(&[1]),
+            Mat::of(&prev),
+            Some((Mat::slot(&bias_grad, 0, 1, 2), true)),
+        );
         assert_eq!(Vec::<f32>::try_from(prev.flatten(0, -1)).unwrap(), [-2.0, -3.0]);
         assert_eq!(Vec::<f32>::try_from(&bias_grad).unwrap(), [-1.0, -2.0]);
         assert_eq!(Vec::<f32>::try_from(d.flatten(0, -1)).unwrap(), [3.0, 0.0]);

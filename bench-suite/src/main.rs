@@ -264,7 +264,8 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let task = parse_task(&task)?;
             let text = std::fs::read_to_string(&actions).with_context(|| format!("reading {}", actions.display()))?;
             // JSON has no NaN: `null` stands for it (how a divergence is provoked).
-            let actions: Vec<Vec<Option<f64>>> = serde_json::from_str(&text).with_context(|| format!("{}: expected a JSON array of action arrays (numbers, or null for NaN)", actions.display()))?;
+            let actions: Vec<Vec<Option<f64>>> = serde_json::from_str(&text)
+                .with_context(|| format!("{}: expected a JSON array of action arrays (numbers, or null for NaN)", actions.display()))?;
             let actions: Vec<Vec<f64>> = actions.into_iter().map(|a| a.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect()).collect();
             let mut env = envs::make(task, &envs::TaskParams::default())?;
             let dim = env.action_spec().dim();

@@ -50,8 +50,7 @@ pub fn smoothness(episodes: &[Vec<Vec<f64>>]) -> f64 {
         .filter(|ep| !ep.is_empty())
         .map(|ep| {
             let dims = ep[0].len();
-            (0..dims).map(|d| smoothness_1d(&ep.iter().map(|a| a[d]).collect::<Vec<_>>())).sum::<f64>()
-                / dims.max(1) as f64
+            (0..dims).map(|d| smoothness_1d(&ep.iter().map(|a| a[d]).collect::<Vec<_>>())).sum::<f64>() / dims.max(1) as f64
         })
         .collect();
     mean(&per_episode)

@@ -139,10 +139,12 @@ impl Mlp {
         let mut delta = if raw { kernels::with_contiguous_rows(grad_output) } else { grad_output.shallow_clone() };
         // On the CPU a hidden layer's bias gradient is summed while the layer
         // above writes its δ, and this layer's bias slot then has it already.
-        let bias_slot = |i: usize| grads.map(|(flat, write)| {
-            let bias = self.layers[i].bs.as_ref().expect("Mlp layers have biases");
-            (Mat::slot(&flat.grads, flat.offset_of(bias), 1, bias.numel()), write == GradWrite::Accumulate)
-        });
+        let bias_slot = |i: usize| {
+            grads.map(|(flat, write)| {
+                let bias = self.layers[i].bs.as_ref().expect("Mlp layers have biases");
+                (Mat::slot(&flat.grads, flat.offset_of(bias), 1, bias.numel()), write == GradWrite::Accumulate)
+            })
+        };
         let mut bias_summed = false;
         for i in (0..n).rev() {
             let l = &self.layers[i];
@@ -441,7 +443,13 @@ impl Adam {
         let slice = |t: &Tensor| unsafe { std::slice::from_raw_parts_mut(t.data_ptr() as *mut f32, n) };
         let (p, g, m, v) = (slice(&params.values), &*slice(&params.grads), slice(&self.m), slice(&self.v));
         let target = target.map(|(t, tau)| (slice(&t.values), tau as f32));
-        let k = AdamConstants { b1: self.beta1 as f32, b2: self.beta2 as f32, step_size: step_size as f32, inv_bc2_sqrt: (1.0 / bc2_sqrt) as f32, eps: self.eps as f32 };
+        let k = AdamConstants {
+            b1: self.beta1 as f32,
+            b2: self.beta2 as f32,
+            step_size: step_size as f32,
+            inv_bc2_sqrt: (1.0 / bc2_sqrt) as f32,
+            eps: self.eps as f32,
+        };
         // The loop is bound by its square roots and divisions: built for the
         // baseline x86-64 it runs them 4 wide, with AVX-512 16 wide.
         #[cfg(target_arch = "x86_64")]
@@ -661,11 +669,15 @@ impl Critic {
                 assert_eq!(q_values.len(), y.len(), "a target per output");
                 let scale = 2.0 / y.len() as f32;
                 let mut sum_sq = 0.0f64;
-                let grad: Vec<f32> = q_values.iter().zip(y).map(|(q, y)| {
-                    let error = q - y;
-                    sum_sq += f64::from(error * error);
-                    error * scale
-                }).collect();
+                let grad: Vec<f32> = q_values
+                    .iter()
+                    .zip(y)
+                    .map(|(q, y)| {
+                        let error = q - y;
+                        sum_sq += f64::from(error * error);
+                        error * scale
+                    })
+                    .collect();
                 (Tensor::from((sum_sq / y.len() as f64) as f32), kernels::from_values(&grad, q.size()[0] as usize, q.size()[1] as usize))
             } else {
                 let error = q - target;
@@ -960,7 +972,11 @@ mod tests {
             let critic = Critic::new(&vs.root(), 3, 2, &[8, 8], 1, &mut run_rng(6, 0));
             let params = FlatParams::adopt(&mut vs);
             let mut rng = run_rng(7, 0);
-            let (obs, act, y) = (standard_normal(&[5, 3], &mut rng, Device::Cpu), standard_normal(&[5, 2], &mut rng, Device::Cpu), standard_normal(&[5, 1], &mut rng, Device::Cpu));
+            let (obs, act, y) = (
+                standard_normal(&[5, 3], &mut rng, Device::Cpu),
+                standard_normal(&[5, 2], &mut rng, Device::Cpu),
+                standard_normal(&[5, 1], &mut rng, Device::Cpu),
+            );
             let loss = critic.mse_backward(&mut Tape::default(), &obs, &act, &y, &params);
             let q = critic.forward(&obs, &act);
             let want = f64::try_from((&q - &y).square().mean(Kind::Float)).unwrap();
@@ -979,7 +995,9 @@ mod tests {
         let (mut opt_apart, mut opt_fused) = (Adam::new(&apart.params, 1e-2), Adam::new(&fused.params, 1e-2));
         for step in 1..=3 {
             for net in [&mut apart, &mut fused] {
-                tch::no_grad(|| net.params.grads.copy_(&(Tensor::arange(net.params.grads.numel() as i64, (Kind::Float, Device::Cpu)) * (0.7 * step as f64)).sin()));
+                tch::no_grad(|| {
+                    net.params.grads.copy_(&(Tensor::arange(net.params.grads.numel() as i64, (Kind::Float, Device::Cpu)) * (0.7 * step as f64)).sin())
+                });
             }
             opt_apart.step(&mut apart.params);
             apart.soft_update(0.1);

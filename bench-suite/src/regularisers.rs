@@ -125,13 +125,7 @@ pub struct GradCapsConfig {
 
 impl Default for GradCapsConfig {
     fn default() -> Self {
-        Self {
-            lambda_t: 1.0,
-            epsilon: 1e-6,
-            normalisation: Normalisation::Tanh,
-            reduction: Reduction::Norm,
-            detach_weight: false,
-        }
+        Self { lambda_t: 1.0, epsilon: 1e-6, normalisation: Normalisation::Tanh, reduction: Reduction::Norm, detach_weight: false }
     }
 }
 
@@ -186,12 +180,7 @@ pub struct StateWindow<'a> {
 ///
 /// `policy` maps a batch of states to the policy's deterministic actions.
 /// The three (or two) batches go through it as one concatenated forward pass.
-pub fn loss(
-    config: &RegulariserConfig,
-    policy: &dyn Fn(&Tensor) -> Tensor,
-    states: &StateWindow<'_>,
-    rng: &mut impl Rng,
-) -> Option<Tensor> {
+pub fn loss(config: &RegulariserConfig, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, rng: &mut impl Rng) -> Option<Tensor> {
     match config {
         RegulariserConfig::Vanilla => None,
         RegulariserConfig::Caps(c) => Some(CapsLoss(c).compute(policy, states, rng)),
@@ -257,9 +246,7 @@ impl GradCapsLoss<'_> {
         match (c.reduction, c.normalisation) {
             (Reduction::Norm, Normalisation::None) => vector_norm(&change),
             (Reduction::Norm, Normalisation::Divide) => vector_norm(&(&change / maybe_detach(shifted))),
-            (Reduction::Norm, Normalisation::Tanh) => {
-                vector_norm(&change) * maybe_detach(vector_norm(&shifted.reciprocal()).tanh())
-            }
+            (Reduction::Norm, Normalisation::Tanh) => vector_norm(&change) * maybe_detach(vector_norm(&shifted.reciprocal()).tanh()),
             (Reduction::SquaredElementwise | Reduction::Asap, n) => {
                 let sq = change.square();
                 let weighted = match n {

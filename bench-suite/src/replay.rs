@@ -571,10 +571,18 @@ mod tests {
             for actor in 0..2 {
                 let obs = [actor as f64, step as f64];
                 let next = [actor as f64, step as f64 + 1.0];
-                rb.push_stream(actor, &Transition {
-                    obs: &obs, action: &[0.0], reward: step as f64, next_obs: &next,
-                    terminated: false, truncated: step == 9, first_in_episode: step == 0,
-                });
+                rb.push_stream(
+                    actor,
+                    &Transition {
+                        obs: &obs,
+                        action: &[0.0],
+                        reward: step as f64,
+                        next_obs: &next,
+                        terminated: false,
+                        truncated: step == 9,
+                        first_in_episode: step == 0,
+                    },
+                );
             }
         }
         check_triples(&rb);

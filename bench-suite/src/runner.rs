@@ -14,7 +14,7 @@ use crate::config::RunSpec;
 use crate::metrics;
 use crate::nn::{RunRng, run_rng};
 use crate::replay::{ReplayBuffer, Transition};
-use crate::results::{EpisodeTrace, EvalPoint, RunResult, RESULT_FORMAT};
+use crate::results::{EpisodeTrace, EvalPoint, RESULT_FORMAT, RunResult};
 use envs::Env;
 
 const STREAM_ENV: u64 = 1;
@@ -55,7 +55,14 @@ pub fn evaluate(agent: &dyn Agent, env: &mut dyn Env, seed: u64, episodes: usize
 }
 
 /// [`evaluate`] on the episodes `seed_of(0..episodes)`.
-fn evaluate_on(agent: &dyn Agent, env: &mut dyn Env, seed_of: &dyn Fn(usize) -> u64, episodes: usize, record: usize, step: u64) -> (EvalPoint, Vec<EpisodeTrace>) {
+fn evaluate_on(
+    agent: &dyn Agent,
+    env: &mut dyn Env,
+    seed_of: &dyn Fn(usize) -> u64,
+    episodes: usize,
+    record: usize,
+    step: u64,
+) -> (EvalPoint, Vec<EpisodeTrace>) {
     let mut returns = Vec::with_capacity(episodes);
     let mut all_actions = Vec::with_capacity(episodes);
     let mut traces = Vec::new();
@@ -170,11 +177,8 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
     let mut log = EvalLog::new();
 
     for step in 0..spec.steps {
-        let action = if step < spec.learning_starts {
-            uniform_action(&act_spec, &mut explore_rng)
-        } else {
-            act_spec.clip(&agent.explore(&obs, &mut explore_rng))
-        };
+        let action =
+            if step < spec.learning_starts { uniform_action(&act_spec, &mut explore_rng) } else { act_spec.clip(&agent.explore(&obs, &mut explore_rng)) };
         let s = env.step(&action);
         replay.push(&Transition {
             obs: &obs,
@@ -265,7 +269,15 @@ fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, ou
             let s = env.step(&action);
             episode_return += s.reward;
             let done = s.terminated || s.truncated;
-            transitions.push(OwnedTransition { obs: obs.clone(), action, reward: s.reward, next_obs: s.obs.clone(), terminated: s.terminated, truncated: s.truncated, first });
+            transitions.push(OwnedTransition {
+                obs: obs.clone(),
+                action,
+                reward: s.reward,
+                next_obs: s.obs.clone(),
+                terminated: s.terminated,
+                truncated: s.truncated,
+                first,
+            });
             if done {
                 episode_returns.push(episode_return);
                 episode_return = 0.0;
@@ -287,7 +299,13 @@ fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, ou
 /// with copies of the policy; at each synchronisation the learner appends
 /// their transitions to the replay in actor order (deterministic), then takes
 /// one update per environment step collected.
-fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: ReplayBuffer, d: DistributedActing, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
+fn train_distributed(
+    spec: &RunSpec,
+    mut agent: Box<dyn Agent>,
+    mut replay: ReplayBuffer,
+    d: DistributedActing,
+    progress: &dyn Fn(u64),
+) -> anyhow::Result<RunResult> {
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
     let mut train_returns = Vec::new();
@@ -316,15 +334,18 @@ fn train_distributed(spec: &RunSpec, mut agent: Box<dyn Agent>, mut replay: Repl
             for (a, (_, out_rx)) in links.iter().enumerate() {
                 let out = out_rx.recv().map_err(|_| anyhow::anyhow!("actor thread {a} stopped (it panicked?)"))?;
                 for t in &out.transitions {
-                    replay.push_stream(a, &Transition {
-                        obs: &t.obs,
-                        action: &t.action,
-                        reward: t.reward,
-                        next_obs: &t.next_obs,
-                        terminated: t.terminated,
-                        truncated: t.truncated,
-                        first_in_episode: t.first,
-                    });
+                    replay.push_stream(
+                        a,
+                        &Transition {
+                            obs: &t.obs,
+                            action: &t.action,
+                            reward: t.reward,
+                            next_obs: &t.next_obs,
+                            terminated: t.terminated,
+                            truncated: t.truncated,
+                            first_in_episode: t.first,
+                        },
+                    );
                     env_steps += 1;
                     if env_steps > spec.learning_starts {
                         finite_update(agent.update(&mut replay, &mut learn_rng), env_steps)?;

@@ -1,8 +1,8 @@
 //! `Env::step` of every task, with fixed pseudo-random actions in the bounds.
 //! `bench-suite bench env` puts the same numbers beside the raw `mj_step`
 //! floor and the Python references.
-use criterion::{criterion_group, criterion_main, Criterion};
-use envs::{make, TaskId, TaskParams};
+use criterion::{Criterion, criterion_group, criterion_main};
+use envs::{TaskId, TaskParams, make};
 
 fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("env_step");

@@ -56,10 +56,7 @@ impl BoxSpec {
 
     /// `x` with every component clipped into the box.
     pub fn clip(&self, x: &[f64]) -> Vec<f64> {
-        x.iter()
-            .zip(self.low.iter().zip(&self.high))
-            .map(|(v, (lo, hi))| v.clamp(*lo, *hi))
-            .collect()
+        x.iter().zip(self.low.iter().zip(&self.high)).map(|(v, (lo, hi))| v.clamp(*lo, *hi)).collect()
     }
 }
 

@@ -55,7 +55,10 @@ impl Physics {
         let dir = assets_dir().ok_or_else(|| EnvError::Assets("GRADCAPS_ASSETS is not set and was not baked in at build time; run `make setup`".into()))?;
         let path = dir.join(relative);
         if !path.is_file() {
-            return Err(EnvError::Assets(format!("{} is missing; run `make setup` (it extracts the MJCF files from the dm-control and gymnasium wheels)", path.display())));
+            return Err(EnvError::Assets(format!(
+                "{} is missing; run `make setup` (it extracts the MJCF files from the dm-control and gymnasium wheels)",
+                path.display()
+            )));
         }
         // MuJoCo's own handler appends warnings to MUJOCO_LOG.TXT in the working
         // directory; route them to the `log` facade (tracing picks them up) instead.
@@ -95,9 +98,7 @@ impl Physics {
     }
 
     fn id(&self, kind: MjtObjBase, name: &str) -> usize {
-        self.model()
-            .name_to_id(kind, name)
-            .unwrap_or_else(|| panic!("the bundled MJCF has no {kind:?} named `{name}` (wrong asset version?)"))
+        self.model().name_to_id(kind, name).unwrap_or_else(|| panic!("the bundled MJCF has no {kind:?} named `{name}` (wrong asset version?)"))
     }
 
     /// Index of a body by name. Names are fixed by the bundled MJCF, so a
@@ -190,7 +191,8 @@ impl Physics {
     /// [`Physics::mark_warnings`]: dm_control treats any as a diverged
     /// simulation (its `PhysicsError`).
     pub fn new_warnings(&self) -> Vec<&'static str> {
-        const NAMES: [&str; 7] = ["mjWARN_INERTIA", "mjWARN_CONTACTFULL", "mjWARN_CNSTRFULL", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL"];
+        const NAMES: [&str; 7] =
+            ["mjWARN_INERTIA", "mjWARN_CONTACTFULL", "mjWARN_CNSTRFULL", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL"];
         self.data.ffi().warning.iter().zip(&self.warnings_seen).zip(NAMES).filter(|((w, seen), _)| w.number > **seen).map(|(_, n)| n).collect()
     }
 }

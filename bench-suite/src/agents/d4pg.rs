@@ -133,9 +133,7 @@ pub fn categorical_projection(next_probs: &Tensor, returns: &Tensor, discounts: 
     let w_lower = (&upper - &b) + on_atom;
     let w_upper = &b - &lower;
     let zeros = next_probs.zeros_like();
-    zeros
-        .scatter_add(1, &lower.to_kind(Kind::Int64), &(next_probs * w_lower))
-        .scatter_add(1, &upper.to_kind(Kind::Int64), &(next_probs * w_upper))
+    zeros.scatter_add(1, &lower.to_kind(Kind::Int64), &(next_probs * w_lower)).scatter_add(1, &upper.to_kind(Kind::Int64), &(next_probs * w_upper))
 }
 
 /// A D4PG agent with a smoothness regulariser.
@@ -159,7 +157,15 @@ pub struct D4pg {
 
 impl D4pg {
     /// A new agent for observations of `obs_dim` and actions in `[low, high]`.
-    pub fn new(config: D4pgConfig, regulariser: RegulariserConfig, obs_dim: usize, low: &[f64], high: &[f64], device: Device, rng: &mut RunRng) -> Result<Self, tch::TchError> {
+    pub fn new(
+        config: D4pgConfig,
+        regulariser: RegulariserConfig,
+        obs_dim: usize,
+        low: &[f64],
+        high: &[f64],
+        device: Device,
+        rng: &mut RunRng,
+    ) -> Result<Self, tch::TchError> {
         let (o, a) = (obs_dim as i64, low.len() as i64);
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;

@@ -94,7 +94,15 @@ pub struct Ddpg {
 
 impl Ddpg {
     /// A new agent for observations of `obs_dim` and actions in `[low, high]`.
-    pub fn new(config: DdpgConfig, regulariser: RegulariserConfig, obs_dim: usize, low: &[f64], high: &[f64], device: Device, rng: &mut RunRng) -> Result<Self, tch::TchError> {
+    pub fn new(
+        config: DdpgConfig,
+        regulariser: RegulariserConfig,
+        obs_dim: usize,
+        low: &[f64],
+        high: &[f64],
+        device: Device,
+        rng: &mut RunRng,
+    ) -> Result<Self, tch::TchError> {
         let (o, a) = (obs_dim as i64, low.len() as i64);
         let last = format!("l{}", config.hidden.len());
         let final_layer = |vs: &tch::nn::VarStore, rng: &mut RunRng| {
@@ -102,7 +110,12 @@ impl Ddpg {
                 crate::nn::reinit_uniform(vs, &last, bound, rng);
             }
         };
-        let actor = WithTarget::new_adjusted(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng), final_layer)?;
+        let actor = WithTarget::new_adjusted(
+            device,
+            rng,
+            |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng),
+            final_layer,
+        )?;
         let critic = WithTarget::new_adjusted(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, 1, rng), final_layer)?;
         Ok(Self {
             actor_step: DeterministicActorStep::new(&actor, config.actor_lr),

@@ -60,7 +60,6 @@ impl AlgorithmKind {
             AlgorithmKind::D4pg => "D4PG",
         }
     }
-
 }
 
 /// The resolved configuration of a run's algorithm.
@@ -432,7 +431,10 @@ mod tests {
             let objective = |q: &Tensor| if outputs == 1 { -q.mean(Kind::Float) } else { -support.mean(&q.softmax(-1, Kind::Float)).mean(Kind::Float) };
             for reg in &regularisers {
                 let mut rng = run_rng(11, 0);
-                let mut actor = WithTarget::new(Device::Cpu, &mut rng, |vs, rng| DeterministicActor::new(&vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), rng)).unwrap();
+                let mut actor = WithTarget::new(Device::Cpu, &mut rng, |vs, rng| {
+                    DeterministicActor::new(&vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), rng)
+                })
+                .unwrap();
                 let critic = WithTarget::new(Device::Cpu, &mut rng, |vs, rng| Critic::new(&vs.root(), obs_dim, act_dim, &[8, 8], outputs, rng)).unwrap();
                 let states: Vec<Tensor> = (0..4).map(|_| standard_normal(&[batch, obs_dim], &mut rng, Device::Cpu)).collect();
                 let window = StateWindow { prev: Some(&states[1]), current: &states[2], next: &states[3] };
@@ -446,7 +448,8 @@ mod tests {
 
                 // Autograd: the same actor as plain, trainable variables.
                 let ref_vs = nn::VarStore::new(Device::Cpu);
-                let reference = DeterministicActor::new(&ref_vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), &mut run_rng(0, 0));
+                let reference =
+                    DeterministicActor::new(&ref_vs.root(), obs_dim, &[8, 8], ActionScale::new(&[-1.0, -2.0], &[1.0, 0.5], Device::Cpu), &mut run_rng(0, 0));
                 let leaves = crate::nn::load_flat(&ref_vs, &before);
                 let pi = |s: &Tensor| reference.forward(s);
                 let j = objective(&critic.online.forward(&states[0], &pi(&states[0])));

@@ -392,7 +392,6 @@ impl Sac {
     fn alpha(&self) -> f64 {
         f64::try_from(&self.log_alpha.values).expect("one value").exp()
     }
-
 }
 
 impl Sac {
@@ -437,7 +436,7 @@ impl Agent for Sac {
         let c = &self.config;
         let b = replay.sample(c.batch_size, rng, self.device);
         let alpha = self.alpha();
-                let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
+        let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
         self.timer.lap(Phase::SampleBatch);
 
         // Soft Bellman target (Haarnoja et al. 2018, eq. 3): no gradient.
@@ -616,7 +615,9 @@ mod tests {
         // Hand-worked: r + γ(1 − d)(min(Q̄₁, Q̄₂) − α·log π) with γ = 0.5, α = 2.
         let col = |v: &[f32]| Tensor::from_slice(v).reshape([v.len() as i64, 1]);
         let (r, d, q1, q2, lp) = (col(&[1.0, 0.5]), col(&[0.0, 1.0]), col(&[3.0, -1.0]), col(&[2.0, 4.0]), col(&[0.25, 7.0]));
-        for y in [soft_bellman_target(&r, &d, &q1, &q2, &lp, 2.0, 0.5), crate::kernels::with_tensor_ops(|| soft_bellman_target(&r, &d, &q1, &q2, &lp, 2.0, 0.5))] {
+        for y in
+            [soft_bellman_target(&r, &d, &q1, &q2, &lp, 2.0, 0.5), crate::kernels::with_tensor_ops(|| soft_bellman_target(&r, &d, &q1, &q2, &lp, 2.0, 0.5))]
+        {
             assert_eq!(Vec::<f32>::try_from(y.flatten(0, -1)).unwrap(), [1.0 + 0.5 * (2.0 - 0.5), 0.5]);
         }
         // J_π = mean(α·log π − min Q) = ((0.5 − 2) + (14 + 1))/2, mean log π = 3.625.
@@ -642,7 +643,15 @@ mod tests {
         // whatever the next state's value, so Q(s, a) converges to 1.
         let mut a = agent(3);
         let mut rb = ReplayBuffer::new(10, 2, 1);
-        rb.push(&Transition { obs: &[0.5, 0.5], action: &[0.2], reward: 1.0, next_obs: &[9.0, 9.0], terminated: true, truncated: false, first_in_episode: true });
+        rb.push(&Transition {
+            obs: &[0.5, 0.5],
+            action: &[0.2],
+            reward: 1.0,
+            next_obs: &[9.0, 9.0],
+            terminated: true,
+            truncated: false,
+            first_in_episode: true,
+        });
         let mut rng = run_rng(3, 4);
         a.config.gamma = 0.99;
         for _ in 0..800 {
@@ -659,7 +668,15 @@ mod tests {
         let cfg = SacConfig { hidden: vec![8], batch_size: 4, critic_lr: 0.0, ..SacConfig::default() };
         let mut a = Sac::new(cfg, RegulariserConfig::Vanilla, 2, &[-1.0], &[1.0], Device::Cpu, &mut run_rng(0, 1)).unwrap();
         let mut rb = ReplayBuffer::new(10, 2, 1);
-        rb.push(&Transition { obs: &[0.1, 0.1], action: &[0.1], reward: 1.0, next_obs: &[0.2, 0.2], terminated: false, truncated: false, first_in_episode: true });
+        rb.push(&Transition {
+            obs: &[0.1, 0.1],
+            action: &[0.1],
+            reward: 1.0,
+            next_obs: &[0.2, 0.2],
+            terminated: false,
+            truncated: false,
+            first_in_episode: true,
+        });
         let before: Vec<f64> = a.critic.vs.trainable_variables().iter().map(|t| f64::try_from(t.sum(Kind::Double)).unwrap()).collect();
         let actor_before = f64::try_from(a.actor_params.values.sum(Kind::Double)).unwrap();
         a.update(&mut rb, &mut run_rng(0, 2));

@@ -88,7 +88,15 @@ pub struct Td3 {
 
 impl Td3 {
     /// A new agent for observations of `obs_dim` and actions in `[low, high]`.
-    pub fn new(config: Td3Config, regulariser: RegulariserConfig, obs_dim: usize, low: &[f64], high: &[f64], device: Device, rng: &mut RunRng) -> Result<Self, tch::TchError> {
+    pub fn new(
+        config: Td3Config,
+        regulariser: RegulariserConfig,
+        obs_dim: usize,
+        low: &[f64],
+        high: &[f64],
+        device: Device,
+        rng: &mut RunRng,
+    ) -> Result<Self, tch::TchError> {
         let (o, a) = (obs_dim as i64, low.len() as i64);
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, o, a, &config.hidden, rng))?;
@@ -146,9 +154,10 @@ impl Agent for Td3 {
         if self.updates.is_multiple_of(c.policy_delay.max(1)) {
             // Only Q₁ drives the actor (TD3 §4.2): J = −E[Q₁(s, π(s))].
             let states = RegulariserStates::sample(&self.regulariser, &b, replay, c.batch_size, rng, self.device);
-        let window = states.window();
+            let window = states.window();
             let objective = |q: &Tensor| -q.mean(Kind::Float);
-            let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online.q1, &objective, &b.obs, &self.regulariser, &window, rng);
+            let (actor_loss, regulariser_loss) =
+                self.actor_step.run(&mut self.actor, &self.critic.online.q1, &objective, &b.obs, &self.regulariser, &window, rng);
             stats.actor_loss = actor_loss;
             stats.regulariser_loss = regulariser_loss;
             self.actor.soft_update(c.tau);

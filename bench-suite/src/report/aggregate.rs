@@ -90,12 +90,8 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
     aggs.push(col("seed").count().alias("n"));
     let out = runs_frame(results)?.lazy().group_by(keys.map(col)).agg(aggs).collect()?;
 
-    let text = |name: &str| -> PolarsResult<Vec<String>> {
-        Ok(out.column(name)?.str()?.iter().map(|v| v.unwrap_or_default().to_owned()).collect())
-    };
-    let num = |name: &str| -> PolarsResult<Vec<f64>> {
-        Ok(out.column(name)?.cast(&DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(0.0)).collect())
-    };
+    let text = |name: &str| -> PolarsResult<Vec<String>> { Ok(out.column(name)?.str()?.iter().map(|v| v.unwrap_or_default().to_owned()).collect()) };
+    let num = |name: &str| -> PolarsResult<Vec<f64>> { Ok(out.column(name)?.cast(&DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(0.0)).collect()) };
     let cols: Vec<Vec<String>> = keys.iter().map(|k| text(k)).collect::<PolarsResult<_>>()?;
     let stat = |m: &str| -> PolarsResult<Vec<Stat>> {
         let (mean, std, n) = (num(&format!("{m}_mean"))?, num(&format!("{m}_std"))?, num(&format!("{m}_n"))?);

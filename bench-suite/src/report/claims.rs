@@ -160,7 +160,14 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let cell = |task: &str, alg: &str, reg: &str, lambda: Option<&str>| -> Option<Vec<f64>> {
         samples
             .iter()
-            .find(|(k, _)| k.experiment == *name && k.group == spec.group && k.task == task && k.algorithm == alg && k.regulariser == reg && lambda.is_none_or(|l| k.lambda_t == l))
+            .find(|(k, _)| {
+                k.experiment == *name
+                    && k.group == spec.group
+                    && k.task == task
+                    && k.algorithm == alg
+                    && k.regulariser == reg
+                    && lambda.is_none_or(|l| k.lambda_t == l)
+            })
             .map(|(_, s)| values_of(s, metric).to_vec())
     };
     let Some(group) = exp.file.groups.get(&spec.group) else { return verdict("no numbers", vec![]) };
@@ -191,7 +198,16 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                 ClaimKind::Better => {
                     let (Some(x), Some(y)) = (cell(task, alg, regulariser, None), cell(task, alg, than, None)) else { continue };
                     outcomes.push(compare(&x, &y));
-                    evidence.push(format!("{}{}: {} {} vs {} {} (P = {:.2})", alg_prefix(alg), super::task_label(task), super::short_label(regulariser), fmt(&x), super::short_label(than), fmt(&y), poi(&x, &y, sign)));
+                    evidence.push(format!(
+                        "{}{}: {} {} vs {} {} (P = {:.2})",
+                        alg_prefix(alg),
+                        super::task_label(task),
+                        super::short_label(regulariser),
+                        fmt(&x),
+                        super::short_label(than),
+                        fmt(&y),
+                        poi(&x, &y, sign)
+                    ));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser, None) else { continue };
@@ -200,7 +216,15 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     for other in group.regularisers.iter().map(|r| r.name()).filter(|r| *r != regulariser.as_str()) {
                         let Some(y) = cell(task, alg, other, None) else { continue };
                         column.push(if best { compare(&x, &y) } else { compare(&y, &x) });
-                        evidence.push(format!("{}{}: {} {} vs {} {}", alg_prefix(alg), super::task_label(task), super::short_label(regulariser), fmt(&x), super::short_label(other), fmt(&y)));
+                        evidence.push(format!(
+                            "{}{}: {} {} vs {} {}",
+                            alg_prefix(alg),
+                            super::task_label(task),
+                            super::short_label(regulariser),
+                            fmt(&x),
+                            super::short_label(other),
+                            fmt(&y)
+                        ));
                     }
                     outcomes.extend(column);
                 }
@@ -290,7 +314,15 @@ mod tests {
     }
 
     fn samples(cells: &[(&str, &str, &str, &[f64])]) -> HashMap<Key, Samples> {
-        cells.iter().map(|(r, t, l, v)| (key(r, t, l), Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), fluctuation: v.to_vec(), smoothness: v.to_vec(), ..Default::default() })).collect()
+        cells
+            .iter()
+            .map(|(r, t, l, v)| {
+                (
+                    key(r, t, l),
+                    Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), fluctuation: v.to_vec(), smoothness: v.to_vec(), ..Default::default() },
+                )
+            })
+            .collect()
     }
 
     fn experiment(by_lambda: bool) -> Experiment {
@@ -328,7 +360,14 @@ mod tests {
         lose.insert(key("caps", "wave_square", "1"), Samples { seeds: vec![0, 1, 2], score: vec![9.0, 9.1, 9.2], ..Default::default() });
         assert_eq!(check_ours(&c, &exp, spec, &tasks, &lose).outcome, "does not hold");
         // The paper's printed means: a tie in a column is not "best".
-        let pv = |reg: &str, task: &str, mean: f64| PaperValue { table: "t".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), mean, std: None };
+        let pv = |reg: &str, task: &str, mean: f64| PaperValue {
+            table: "t".into(),
+            task: task.into(),
+            algorithm: "sac".into(),
+            regulariser: reg.into(),
+            mean,
+            std: None,
+        };
         let paper = [pv("grad_caps", "wave_square", -14.3), pv("vanilla", "wave_square", -14.3), pv("caps", "wave_square", -18.6)];
         let refs: Vec<&PaperValue> = paper.iter().collect();
         assert_eq!(check_paper(&c, spec, &tasks, &refs).outcome, "does not hold");

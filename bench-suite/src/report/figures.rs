@@ -163,18 +163,22 @@ where
     for (i, task) in tasks.iter().enumerate() {
         for (j, reg) in regs.iter().enumerate() {
             let area = &panels[i * regs.len() + j];
-            let mut lambdas: Vec<f64> = runs.iter().filter(|r| r.spec.task == *task && r.spec.regulariser.kind() == *reg).filter_map(|r| r.spec.regulariser.lambda_t()).collect();
+            let mut lambdas: Vec<f64> =
+                runs.iter().filter(|r| r.spec.task == *task && r.spec.regulariser.kind() == *reg).filter_map(|r| r.spec.regulariser.lambda_t()).collect();
             lambdas.sort_by(f64::total_cmp);
             lambdas.dedup();
             let traces: Vec<_> = lambdas
                 .iter()
-                .filter_map(|&l| trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg && r.spec.regulariser.lambda_t() == Some(l)).map(|t| (l, t)))
+                .filter_map(|&l| {
+                    trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg && r.spec.regulariser.lambda_t() == Some(l)).map(|t| (l, t))
+                })
                 .collect();
             if traces.is_empty() {
                 continue;
             }
             let n = traces.iter().map(|(_, t)| t.1.len()).max().unwrap_or(1) as f64;
-            let (lo, hi) = traces.iter().flat_map(|(_, t)| t.1.iter().chain(&t.2)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+            let (lo, hi) =
+                traces.iter().flat_map(|(_, t)| t.1.iter().chain(&t.2)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
             let depth = traces.len() as f64;
             let mut chart = ChartBuilder::on(area)
                 .caption(format!("{} — {}", super::task_label(task.name()), reg.paper_label()), ("sans-serif", 16))
@@ -264,7 +268,8 @@ where
         let references = runs.iter().find(|r| r.spec.task == *task).map(|r| wave_references(*task, &r.spec.task_params)).unwrap_or_default();
         let all = bands.iter().flat_map(|(_, v)| v.iter());
         let (xmax, lo, hi) = all.fold((1.0f64, f64::INFINITY, f64::NEG_INFINITY), |(x, lo, hi), p| (x.max(p.0), lo.min(p.2), hi.max(p.3)));
-        let (lo, hi) = references.iter().filter(|(_, v)| *v >= lo - (hi - lo) && *v <= hi + (hi - lo)).fold((lo, hi), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
+        let (lo, hi) =
+            references.iter().filter(|(_, v)| *v >= lo - (hi - lo) && *v <= hi + (hi - lo)).fold((lo, hi), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
         if !lo.is_finite() {
             continue;
         }

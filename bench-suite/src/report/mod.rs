@@ -5,8 +5,8 @@
 //! be remade at any time without rerunning anything.
 pub mod aggregate;
 pub mod claims;
-pub mod stats;
 pub mod figures;
+pub mod stats;
 pub mod table;
 
 use std::collections::{BTreeMap, HashMap};
@@ -199,7 +199,8 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
                     .find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l))
                     .and_then(|(k, a)| data.samples.get(*k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
             };
-            let columns: Vec<Vec<Cell>> = group.tasks.iter().map(|t| ranked_cells(&lambdas.iter().map(|&l| cell(t.value.name(), l)).collect::<Vec<_>>(), spec)).collect();
+            let columns: Vec<Vec<Cell>> =
+                group.tasks.iter().map(|t| ranked_cells(&lambdas.iter().map(|&l| cell(t.value.name(), l)).collect::<Vec<_>>(), spec)).collect();
             let rows = lambdas
                 .iter()
                 .enumerate()
@@ -229,7 +230,8 @@ fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(&'a str, &
 /// return (mean over every phase offset, so exact) and fluctuation, for the
 /// task constants of the group's runs.
 fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &TableData<'_>, paper_columns: bool) -> Vec<(String, Vec<Cell>)> {
-    let wave_tasks: Vec<envs::TaskId> = group.tasks.iter().map(|t| t.value).filter(|t| matches!(t, envs::TaskId::WaveSquare | envs::TaskId::WaveCosine)).collect();
+    let wave_tasks: Vec<envs::TaskId> =
+        group.tasks.iter().map(|t| t.value).filter(|t| matches!(t, envs::TaskId::WaveSquare | envs::TaskId::WaveCosine)).collect();
     if wave_tasks.len() != group.tasks.len() || matches!(spec.metric, Metric::Smoothness) {
         return Vec::new();
     }
@@ -242,7 +244,9 @@ fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &Tabl
                 let shape = if *task == envs::TaskId::WaveSquare { envs::WaveShape::Square } else { envs::WaveShape::Cosine };
                 let episodes = envs::WaveTracking::new(shape, params.clone()).reference_episodes(policy);
                 let value = match spec.metric {
-                    Metric::Fluctuation => crate::metrics::action_fluctuation(&episodes.iter().map(|e| e.0.iter().map(|a| vec![*a]).collect()).collect::<Vec<_>>()),
+                    Metric::Fluctuation => {
+                        crate::metrics::action_fluctuation(&episodes.iter().map(|e| e.0.iter().map(|a| vec![*a]).collect()).collect::<Vec<_>>())
+                    }
                     _ => crate::metrics::mean(&episodes.iter().map(|e| e.1).collect::<Vec<_>>()),
                 };
                 cells.push(Cell::plain(format_stat(value, None, spec.scale, spec.decimals)));
@@ -268,7 +272,8 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
             .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
             .and_then(|(k, a)| data.samples.get(k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
     };
-    let find_paper = |task: &str, alg: &str, reg: &str| paper.iter().find(|p| p.table == spec.name && p.task == task && p.algorithm == alg && p.regulariser == reg);
+    let find_paper =
+        |task: &str, alg: &str, reg: &str| paper.iter().find(|p| p.table == spec.name && p.task == task && p.algorithm == alg && p.regulariser == reg);
     let single_alg = groups.iter().all(|(_, g)| g.algorithms.len() == 1 && g.algorithms == first.algorithms);
     let several_groups = groups.len() > 1;
     let mut sections = Vec::new();
@@ -302,7 +307,11 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
         }
         let refs = reference_rows(group_name, group, spec, data, paper_columns);
         if !refs.is_empty() {
-            let refs = if several_groups { refs.into_iter().map(|(l, c)| (format!("{}: {l}", group.label.as_deref().unwrap_or(group_name)), c)).collect() } else { refs };
+            let refs = if several_groups {
+                refs.into_iter().map(|(l, c)| (format!("{}: {l}", group.label.as_deref().unwrap_or(group_name)), c)).collect()
+            } else {
+                refs
+            };
             sections.push(refs);
         }
     }
@@ -312,14 +321,22 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
         caption: spec.caption.clone(),
         label: format!("tab:{}", spec.name),
         row_header: if single_alg { "Method".into() } else { "Algorithm".into() },
-        groups: first.tasks.iter().map(|t| &t.value).map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.name())), columns: sub_columns.clone() }).collect(),
+        groups: first
+            .tasks
+            .iter()
+            .map(|t| &t.value)
+            .map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.name())), columns: sub_columns.clone() })
+            .collect(),
         sections,
     }
 }
 
 /// The regulariser pairs whose probability of improvement a table reports.
-const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] =
-    [(RegulariserKind::GradCaps, RegulariserKind::Caps), (RegulariserKind::GradCaps, RegulariserKind::Vanilla), (RegulariserKind::Caps, RegulariserKind::Vanilla)];
+const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] = [
+    (RegulariserKind::GradCaps, RegulariserKind::Caps),
+    (RegulariserKind::GradCaps, RegulariserKind::Vanilla),
+    (RegulariserKind::Caps, RegulariserKind::Vanilla),
+];
 
 /// rliable's probability of improvement for the table's metric, per task and
 /// over all the table's tasks, with 95 % stratified-bootstrap intervals.
@@ -338,7 +355,11 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
             .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| sign * v).collect())
     };
     // With a single seed on either side the interval is a point: never bold.
-    let cell = |e: stats::Estimate, seeds: usize| Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: seeds >= 2 && (e.low > 0.5 || e.high < 0.5), tied: false };
+    let cell = |e: stats::Estimate, seeds: usize| Cell {
+        text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high),
+        bold: seeds >= 2 && (e.low > 0.5 || e.high < 0.5),
+        tied: false,
+    };
     let mut sections = Vec::new();
     for (group_name, group) in &groups {
         for alg in &group.algorithms {
@@ -347,11 +368,15 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 if !group.regularisers.contains(&x) || !group.regularisers.contains(&y) {
                     continue;
                 }
-                let per_task: Vec<Option<(Vec<f64>, Vec<f64>)>> = tasks.iter().map(|t| Some((values(group_name, t, alg.name(), x)?, values(group_name, t, alg.name(), y)?))).collect();
+                let per_task: Vec<Option<(Vec<f64>, Vec<f64>)>> =
+                    tasks.iter().map(|t| Some((values(group_name, t, alg.name(), x)?, values(group_name, t, alg.name(), y)?))).collect();
                 let mut cells: Vec<Cell> = per_task
                     .iter()
                     .map(|p| match p {
-                        Some((xs, ys)) => cell(stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement), xs.len().min(ys.len())),
+                        Some((xs, ys)) => cell(
+                            stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement),
+                            xs.len().min(ys.len()),
+                        ),
                         None => Cell::plain("–"),
                     })
                     .collect();
@@ -409,7 +434,9 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
                 .map(|t| {
                     data.samples
                         .iter()
-                        .find(|(k, _)| k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == alg.name() && k.regulariser == reg.name())
+                        .find(|(k, _)| {
+                            k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == alg.name() && k.regulariser == reg.name()
+                        })
                         .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| v * scale).collect())
                 })
                 .collect();
@@ -423,7 +450,11 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
         return None;
     }
     Some(Table {
-        caption: format!("{}: aggregates over {} tasks of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)", metric_name(spec.metric), tasks.len()),
+        caption: format!(
+            "{}: aggregates over {} tasks of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)",
+            metric_name(spec.metric),
+            tasks.len()
+        ),
         label: format!("tab:{}_aggregate", spec.name),
         row_header: "Method".into(),
         groups: vec![ColumnGroup { title: "IQM".into(), columns: vec!["ours".into()] }, ColumnGroup { title: "mean".into(), columns: vec!["ours".into()] }],
@@ -566,10 +597,26 @@ mod tests {
         let mut aggs = HashMap::new();
         let mut samples = HashMap::new();
         for (reg, l, v) in [("caps", "0.5", [-7.0, -7.2]), ("caps", "2", [-9.0, -9.2]), ("grad_caps", "0.5", [-8.0, -7.0]), ("grad_caps", "2", [-7.5, -7.3])] {
-            let key = Key { experiment: "e".into(), group: "abl".into(), task: "wave_cosine".into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: l.into() };
+            let key = Key {
+                experiment: "e".into(),
+                group: "abl".into(),
+                task: "wave_cosine".into(),
+                algorithm: "sac".into(),
+                regulariser: reg.into(),
+                lambda_t: l.into(),
+            };
             let mean = (v[0] + v[1]) / 2.0;
             let stat = |mean, std| Stat { mean, std, n: 2 };
-            aggs.insert(key.clone(), Aggregate { score: stat(mean, (v[0] - mean).abs()), fluctuation: stat(0.0, 0.0), smoothness: stat(0.0, 0.0), score_on_fresh_seeds: stat(0.0, 0.0), final_score: stat(0.0, 0.0) });
+            aggs.insert(
+                key.clone(),
+                Aggregate {
+                    score: stat(mean, (v[0] - mean).abs()),
+                    fluctuation: stat(0.0, 0.0),
+                    smoothness: stat(0.0, 0.0),
+                    score_on_fresh_seeds: stat(0.0, 0.0),
+                    final_score: stat(0.0, 0.0),
+                },
+            );
             samples.insert(key, Samples { seeds: vec![0, 1], score: v.to_vec(), fluctuation: vec![0.0; 2], smoothness: vec![0.0; 2], ..Default::default() });
         }
         let spec = &exp.file.tables[0];

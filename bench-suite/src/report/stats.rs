@@ -54,7 +54,22 @@ pub fn probability_of_improvement(x: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
         .iter()
         .zip(y)
         .map(|(xt, yt)| {
-            let s: f64 = xt.iter().map(|a| yt.iter().map(|b| if a > b { 1.0 } else if a == b { 0.5 } else { 0.0 }).sum::<f64>()).sum();
+            let s: f64 = xt
+                .iter()
+                .map(|a| {
+                    yt.iter()
+                        .map(|b| {
+                            if a > b {
+                                1.0
+                            } else if a == b {
+                                0.5
+                            } else {
+                                0.0
+                            }
+                        })
+                        .sum::<f64>()
+                })
+                .sum();
             s / (xt.len() * yt.len()) as f64
         })
         .collect();

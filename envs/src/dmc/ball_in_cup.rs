@@ -2,7 +2,7 @@
 //! string into the cup; reward 1 while the ball is inside it.
 use rand_pcg::Pcg64;
 
-use super::{uniform, DmcTask};
+use super::{DmcTask, uniform};
 use crate::physics::{JointAddr, Physics};
 
 /// The catch task.

@@ -3,9 +3,9 @@
 //! centre, with little control and angular velocity.
 use rand_pcg::Pcg64;
 
-use super::{randn, DmcTask};
+use super::{DmcTask, randn};
 use crate::physics::{JointAddr, Physics};
-use crate::rewards::{tolerance, Sigmoid, DEFAULT_VALUE_AT_MARGIN};
+use crate::rewards::{DEFAULT_VALUE_AT_MARGIN, Sigmoid, tolerance};
 
 /// The swing-up task; one pole.
 pub struct CartpoleSwingup {

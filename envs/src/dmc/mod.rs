@@ -79,7 +79,10 @@ pub fn n_sub_steps<T: DmcTask>(physics: &Physics) -> usize {
 /// `control.compute_n_steps`: the control timestep must be a whole number of physics steps.
 fn compute_n_steps(control_timestep: f64, physics_timestep: f64) -> usize {
     let ratio = control_timestep / physics_timestep;
-    assert!(control_timestep >= physics_timestep && (ratio - ratio.round()).abs() <= 1e-8, "control timestep {control_timestep} is not a multiple of {physics_timestep}");
+    assert!(
+        control_timestep >= physics_timestep && (ratio - ratio.round()).abs() <= 1e-8,
+        "control timestep {control_timestep} is not a multiple of {physics_timestep}"
+    );
     ratio.round() as usize
 }
 

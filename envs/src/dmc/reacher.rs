@@ -4,9 +4,9 @@ use std::collections::BTreeMap;
 
 use rand_pcg::Pcg64;
 
-use super::{randomize_limited_and_rotational_joints, uniform, DmcTask};
+use super::{DmcTask, randomize_limited_and_rotational_joints, uniform};
 use crate::physics::Physics;
-use crate::rewards::{tolerance, Sigmoid, DEFAULT_VALUE_AT_MARGIN};
+use crate::rewards::{DEFAULT_VALUE_AT_MARGIN, Sigmoid, tolerance};
 
 /// `_BIG_TARGET`, the easy variant's target radius.
 const BIG_TARGET: f64 = 0.05;

@@ -2,9 +2,9 @@
 //! biped rewarded for standing tall, upright, and running forward.
 use rand_pcg::Pcg64;
 
-use super::{randomize_limited_and_rotational_joints, DmcTask};
+use super::{DmcTask, randomize_limited_and_rotational_joints};
 use crate::physics::Physics;
-use crate::rewards::{tolerance, Sigmoid, DEFAULT_VALUE_AT_MARGIN};
+use crate::rewards::{DEFAULT_VALUE_AT_MARGIN, Sigmoid, tolerance};
 
 const STAND_HEIGHT: f64 = 1.2;
 const RUN_SPEED: f64 = 8.0;

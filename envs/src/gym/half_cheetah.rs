@@ -3,7 +3,7 @@
 use rand::distr::{Distribution, Uniform};
 use rand_distr::StandardNormal;
 
-use super::{sum_of_squares, GymMujoco};
+use super::{GymMujoco, sum_of_squares};
 use crate::{BoxSpec, Env, EnvError, EnvState, Step};
 
 /// The model, under gymnasium's assets.
@@ -49,10 +49,14 @@ impl Env for HalfCheetah {
     /// `qpos = init + U(−0.1, 0.1)`, `qvel = init + 0.1·N(0, 1)`.
     fn reset(&mut self, seed: u64) -> Vec<f64> {
         let uniform = Uniform::new(-RESET_NOISE_SCALE, RESET_NOISE_SCALE).expect("valid range");
-        self.sim.reset_with_noise(seed, |rng| uniform.sample(rng), |rng| {
-            let z: f64 = StandardNormal.sample(rng);
-            RESET_NOISE_SCALE * z
-        });
+        self.sim.reset_with_noise(
+            seed,
+            |rng| uniform.sample(rng),
+            |rng| {
+                let z: f64 = StandardNormal.sample(rng);
+                RESET_NOISE_SCALE * z
+            },
+        );
         self.observation()
     }
 

@@ -6,7 +6,7 @@
 //! body but the world.
 use rand::distr::{Distribution, Uniform};
 
-use super::{sum_of_squares, GymMujoco};
+use super::{GymMujoco, sum_of_squares};
 use crate::{BoxSpec, Env, EnvError, EnvState, Step};
 
 /// The model, under gymnasium's assets.

@@ -17,8 +17,8 @@
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
-use crate::physics::Physics;
 use crate::EnvState;
+use crate::physics::Physics;
 
 pub mod half_cheetah;
 pub mod humanoid;
