@@ -110,6 +110,9 @@ enum Command {
         /// Folder of the paper's numbers.
         #[arg(long, default_value = "reports/paper")]
         paper: PathBuf,
+        /// Folder of published reference scores.
+        #[arg(long, default_value = "reports/reference")]
+        references: PathBuf,
     },
     /// rliable's interval estimates (mean, median, IQM, probability of improvement, performance
     /// profiles; stratified bootstrap, 95 % percentile intervals) of score matrices given as JSON:
@@ -414,13 +417,13 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             println!("{}: {} runs: {}", file.display(), states.len(), counts.join(", "));
             Ok(ExitCode::SUCCESS)
         }
-        Command::Report { profile, results, out, experiments, paper } => {
+        Command::Report { profile, results, out, experiments, paper, references } => {
             let out = out.unwrap_or_else(|| match &profile {
                 None => PathBuf::from("reports"),
                 Some(p) => PathBuf::from("reports").join(p),
             });
             let results = results.unwrap_or_else(|| if profile.is_none() { PathBuf::from("reports/results") } else { results_dir(&profile, None) });
-            let paths = report::ReportPaths { results, experiments, paper, out };
+            let paths = report::ReportPaths { results, experiments, paper, references, out };
             let summary = report::make_report(&paths).context("making the report")?;
             println!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
             Ok(ExitCode::SUCCESS)

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::references::Reference;
 use crate::config::{FigureKind, FigureSpec};
 use crate::regularisers::RegulariserKind;
 use crate::results::RunResult;
@@ -41,19 +43,20 @@ fn colour(reg: RegulariserKind) -> RGBColor {
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
-/// Draws `spec` from `runs` (the runs of its group); returns the files written.
-pub fn draw(spec: &FigureSpec, runs: &[&RunResult], dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+/// Draws `spec` from `runs` (the runs of its group), learning curves with the
+/// `published` points of their tasks and algorithms; returns the files written.
+pub fn draw(spec: &FigureSpec, runs: &[&RunResult], published: &[Reference<'_>], dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     let png = dir.join(format!("{}.png", spec.name));
     let svg = dir.join(format!("{}.svg", spec.name));
     let (w, h) = size(spec, runs);
     {
         let root = BitMapBackend::new(&png, (w, h)).into_drawing_area();
-        render(spec, runs, &root).map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
+        render(spec, runs, published, &root).map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
         root.present().map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
     }
     {
         let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
-        render(spec, runs, &root).map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
+        render(spec, runs, published, &root).map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
         root.present().map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
     }
     std::fs::metadata(&png).with_context(|| format!("{} was not written", png.display()))?;
@@ -84,7 +87,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
     }
 }
 
-fn render<DB: DrawingBackend>(spec: &FigureSpec, runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
+fn render<DB: DrawingBackend>(spec: &FigureSpec, runs: &[&RunResult], published: &[Reference<'_>], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -92,7 +95,7 @@ where
     match spec.kind {
         FigureKind::Tracking => tracking(runs, root),
         FigureKind::LambdaAblation => lambda_ablation(runs, root),
-        FigureKind::LearningCurves => learning_curves(runs, root),
+        FigureKind::LearningCurves => learning_curves(runs, published, root),
         FigureKind::PerformanceProfile => performance_profiles(runs, spec.normaliser, root),
     }
 }
@@ -285,9 +288,11 @@ fn wave_references(task: envs::TaskId, params: &envs::TaskParams) -> Vec<(&'stat
 
 /// Evaluation return against training steps: per method the mean over seeds
 /// with its 95 % bootstrap band (`report::stats`), one panel per task, and on
-/// the wave task its reference policies' returns as grey lines; the legend
-/// sits in a strip above the chart, clear of the curves.
-fn learning_curves<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
+/// the wave task its reference policies' returns as grey lines, published
+/// scores of the runs' algorithms within the steps drawn as black points with
+/// ± one standard deviation; the legend sits in a strip above the chart,
+/// clear of the curves.
+fn learning_curves<DB: DrawingBackend>(runs: &[&RunResult], published: &[Reference<'_>], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -322,6 +327,13 @@ where
         let references = runs.iter().find(|r| r.spec.task == *task).map(|r| wave_references(*task, &r.spec.task_params)).unwrap_or_default();
         let all = bands.iter().flat_map(|(_, v)| v.iter());
         let (xmax, lo, hi) = all.fold((1.0f64, f64::INFINITY, f64::NEG_INFINITY), |(x, lo, hi), p| (x.max(p.0), lo.min(p.2), hi.max(p.3)));
+        let algorithms: Vec<_> = runs.iter().filter(|r| r.spec.task == *task).map(|r| r.spec.algorithm.kind()).collect();
+        let points: Vec<&Reference<'_>> =
+            published.iter().filter(|r| r.point.task == *task && algorithms.contains(&r.point.algorithm) && r.point.step as f64 <= xmax).collect();
+        let (lo, hi) = points.iter().fold((lo, hi), |(lo, hi), r| {
+            let s = r.point.std.unwrap_or(0.0);
+            (lo.min(r.point.mean - s), hi.max(r.point.mean + s))
+        });
         let (lo, hi) =
             references.iter().filter(|(_, v)| *v >= lo - (hi - lo) && *v <= hi + (hi - lo)).fold((lo, hi), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
         if !lo.is_finite() {
@@ -346,6 +358,16 @@ where
         for (label, v) in references.iter().filter(|(_, v)| (lo - pad..=hi + pad).contains(v)) {
             chart.draw_series(LineSeries::new([(0.0, *v), (xmax, *v)], RGBColor(120, 120, 120).stroke_width(1)))?;
             chart.draw_series(std::iter::once(Text::new(format!("{label} {v:.2}"), (xmax * 0.02, *v), ("sans-serif", 12))))?;
+        }
+        for r in &points {
+            let (x, m, s) = (r.point.step as f64, r.point.mean, r.point.std.unwrap_or(0.0));
+            chart.draw_series(std::iter::once(PathElement::new(vec![(x, m - s), (x, m + s)], BLACK.stroke_width(2))))?;
+            chart.draw_series(std::iter::once(Circle::new((x, m), 4, BLACK.filled())))?;
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{} {}", r.source.label, r.point.mean),
+                (x, m),
+                TextStyle::from(("sans-serif", 12).into_font()).pos(Pos::new(HPos::Right, VPos::Bottom)),
+            )))?;
         }
         for (reg, pts) in &bands {
             let c = colour(*reg);

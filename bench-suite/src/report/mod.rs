@@ -6,6 +6,7 @@
 pub mod aggregate;
 pub mod claims;
 pub mod figures;
+pub mod references;
 pub mod stats;
 pub mod table;
 
@@ -91,6 +92,8 @@ pub struct ReportPaths {
     pub experiments: PathBuf,
     /// The paper's numbers.
     pub paper: PathBuf,
+    /// Published reference scores ([`references`]).
+    pub references: PathBuf,
     /// Output: `tables/`, `figures/` and `README.md` go here.
     pub out: PathBuf,
 }
@@ -565,6 +568,8 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let experiments = load_experiments(&paths.experiments)?;
     let paper_files = load_paper(&paths.paper)?;
     let paper: Vec<&PaperValue> = paper_files.iter().flat_map(|f| &f.values).collect();
+    let reference_files = references::load(&paths.references)?;
+    let published = references::all(&reference_files);
     let aggs = aggregate::aggregate(&runs)?;
     let samples = aggregate::samples(&runs);
     let all_runs: Vec<&RunResult> = runs.iter().collect();
@@ -623,13 +628,21 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             if group_runs.is_empty() {
                 continue;
             }
-            let written = figures::draw(fig, &group_runs, &figures_dir)?;
+            let written = figures::draw(fig, &group_runs, &published, &figures_dir)?;
             for w in &written {
                 summary.written.push(w.clone());
             }
             md += &format!("![{0}](figures/{0}.png)\n\n`figures/{0}.png`, `figures/{0}.svg`\n\n", fig.name);
             doc.figure(&fig.name, &format!("{} of group {}", figure_title(fig.kind), fig.group));
         }
+    }
+    if !published.is_empty() {
+        let comparisons = references::compare(&published, &all_runs);
+        let title = "Against published references";
+        md += &format!("## {title}\n\n");
+        doc.section(title, "Our Vanilla runs beside other papers' numbers for the same algorithm and task (reports/reference/).");
+        doc.table(&tables_dir, "published_references", &references::table(&comparisons), &mut md, &mut summary.written)?;
+        md += &references::markdown(&reference_files, &comparisons);
     }
     if !failures.is_empty() {
         md +=
