@@ -45,7 +45,7 @@ groups:
     seeds: [0, 1, 2, 3, 4]
   short_sac:
     label: "2 seeds"
-    only_in: [short]
+    only_in: [short, short_seed2]
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
@@ -64,6 +64,15 @@ profiles:
     groups: [short_sac, short_baselines]
     steps: 100000
     eval_every: 10000
+  # The third seed of the SAC rows, for when time allows (≈ 1.5 h on 2 cores):
+  # the short profile's settings, so its runs join the short tables when run
+  # into the short profile's folder:
+  #   bench-suite run experiments/dmcontrol.yaml --profile short_seed2 --results reports/results/short --jobs 2
+  short_seed2:
+    groups: [short_sac]
+    steps: 100000
+    eval_every: 10000
+    seeds: [2]
   # Every combination once, with 64×64 networks so that 10k steps take
   # seconds: enough for SAC to start swinging the cartpole up.
   smoke:

@@ -319,7 +319,8 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     p.seconds
                 );
             }
-            let total: f64 = planned.iter().map(|p| p.seconds).sum();
+            // Folded from +0.0: an empty sum of f64 is −0.0, which would print as "-0.00".
+            let total = planned.iter().map(|p| p.seconds).fold(0.0, |a, b| a + b);
             let longest = planned.iter().map(|p| p.seconds).fold(0.0, f64::max);
             let wall = (total / jobs.max(1) as f64).max(longest);
             let wall_text = if wall < 7200.0 { format!("{:.1} min", wall / 60.0) } else { format!("{:.1} h", wall / 3600.0) };

@@ -59,3 +59,26 @@ claims:
     table: dmc_short_reward
     kind: best
     regulariser: grad_caps
+  # The wave claims once more at five times the budget (the long profile).
+  - section: "§IV-A (long profile)"
+    sentence: "Grad-CAPS clearly outperforms the other two in terms of average rewards [at 100k steps]."
+    table: wave_100k_reward
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-A (long profile)"
+    sentence: "… CAPS … loss in policy expressiveness in both tests [lowest reward, at 100k steps] …"
+    table: wave_100k_reward
+    kind: worst
+    regulariser: caps
+  - section: "§IV-A (long profile)"
+    sentence: "… though the agent has the least action fluctuation [at 100k steps]."
+    table: wave_100k_fluctuation
+    kind: best
+    regulariser: caps
+  - section: "§IV-A (long profile)"
+    sentence: "In the cosine wave … zigzagging trajectory [Vanilla fluctuates more than Grad-CAPS, at 100k steps]."
+    table: wave_100k_fluctuation
+    tasks: [wave_cosine]
+    kind: better
+    regulariser: grad_caps
+    than: vanilla

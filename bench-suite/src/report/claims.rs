@@ -127,12 +127,14 @@ pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&
     if claim.kind == ClaimKind::LessSensitiveToLambda {
         return verdict("no numbers", vec!["the paper shows the ablation as a figure only".into()]);
     }
-    let mut algorithms: Vec<&str> = paper.iter().filter(|p| p.table == spec.name).map(|p| p.algorithm.as_str()).collect();
+    // A table at another budget than the paper's may name the paper's table it stands beside.
+    let table = spec.paper_table.as_deref().unwrap_or(&spec.name);
+    let mut algorithms: Vec<&str> = paper.iter().filter(|p| p.table == table).map(|p| p.algorithm.as_str()).collect();
     algorithms.sort();
     algorithms.dedup();
     for alg in algorithms {
         for task in tasks {
-            let column: Vec<&PaperValue> = paper.iter().copied().filter(|p| p.table == spec.name && p.algorithm == alg && &p.task == task).collect();
+            let column: Vec<&PaperValue> = paper.iter().copied().filter(|p| p.table == table && p.algorithm == alg && &p.task == task).collect();
             let Some(mine) = column.iter().find(|p| p.regulariser == reg) else { continue };
             let ok = match claim.kind {
                 ClaimKind::Better => match column.iter().find(|p| Some(&p.regulariser) == claim.than.as_ref()) {
@@ -380,6 +382,11 @@ mod tests {
         let paper = [pv("grad_caps", "wave_square", -14.3), pv("vanilla", "wave_square", -14.3), pv("caps", "wave_square", -18.6)];
         let refs: Vec<&PaperValue> = paper.iter().collect();
         assert_eq!(check_paper(&c, spec, &tasks, &refs).outcome, "does not hold");
+        // A table at another budget reads the paper's numbers of the table it names.
+        let other = TableSpec { name: "t_100k".into(), paper_table: Some("t".into()), ..spec.clone() };
+        assert_eq!(check_paper(&c, &other, &tasks, &refs).outcome, "does not hold");
+        let unnamed = TableSpec { name: "t_100k".into(), ..spec.clone() };
+        assert_eq!(check_paper(&c, &unnamed, &tasks, &refs).outcome, "no numbers");
     }
 
     #[test]
