@@ -203,6 +203,8 @@ tables:
 figures:
   - {name: wave_tracking, kind: tracking, group: main}
   - {name: wave_learning_curves, kind: learning_curves, group: main}
+  - {name: wave_100k_tracking, kind: tracking, group: main_100k}
+  - {name: wave_100k_learning_curves, kind: learning_curves, group: main_100k}
   - {name: wave_lambda_ablation, kind: lambda_ablation, group: lambda_ablation}
   - {name: wave_prediction_state_tracking, kind: tracking, group: main_prediction_state}
   - {name: wave_scale_0_1_tracking, kind: tracking, group: scale_amplitude_0_1}
