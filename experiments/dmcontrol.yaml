@@ -17,7 +17,7 @@
 # The short profile is what a 2-core machine can run (≈ 2.5 hours): the full
 # profile's networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k
 # steps, for the SAC rows of Tables I and II with 2 seeds (the `short_sac`
-# group) and one Vanilla seed of TD3, DDPG and D4PG on cartpole-swingup and
+# group; `short_seed2` adds a third) and one Vanilla seed of TD3, DDPG and D4PG on cartpole-swingup and
 # reacher-easy (`short_baselines`). At 100k steps the spread between seeds is
 # as large as the regularisers' effects the paper reports: read the intervals.
 experiment: dmcontrol
@@ -44,7 +44,7 @@ groups:
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
   short_sac:
-    label: "2 seeds"
+    label: "3 seeds"
     only_in: [short, short_seed2]
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac]
