@@ -14,7 +14,7 @@
 # it checks that everything runs, and SAC on cartpole-swingup must already
 # beat the zero action there (tests/learning.rs).
 #
-# The short profile is what a 2-core machine can run (≈ 2.5 hours): the full
+# The short profile is what a 2-core machine can run (`plan`: ≈ 2.8 hours): the full
 # profile's networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k
 # steps, for the SAC rows of Tables I and II with 2 seeds (the `short_sac`
 # group; `short_seed2` adds a third) and one Vanilla seed of TD3, DDPG and D4PG on cartpole-swingup and
@@ -64,7 +64,7 @@ profiles:
     groups: [short_sac, short_baselines]
     steps: 100000
     eval_every: 10000
-  # The third seed of the SAC rows, for when time allows (≈ 1.5 h on 2 cores):
+  # The third seed of the SAC rows, for when time allows (≈ 80 min on 2 cores):
   # the short profile's settings, so its runs join the short tables when run
   # into the short profile's folder:
   #   bench-suite run experiments/dmcontrol.yaml --profile short_seed2 --results reports/results/short --jobs 2
