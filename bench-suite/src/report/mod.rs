@@ -67,21 +67,30 @@ pub fn short_label(reg: &str) -> &str {
 
 /// Reads every `*.yaml` under `dir` but the claims as a [`PaperFile`].
 pub fn load_paper(dir: &Path) -> anyhow::Result<Vec<PaperFile>> {
-    let mut out = Vec::new();
+    Ok(read_yaml_files(dir, Some(CLAIMS_FILE))?.into_iter().map(|(_, f)| f).collect())
+}
+
+/// Every `*.yaml` file under `dir` but `skip`, in name order, parsed as `T`
+/// with its path; none if `dir` does not exist. Errors name the file (and
+/// serde-saphyr's line, column and field).
+pub(crate) fn read_yaml_files<T: serde::de::DeserializeOwned>(dir: &Path, skip: Option<&str>) -> anyhow::Result<Vec<(PathBuf, T)>> {
     if !dir.exists() {
-        return Ok(out);
+        return Ok(Vec::new());
     }
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)?
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "yaml") && p.file_name().is_some_and(|n| n != CLAIMS_FILE))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml") && p.file_name().is_none_or(|n| Some(n) != skip.map(std::ffi::OsStr::new)))
         .collect();
     paths.sort();
-    for p in paths {
-        let text = std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
-        let f: PaperFile = serde_saphyr::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-        out.push(f);
-    }
-    Ok(out)
+    paths
+        .into_iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
+            let f = serde_saphyr::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            Ok((p, f))
+        })
+        .collect()
 }
 
 /// Where a report reads from and writes to.

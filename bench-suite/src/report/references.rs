@@ -4,9 +4,8 @@
 //! runs' evaluation-curve point at the reference's step (mean over seeds),
 //! never the best of the curve.
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::Context;
 use serde::Deserialize;
 
 use crate::agents::AlgorithmKind;
@@ -84,20 +83,9 @@ pub struct Reference<'a> {
 
 /// Reads every `*.yaml` under `dir` (none if `dir` does not exist).
 pub fn load(dir: &Path) -> anyhow::Result<Vec<ReferenceFile>> {
-    if !dir.exists() {
-        return Ok(Vec::new());
-    }
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("reading {}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            let f: ReferenceFile = serde_saphyr::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    super::read_yaml_files::<ReferenceFile>(dir, None)?
+        .into_iter()
+        .map(|(p, f)| {
             for s in &f.sources {
                 for q in &s.points {
                     anyhow::ensure!(
@@ -185,6 +173,10 @@ pub fn compare<'a>(references: &[Reference<'a>], runs: &[&'a RunResult]) -> Vec<
     out
 }
 
+fn seeds_text(n: usize) -> String {
+    format!("{n} seed{}", if n == 1 { "" } else { "s" })
+}
+
 fn steps_label(step: u64) -> String {
     if step.is_multiple_of(1_000_000) { format!("{}M", step / 1_000_000) } else { format!("{}k", step / 1000) }
 }
@@ -210,7 +202,7 @@ pub fn table(comparisons: &[Comparison<'_>]) -> Table {
                 let (_, g) = c.group.expect("runs have a group");
                 (
                     format!("{:.1} [{:.1}, {:.1}]", e.point, e.low, e.high),
-                    format!("{g} ({} seed{})", c.ours.len(), if c.ours.len() == 1 { "" } else { "s" }),
+                    format!("{g} ({})", seeds_text(c.ours.len())),
                     format!("{:+.1}", e.point - p.mean),
                     Standing::of(e.point, p).text().to_string(),
                 )
@@ -241,15 +233,14 @@ pub fn markdown(files: &[ReferenceFile], comparisons: &[Comparison<'_>]) -> Stri
         let p = c.reference.point;
         let mean = stats::mean_estimate(&c.ours).point;
         let (_, g) = c.group.expect("runs have a group");
-        let n = c.ours.len();
         let how = match Standing::of(mean, p) {
             Standing::NoSpread => format!("{:+.1} from", mean - p.mean),
             s => format!("{} the range (± 2 std) of", s.text()),
         };
         by_task.entry(p.task).or_default().push(format!(
-            "our {} Vanilla ({g}, {n} seed{}) scores {mean:.1} at {} steps, {how} {} ({})",
+            "our {} Vanilla ({g}, {}) scores {mean:.1} at {} steps, {how} {} ({})",
             p.algorithm.paper_label(),
-            if n == 1 { "" } else { "s" },
+            seeds_text(c.ours.len()),
             steps_label(p.step),
             published_text(p),
             c.reference.source.label,
