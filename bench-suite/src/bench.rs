@@ -44,11 +44,27 @@ pub struct LearnerRow {
     pub pytorch: Option<f64>,
 }
 
+/// One matrix product of a learner's update, by the suite's kernel and by
+/// libtorch's (MKL's `sgemm`).
+#[derive(Debug, Clone)]
+pub struct GemmShape {
+    /// What the product is in the update.
+    pub label: &'static str,
+    /// `m × n × k`.
+    pub shape: (i64, i64, i64),
+    /// The suite's FLOP/s (best of 7).
+    pub ours: f64,
+    /// MKL's FLOP/s (best of 7).
+    pub mkl: f64,
+}
+
 /// A whole learner benchmark.
 #[derive(Debug, Clone)]
 pub struct LearnerReport {
-    /// Measured GEMM rate, FLOP/s.
+    /// Measured GEMM rate, FLOP/s: MKL's, the floor's yardstick.
     pub gemm_flops: f64,
+    /// The update's products on the suite's kernel against MKL's.
+    pub gemm_shapes: Vec<GemmShape>,
     /// Rows, SAC first.
     pub rows: Vec<LearnerRow>,
     /// SAC's time per update phase, seconds per update, with the phase's
@@ -146,6 +162,53 @@ fn shape_floor_seconds(spec: &RunSpec) -> f64 {
     let p = bench_suite::harness::update_passes(spec, ACT_DIM);
     let (actor, critic) = pass_seconds(spec);
     p.actor * actor + p.critic * critic
+}
+
+/// The products of an update (batch 256, 256×256 networks, the benchmark's
+/// observation and action sizes) on the suite's kernel and on MKL's, as
+/// `(label, m, n, k, trans_a, trans_b)` with `op(x)` stored transposed when
+/// its flag is set, as the passes store them.
+pub fn gemm_shapes() -> Vec<GemmShape> {
+    let (b, h, obs, act) = (256i64, 256i64, OBS_DIM as i64, ACT_DIM as i64);
+    let shapes = [
+        ("first layer forward x·Wᵀ", b, h, obs, false, true),
+        ("hidden layer forward x·Wᵀ", b, h, h, false, true),
+        ("actor head forward x·Wᵀ", b, 2 * act, h, false, true),
+        ("hidden weight gradient δᵀ·x", h, h, b, true, false),
+        ("first-layer weight gradient δᵀ·x", h, obs, b, true, false),
+        ("hidden backward δ·W", b, h, h, false, false),
+        ("head backward δ·W", b, h, 2 * act, false, false),
+    ];
+    let mut rng = run_rng(0, 4);
+    shapes
+        .into_iter()
+        .map(|(label, m, n, k, ta, tb)| {
+            let mut stored = |rows: i64, cols: i64, t: bool| {
+                let shape = if t { [cols, rows] } else { [rows, cols] };
+                bench_suite::nn::standard_normal(&shape, &mut rng, Device::Cpu)
+            };
+            let (a, bm) = (stored(m, k, ta), stored(k, n, tb));
+            let out = Tensor::zeros([m, n], (Kind::Float, Device::Cpu));
+            let (a_op, b_op) = (if ta { a.tr() } else { a.shallow_clone() }, if tb { bm.tr() } else { bm.shallow_clone() });
+            let reps = (2e9 / (2 * m * n * k) as f64).clamp(50.0, 20_000.0) as usize;
+            let best = |f: &dyn Fn()| {
+                (0..7)
+                    .map(|_| {
+                        let t = Instant::now();
+                        for _ in 0..reps {
+                            f();
+                        }
+                        reps as f64 * 2.0 * (m * n * k) as f64 / t.elapsed().as_secs_f64()
+                    })
+                    .fold(0.0, f64::max)
+            };
+            let ours = best(&|| bench_suite::nn::matmul_into(&a, ta, &bm, tb, &out));
+            let mkl = best(&|| {
+                let _ = a_op.matmul_out(&out, &b_op);
+            });
+            GemmShape { label, shape: (m, n, k), ours, mkl }
+        })
+        .collect()
 }
 
 /// FLOP/s of a 256×256×256 single-precision matmul on this thread (best of 7).
@@ -272,7 +335,7 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
         regularised_row("SAC+CAPS", sac_caps_rate, AlgorithmConfig::Sac(SacConfig::default()), caps, None),
         regularised_row("SAC+Grad-CAPS", sac_grad_caps_rate, AlgorithmConfig::Sac(SacConfig::default()), grad_caps, None),
     ];
-    Ok(LearnerReport { gemm_flops: gemm, rows, sac_phases, pytorch_sac_frozen: py("sac_frozen_critics"), pytorch_note: note })
+    Ok(LearnerReport { gemm_flops: gemm, gemm_shapes: gemm_shapes(), rows, sac_phases, pytorch_sac_frozen: py("sac_frozen_critics"), pytorch_note: note })
 }
 
 impl LearnerReport {
@@ -330,6 +393,19 @@ impl std::fmt::Display for LearnerReport {
         }
         if let Some(n) = &self.pytorch_note {
             writeln!(f, "PyTorch reference: {n}")?;
+        }
+        writeln!(f, "matrix products of an update, the suite's fixed-order kernel ({}) against MKL's sgemm:", bench_suite::nn::isa::level().name())?;
+        for g in &self.gemm_shapes {
+            let (m, n, k) = g.shape;
+            writeln!(
+                f,
+                "  {:<34} {:>12} {:>7.1} GFLOP/s  MKL {:>7.1}  ours/MKL {:.2}",
+                g.label,
+                format!("{m}x{n}x{k}"),
+                g.ours / 1e9,
+                g.mkl / 1e9,
+                g.ours / g.mkl
+            )?;
         }
         let total: f64 = self.sac_phases.iter().map(|(_, t, _)| t).sum();
         writeln!(f, "SAC update, time by phase ({:.2} ms per update; floor: its GEMMs at their shapes' rates):", total * 1e3)?;

@@ -16,6 +16,7 @@ use rayon::prelude::*;
 
 use crate::agents::AlgorithmConfig;
 use crate::config::RunSpec;
+use crate::nn::isa::Fingerprint;
 use crate::results::{self, RunTiming};
 use crate::runner;
 
@@ -279,7 +280,7 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar) -> Outcome
         .and_then(|r| r.map_err(|e| format!("{e:#}")))
         .and_then(|result| {
             let wall = start.elapsed().as_secs_f64();
-            let timing = RunTiming { wall_seconds: wall, steps_per_second: spec.steps as f64 / wall.max(1e-9) };
+            let timing = RunTiming { wall_seconds: wall, steps_per_second: spec.steps as f64 / wall.max(1e-9), machine: Some(Fingerprint::here()) };
             results::save(results_dir, &result, &timing).map_err(|e| format!("{e:#}"))
         });
     match outcome {

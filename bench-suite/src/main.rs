@@ -243,6 +243,8 @@ enum BenchCommand {
         #[arg(long, default_value = "scripts/train_bench.py")]
         script: PathBuf,
     },
+    /// The matrix products of a learner's update: the suite's fixed-order kernel against MKL's sgemm.
+    Gemm,
     /// Wall time of one sweep with `--jobs 1` and with `--jobs N`, and their ratio.
     Sweep {
         /// Experiment file (YAML).
@@ -281,6 +283,11 @@ fn results_dir(profile: &Option<String>, explicit: Option<PathBuf>) -> PathBuf {
 }
 
 fn main() -> ExitCode {
+    // Before any thread exists and before libtorch runs: its CPU kernels on
+    // one instruction set (see `nn::isa`), so that results do not depend on
+    // the CPU's vector width.
+    // SAFETY: the first statement of `main`, single-threaded.
+    unsafe { bench_suite::nn::isa::pin_libtorch() };
     // MuJoCo's log goes through `log` (envs installs the hook); its warnings at
     // model load are deprecation notes about the references' own MJCF, repeated
     // for every environment built. Physics trouble reaches `info` instead.
@@ -289,6 +296,10 @@ fn main() -> ExitCode {
         .with_writer(std::io::stderr)
         .with_target(false)
         .init();
+    if let Err(e) = bench_suite::nn::isa::Level::from_env() {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
     match real_main(Cli::parse()) {
         Ok(code) => code,
         Err(e) => {
@@ -528,6 +539,22 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Command::Bench { what: BenchCommand::Train { steps, learning_starts, repeats, python, script } } => {
             print!("{}", bench::train(steps, learning_starts, repeats, &python, &script)?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Gemm } => {
+            bench_suite::nn::use_one_compute_thread();
+            println!("matrix products, the suite's fixed-order kernel ({}) against MKL's sgemm:", bench_suite::nn::isa::level().name());
+            for g in bench::gemm_shapes() {
+                let (m, n, k) = g.shape;
+                println!(
+                    "  {:<34} {:>12} {:>7.1} GFLOP/s  MKL {:>7.1}  ours/MKL {:.2}",
+                    g.label,
+                    format!("{m}x{n}x{k}"),
+                    g.ours / 1e9,
+                    g.mkl / 1e9,
+                    g.ours / g.mkl
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Sweep { file, profile, jobs, repeats } } => {

@@ -20,6 +20,9 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 use tch::{Kind, Tensor};
 
+// Not libtorch's `tanh`, whose bits depend on the CPU (see `nn::tanh`).
+use crate::nn::tanh;
+
 /// Which regulariser a run uses, by the names the YAML uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -236,7 +239,7 @@ impl GradCapsLoss<'_> {
         let change = &delta_a_t - &delta_a_next;
         let displacement = a_next - a_prev; // δ_t = Δa_{t+1} + Δa_t
         if c.reduction == Reduction::Asap {
-            let weight = (displacement + c.epsilon).reciprocal().square().tanh().detach();
+            let weight = tanh(&(displacement + c.epsilon).reciprocal().square()).detach();
             return (change.square() * weight * 0.5).mean_dim(-1, false, change.kind());
         }
         // δ_t + ε·sgn(δ_t): |δ_t + ε·sgn(δ_t)| ≥ ε, so 1/(…) stays finite.
@@ -246,13 +249,13 @@ impl GradCapsLoss<'_> {
         match (c.reduction, c.normalisation) {
             (Reduction::Norm, Normalisation::None) => vector_norm(&change),
             (Reduction::Norm, Normalisation::Divide) => vector_norm(&(&change / maybe_detach(shifted))),
-            (Reduction::Norm, Normalisation::Tanh) => vector_norm(&change) * maybe_detach(vector_norm(&shifted.reciprocal()).tanh()),
+            (Reduction::Norm, Normalisation::Tanh) => vector_norm(&change) * maybe_detach(tanh(&vector_norm(&shifted.reciprocal()))),
             (Reduction::SquaredElementwise | Reduction::Asap, n) => {
                 let sq = change.square();
                 let weighted = match n {
                     Normalisation::None => sq,
                     Normalisation::Divide => sq * maybe_detach(shifted.square().reciprocal()),
-                    Normalisation::Tanh => sq * maybe_detach(shifted.abs().reciprocal().tanh()),
+                    Normalisation::Tanh => sq * maybe_detach(tanh(&shifted.abs().reciprocal())),
                 };
                 weighted.mean_dim(-1, false, change.kind())
             }

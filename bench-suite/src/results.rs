@@ -17,6 +17,7 @@ use anyhow::Context;
 use serde::{Deserialize, Serialize};
 
 use crate::config::RunSpec;
+use crate::nn::isa::Fingerprint;
 
 /// Version of the result-file layout.
 pub const RESULT_FORMAT: u32 = 1;
@@ -110,6 +111,10 @@ pub struct RunTiming {
     pub wall_seconds: f64,
     /// Environment steps per second, updates included.
     pub steps_per_second: f64,
+    /// The CPU, instruction sets and library versions the run used (absent
+    /// in sidecars written before they were recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub machine: Option<Fingerprint>,
 }
 
 /// The result file of `spec` under `results`.

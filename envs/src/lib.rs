@@ -33,6 +33,7 @@ pub mod wave;
 
 use serde::{Deserialize, Serialize};
 
+pub use physics::mujoco_version;
 pub use wave::{ReferencePolicy, WaveParams, WaveShape, WaveState, WaveTracking};
 
 /// A box-shaped space: one closed interval per dimension.

@@ -9,6 +9,11 @@ use mujoco_rs::prelude::{MjData, MjModel, MjtDisableBit, MjtIntegrator, MjtObjBa
 
 use crate::EnvError;
 
+/// The version of the MuJoCo library loaded (`3.17.0`), for a run's fingerprint.
+pub fn mujoco_version() -> &'static str {
+    mujoco_rs::mujoco_version()
+}
+
 /// Where the MJCF assets live: `$GRADCAPS_ASSETS` at run time, else the
 /// folder baked in at build time by `.cargo/config.toml` (`.deps/assets`).
 pub fn assets_dir() -> Option<PathBuf> {

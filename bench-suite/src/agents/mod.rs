@@ -392,9 +392,12 @@ pub struct ActorCopy {
 impl ActorCopy {
     /// A copy with the architecture and values of `p`.
     pub fn new(p: &ActorParams) -> Self {
-        let vs = nn::VarStore::new(Device::Cpu);
+        let mut vs = nn::VarStore::new(Device::Cpu);
         // The initial values are overwritten by `load` at once.
         let actor = DeterministicActor::new(&vs.root(), p.obs_dim, &p.hidden, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
+        // Frozen, as the learner's networks are: no gradient is recorded, so
+        // acting takes the suite's own kernels (`Mlp::forward`).
+        vs.freeze();
         let mut copy = Self { vs, actor, exploring: NoisyActor::new(p.exploration.clone(), &p.low, &p.high) };
         copy.load(p);
         copy

@@ -40,3 +40,38 @@ pub(crate) fn load_flat(vs: &tch::nn::VarStore, values: &Tensor) -> Vec<Tensor> 
     });
     vars.into_iter().map(|(_, v)| v).collect()
 }
+
+/// `tanh x`, differentiable, as `e/(e + 2)` with `e = expm1(2x)` and `x`
+/// clamped to ±10 first (where `tanh` is ±1 in `f32`).
+///
+/// Why not libtorch's `tanh`: on the CPU it calls MKL's vector maths
+/// library, which picks its arithmetic by the CPU's instruction set and
+/// vendor (as its `exp`, `log` and `sqrt` do), so the same input gives other
+/// bits on another machine. `expm1`, the clamp and the division are
+/// libtorch's own kernels, fixed by its pinned instruction set
+/// ([`super::isa::pin_libtorch`]).
+pub fn tanh(x: &Tensor) -> Tensor {
+    let e = (x.clamp(-10.0, 10.0) * 2.0).expm1();
+    &e / (&e + 2.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use tch::{Device, Kind, Tensor};
+
+    #[test]
+    fn tanh_is_tanh_and_differentiates_like_it() {
+        let xs: Vec<f32> = (-1200..=1200).map(|i| i as f32 * 0.01).collect();
+        let x = Tensor::from_slice(&xs).set_requires_grad(true);
+        let y = super::tanh(&x);
+        y.sum(Kind::Float).backward();
+        let (y, g) = (Vec::<f32>::try_from(&y).unwrap(), Vec::<f32>::try_from(x.grad()).unwrap());
+        for ((x, y), g) in xs.iter().zip(&y).zip(&g) {
+            let (want, dwant) = ((*x as f64).tanh(), 1.0 - (*x as f64).tanh().powi(2));
+            assert!((*y as f64 - want).abs() <= 2.0 * f32::EPSILON as f64 * want.abs().max(1e-3), "tanh({x}) = {y}, want {want}");
+            assert!((*g as f64 - dwant).abs() < 1e-6, "tanh'({x}) = {g}, want {dwant}");
+        }
+        let zero = super::tanh(&Tensor::zeros([1], (Kind::Float, Device::Cpu)));
+        assert_eq!(f32::try_from(zero).unwrap(), 0.0);
+    }
+}

@@ -45,9 +45,23 @@ impl Mlp {
         Self { layers }
     }
 
-    /// The forward pass, allocating its outputs (acting, tests).
+    /// The forward pass, allocating its outputs (acting, tests). Where no
+    /// gradient is recorded it runs the layer operations of the taped pass
+    /// (on the CPU, the suite's own matrix product, not MKL's); where autograd
+    /// records it (the tests' references), libtorch's modules.
     pub fn forward(&self, x: &Tensor) -> Tensor {
         let last = self.layers.len() - 1;
+        let recorded = x.requires_grad() || self.layers.iter().any(|l| l.ws.requires_grad());
+        if !recorded {
+            let batch = x.size()[0];
+            let mut h = ops::as_input(x);
+            for (i, l) in self.layers.iter().enumerate() {
+                let out = Tensor::empty([batch, l.ws.size()[0]], (Kind::Float, x.device()));
+                ops::linear(&h, l, i < last, &out);
+                h = out;
+            }
+            return h;
+        }
         let mut h = x.shallow_clone();
         for (i, l) in self.layers.iter().enumerate() {
             h = h.apply(l);
@@ -206,8 +220,8 @@ fn reuse(slot: &mut Tensor, shape: [i64; 2], like: &Tensor) -> Tensor {
 }
 
 /// The layer operations the passes are written in, each in its two forms:
-/// on `f32` CPU tensors through [`kernels`] (BLAS and vectorised loops on
-/// the tensors' memory), elsewhere (CUDA) through libtorch's operators, with
+/// on `f32` CPU tensors through [`kernels`] (the suite's own matrix product
+/// and vectorised loops on the tensors' memory), elsewhere (CUDA) through libtorch's operators, with
 /// the same maths. The tests hold the two forms to each other.
 mod ops {
     use tch::{Kind, Tensor, nn};
@@ -223,7 +237,7 @@ mod ops {
     pub(super) fn linear(input: &Tensor, l: &nn::Linear, relu: bool, out: &Tensor) {
         let bias = l.bs.as_ref().expect("Mlp layers have biases");
         if kernels::applies(out) {
-            kernels::gemm(1.0, Mat::of(input), false, Mat::of(&l.ws), true, 0.0, Mat::of(out));
+            kernels::gemm(Mat::of(input), false, Mat::of(&l.ws), true, false, Mat::of(out));
             return kernels::add_bias(Mat::of(out), bias, relu);
         }
         let _ = bias.addmm_out(out, input, &l.ws.tr());
@@ -240,14 +254,14 @@ mod ops {
             return linear(out, head, false, q);
         }
         let (bias, head_bias) = (l.bs.as_ref().expect("Mlp layers have biases"), head.bs.as_ref().expect("Mlp layers have biases"));
-        kernels::gemm(1.0, Mat::of(input), false, Mat::of(&l.ws), true, 0.0, Mat::of(out));
+        kernels::gemm(Mat::of(input), false, Mat::of(&l.ws), true, false, Mat::of(out));
         kernels::add_bias_relu_then_head(Mat::of(out), bias, &head.ws, head_bias, Mat::of(q));
     }
 
     /// `gw ← δᵀ·input` (`gw += δᵀ·input` when `accumulate`).
     pub(super) fn weight_gradient(delta: &Tensor, input: &Tensor, gw: &Tensor, accumulate: bool) {
         if kernels::applies(delta) {
-            return kernels::gemm(1.0, Mat::of(delta), true, Mat::of(input), false, if accumulate { 1.0 } else { 0.0 }, Mat::of(gw));
+            return kernels::gemm(Mat::of(delta), true, Mat::of(input), false, accumulate, Mat::of(gw));
         }
         if accumulate {
             let _ = gw.shallow_clone().addmm_(&delta.tr(), input);
@@ -300,7 +314,7 @@ mod ops {
             let w = w.columns(from, w.cols - from);
             let sums = sums.map(|(gb, accumulate)| (Mat::slot(gb, 0, 1, gb.numel()), accumulate));
             return match h {
-                None => kernels::gemm(1.0, Mat::of(delta), false, w, false, 0.0, Mat::of(prev)),
+                None => kernels::gemm(Mat::of(delta), false, w, false, false, Mat::of(prev)),
                 // A rank-one δ·W (a scalar head) is written straight into the masked result.
                 Some(h) => kernels::backprop_relu(Mat::of(delta), w, Mat::of(h), rows.map(|r| r.rows), Mat::of(prev), sums),
             };

@@ -9,13 +9,20 @@
 //! - `squashed_gaussian` — SAC's policy ([`SquashedGaussianActor`]) and the
 //!   reductions SAC's update takes over its draws;
 //! - `tensors` — observations in, actions out, replay rows;
-//! - `kernels` (private) — the CPU path: BLAS calls and vectorised loops on
-//!   tensors' memory, behind the tensor forms above.
+//! - `isa` — which instruction set the CPU kernels run on ([`isa::level`]),
+//!   libtorch's kernels pinned to one ([`isa::pin_libtorch`]), and a run's
+//!   [`isa::Fingerprint`];
+//! - `kernels` (private) — the CPU path: the matrix product and vectorised
+//!   loops on tensors' memory, behind the tensor forms above, with the same
+//!   bits on every CPU.
 //!
 //! **Invariant:** nothing here draws from libtorch's process-wide generator.
 //! Weights are initialised from the run's own [`RunRng`], so runs sharing a
 //! process (threads of a sweep, tests) stay bit-for-bit deterministic.
+use tch::Tensor;
+
 mod autograd;
+pub mod isa;
 mod kernels;
 mod mlp;
 mod networks;
@@ -26,7 +33,7 @@ mod tensors;
 
 #[cfg(test)]
 pub(crate) use autograd::load_flat;
-pub use autograd::{grad, leaf, vjp};
+pub use autograd::{grad, leaf, tanh, vjp};
 /// Runs `f` on the libtorch operators' path (the one CUDA takes) on a CPU,
 /// so that tests can hold the CPU path to it.
 #[cfg(test)]
@@ -38,19 +45,26 @@ pub use rng::{RunRng, run_rng, standard_normal};
 pub use squashed_gaussian::{PolicyObjective, SquashedGaussianActor, SquashedSample, soft_bellman_target};
 pub use tensors::{first_row, obs_tensor, rows_tensor};
 
-/// Makes the calling thread run its tensor and BLAS work on one thread.
+/// Makes the calling thread run its tensor work on one thread.
 ///
 /// Call it first in every thread that touches tensors (sweep workers, actor
 /// threads, benchmarks). libtorch's `set_num_threads` is process-wide only
 /// in name: it sets OpenMP's thread count (a per-thread setting) and MKL's
-/// thread-local count for the calling thread. A thread that never calls it
-/// runs MKL's `sgemm_` — which [`kernels::gemm`] calls directly, bypassing
-/// ATen's lazy per-thread set-up — on as many threads as `OMP_NUM_THREADS`
-/// or the core count say, and a GEMM summed in another split gives other
-/// bits. One thread per run makes results independent of the machine and
-/// lets `--jobs N` use N cores.
+/// thread-local count for the calling thread; a reduction split over
+/// threads sums in another order and gives other bits. One thread per run
+/// makes results independent of the machine and lets `--jobs N` use N
+/// cores. (The suite's own kernels run on the calling thread only.)
 pub fn use_one_compute_thread() {
     tch::set_num_threads(1);
+}
+
+/// `out ← op(a)·op(b)` through the CPU learners' own matrix product (fixed
+/// arithmetic, the same bits on every CPU; see `kernels/gemm.rs`), where
+/// `op(x)` is `xᵀ` when its flag is set and `x` is stored as `op(x)`'s
+/// transpose then. All three are 2-D `f32` CPU tensors with contiguous rows;
+/// for benchmarks and for agents of one's own.
+pub fn matmul_into(a: &Tensor, trans_a: bool, b: &Tensor, trans_b: bool, out: &Tensor) {
+    kernels::gemm(kernels::Mat::of(a), trans_a, kernels::Mat::of(b), trans_b, false, kernels::Mat::of(out));
 }
 
 /// Helpers of the tests that hold hand-written passes to autograd.

@@ -72,7 +72,7 @@ impl DeterministicActor {
 
     /// The squashing head: `tanh(pre)` scaled to the bounds.
     pub fn head(&self, pre: &Tensor) -> Tensor {
-        self.bounds.apply(&pre.tanh())
+        self.bounds.apply(&super::autograd::tanh(pre))
     }
 
     /// The action for one observation, without gradient.

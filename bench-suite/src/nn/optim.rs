@@ -137,13 +137,17 @@ impl Adam {
             eps: self.eps as f32,
         };
         // The loop is bound by its square roots and divisions: built for the
-        // baseline x86-64 it runs them 4 wide, with AVX-512 16 wide.
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F, checked just above.
-            return unsafe { adam_loop_avx512(p, g, m, v, k, target) };
+        // baseline x86-64 it runs them 4 wide, with AVX2 8 and AVX-512 16
+        // wide, the same operations on every path.
+        match super::isa::level() {
+            // SAFETY: the CPU has the level's instructions (`isa::level`).
+            #[cfg(target_arch = "x86_64")]
+            super::isa::Level::Avx512 => unsafe { adam_loop_avx512(p, g, m, v, k, target) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            super::isa::Level::Avx2 => unsafe { adam_loop_avx2(p, g, m, v, k, target) },
+            _ => adam_loop(p, g, m, v, k, target),
         }
-        adam_loop(p, g, m, v, k, target);
     }
 }
 
@@ -179,6 +183,12 @@ fn adam_loop(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamCons
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn adam_loop_avx512(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants, target: Option<(&mut [f32], f32)>) {
+    adam_loop(p, g, m, v, k, target);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn adam_loop_avx2(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: AdamConstants, target: Option<(&mut [f32], f32)>) {
     adam_loop(p, g, m, v, k, target);
 }
 

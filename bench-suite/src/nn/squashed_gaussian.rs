@@ -80,7 +80,7 @@ impl SquashedGaussianActor {
     /// `(μ, ℓ = tanh(raw log σ))` from the network's output.
     fn split_output(&self, out: &Tensor) -> (Tensor, Tensor) {
         let parts = out.split(self.act_dim, -1);
-        (parts[0].shallow_clone(), parts[1].tanh())
+        (parts[0].shallow_clone(), super::autograd::tanh(&parts[1]))
     }
 
     /// `log σ = LOG_STD_MIN + (ℓ + 1)·k`.
@@ -91,7 +91,7 @@ impl SquashedGaussianActor {
     /// The deterministic action `tanh(μ)` in environment units.
     pub fn deterministic(&self, out: &Tensor) -> Tensor {
         let (mean, _) = self.split_output(out);
-        self.bounds.apply(&mean.tanh())
+        self.bounds.apply(&super::autograd::tanh(&mean))
     }
 
     /// A reparameterised sample and its log-probability:
@@ -104,6 +104,8 @@ impl SquashedGaussianActor {
         let log_std = Self::log_std(&log_std_unit);
         let std = log_std.exp();
         let eps = standard_normal(&mean.size(), rng, mean.device());
+        // libtorch's `tanh` on the tensor path (CUDA), as accurate near ±1 as
+        // the CPU loop's, where `log(1 − y²)` is sensitive.
         let y = (&mean + &std * &eps).tanh();
         let action = self.bounds.apply(&y);
         let log_normal = eps.square() * -0.5 - &log_std - 0.5 * (2.0 * std::f64::consts::PI).ln();

@@ -1,7 +1,6 @@
-//! The CPU learners' inner loops, on tensors' memory: matrix products
-//! straight through BLAS `sgemm` (the MKL that libtorch carries), and the
-//! elementwise passes beside them (bias, ReLU and its mask, bias gradients)
-//! as plain loops.
+//! The CPU learners' inner loops, on tensors' memory: the matrix product
+//! ([`gemm`], in `gemm.rs`) and the elementwise passes beside it (bias, ReLU
+//! and its mask, bias gradients) as plain loops.
 //!
 //! Why: a learner's update is a few dozen small GEMMs, and going through
 //! libtorch's operators costs each product and each elementwise pass a
@@ -11,6 +10,12 @@
 //! on the CPU and libtorch's operators otherwise (CUDA), with the same maths;
 //! the tests hold the two paths to each other.
 //!
+//! Every loop here has one order of arithmetic whatever the instruction set
+//! it is compiled for ([`crate::nn::isa::level`]): elementwise passes are
+//! independent per element, sums run over rows in row order with a vector
+//! across columns, and Rust never fuses or reorders floating-point
+//! operations on its own. So each path gives the same bits on every CPU.
+//!
 //! **Invariant:** a [`Mat`] is a view without a lifetime, so the module is
 //! private to `nn`: every `Mat` is made from a tensor that outlives the
 //! call it is passed to.
@@ -18,25 +23,11 @@ use std::cell::Cell;
 
 use tch::{Device, Kind, Tensor};
 
-unsafe extern "C" {
-    /// Fortran BLAS single-precision GEMM, column-major:
-    /// `C ← α·op(A)·op(B) + β·C`. libtorch_cpu exports MKL's.
-    fn sgemm_(
-        transa: *const u8,
-        transb: *const u8,
-        m: *const i32,
-        n: *const i32,
-        k: *const i32,
-        alpha: *const f32,
-        a: *const f32,
-        lda: *const i32,
-        b: *const f32,
-        ldb: *const i32,
-        beta: *const f32,
-        c: *mut f32,
-        ldc: *const i32,
-    );
-}
+use crate::nn::isa::{self, Level};
+
+mod gemm;
+
+pub use gemm::gemm;
 
 thread_local! {
     static TENSOR_OPS_ONLY: Cell<bool> = const { Cell::new(false) };
@@ -83,6 +74,10 @@ impl Mat {
     pub fn of(t: &Tensor) -> Mat {
         let (size, stride) = (t.size(), t.stride());
         assert!(size.len() == 2 && t.kind() == Kind::Float && t.device() == Device::Cpu, "a 2-D f32 CPU tensor, got {size:?} {:?}", t.kind());
+        if size[0] == 0 || size[1] == 0 {
+            // No element to address: any strides will do.
+            return Mat { ptr: t.data_ptr() as *mut f32, rows: size[0] as usize, cols: size[1] as usize, ld: size[1] as usize };
+        }
         assert!(stride[1] == 1 || size[1] == 1, "columns must be contiguous: strides {stride:?}");
         assert!(stride[0] >= size[1] || size[0] <= 1, "rows must not overlap: strides {stride:?}");
         Mat { ptr: t.data_ptr() as *mut f32, rows: size[0] as usize, cols: size[1] as usize, ld: stride[0].max(size[1]) as usize }
@@ -122,29 +117,10 @@ impl Mat {
     }
 }
 
-/// `c ← α·op(a)·op(b) + β·c`, row-major; `op(x)` is `xᵀ` when its flag is set.
-pub fn gemm(alpha: f32, a: Mat, trans_a: bool, b: Mat, trans_b: bool, beta: f32, c: Mat) {
-    let (m, k) = if trans_a { (a.cols, a.rows) } else { (a.rows, a.cols) };
-    let (kb, n) = if trans_b { (b.cols, b.rows) } else { (b.rows, b.cols) };
-    assert!(k == kb && c.rows == m && c.cols == n, "gemm shapes: {m}×{k} · {kb}×{n} → {}×{}", c.rows, c.cols);
-    if m == 0 || n == 0 {
-        return;
-    }
-    // Row-major C = op(A)·op(B) is column-major Cᵀ = op(B)ᵀ·op(A)ᵀ, and a
-    // row-major matrix read column-major is its transpose: so B goes first,
-    // each operand transposed exactly when its row-major op says so.
-    let flag = |t: bool| if t { b'T' } else { b'N' };
-    let (ta, tb) = (flag(trans_a), flag(trans_b));
-    let dims = [n as i32, m as i32, k as i32, b.ld as i32, a.ld as i32, c.ld as i32];
-    // SAFETY: the shapes and leading dimensions describe memory inside the
-    // three tensors (checked above and in `Mat`); BLAS reads a and b and
-    // writes only c's m×n block.
-    unsafe { sgemm_(&tb, &ta, &dims[0], &dims[1], &dims[2], &alpha, b.ptr, &dims[3], a.ptr, &dims[4], &beta, c.ptr, &dims[5]) }
-}
-
-/// Defines `fn $name` to run its body compiled for AVX-512 when the CPU has
-/// it and for the baseline otherwise: the loops below are bound by how many
-/// floats an instruction moves while their data sits in cache.
+/// Defines `fn $name` to run its body compiled for the instruction set of
+/// [`isa::level`]: AVX-512, AVX2 with FMA, or the baseline. The loops below
+/// are bound by how many floats an instruction moves while their data sits
+/// in cache; the arithmetic is the same on every path.
 macro_rules! multiversioned {
     ($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $body:block) => {
         $(#[$m])*
@@ -157,11 +133,19 @@ macro_rules! multiversioned {
                 body($($a),*)
             }
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F, checked just above.
-                return unsafe { avx512($($a),*) };
+            #[target_feature(enable = "avx2,fma")]
+            fn avx2($($a: $t),*) {
+                body($($a),*)
             }
-            body($($a),*)
+            match $crate::nn::isa::level() {
+                // SAFETY: the level is one the CPU has (`isa::level`).
+                #[cfg(target_arch = "x86_64")]
+                $crate::nn::isa::Level::Avx512 => unsafe { avx512($($a),*) },
+                // SAFETY: as above.
+                #[cfg(target_arch = "x86_64")]
+                $crate::nn::isa::Level::Avx2 => unsafe { avx2($($a),*) },
+                _ => body($($a),*),
+            }
         }
     };
 }
@@ -263,15 +247,30 @@ pub fn add_bias_relu_then_head(x: Mat, bias: &Tensor, head_w: &Tensor, head_b: &
 /// build to the next (five times slower when it did not); the same
 /// arithmetic in the same order on both paths.
 fn bias_relu_dot_rows(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
-    assert!(b.len() == x.cols && w.len() == x.cols);
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
+    bias_relu_dot_rows_at(isa::level(), x, b, w, hb, q);
+}
+
+fn bias_relu_dot_rows_at(level: Level, x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
+    assert!(b.len() == x.cols && w.len() == x.cols && level <= Level::detected());
+    match level {
         // SAFETY: the CPU has AVX-512F, checked just above.
-        return unsafe { bias_relu_dot_rows_avx512(x, b, w, hb, q) };
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx512 => unsafe { bias_relu_dot_rows_avx512(x, b, w, hb, q) },
+        // SAFETY: the CPU has AVX2 and FMA, checked just above.
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx2 => unsafe { bias_relu_dot_rows_avx2(x, b, w, hb, q) },
+        _ => bias_relu_dot_rows_portable(x, b, w, hb, q),
     }
+}
+
+/// The portable loop compiled for AVX2: its sixteen lanes are two registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn bias_relu_dot_rows_avx2(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
     bias_relu_dot_rows_portable(x, b, w, hb, q);
 }
 
+#[inline(always)]
 fn bias_relu_dot_rows_portable(x: Mat, b: &[f32], w: &[f32], hb: f32, q: Mat) {
     for r in 0..x.rows {
         // SAFETY: rows in bounds; x and q are distinct tensors.
@@ -349,7 +348,7 @@ pub fn backprop_relu(delta: Mat, w: Mat, h: Mat, rows: Option<&[i64]>, prev: Mat
         out
     });
     if delta.cols != 1 {
-        gemm(1.0, delta, false, w, false, 0.0, prev);
+        gemm(delta, false, w, false, false, prev);
         return relu_mask(prev, h, rows, sums);
     }
     assert!(w.rows == 1);
@@ -454,27 +453,6 @@ mod tests {
         crate::nn::standard_normal(&shape, &mut crate::nn::run_rng(seed, 0), Device::Cpu)
     }
 
-    fn close(a: &Tensor, b: &Tensor) -> f64 {
-        f64::try_from((a - b).abs().max()).unwrap()
-    }
-
-    #[test]
-    fn gemm_matches_matmul_with_transposes_and_views() {
-        let o = (Kind::Float, Device::Cpu);
-        let a = randn([5, 7], 1);
-        let b = randn([7, 3], 2);
-        let c = randn([5, 3], 3);
-        let want = a.matmul(&b) * 2.0 + &c * 0.5;
-        gemm(2.0, Mat::of(&a), false, Mat::of(&b), false, 0.5, Mat::of(&c));
-        assert!(close(&c, &want) < 1e-5);
-        // aᵀ·bᵀ with a [7, 5] and b [3, 7], written into columns 1..6 of a wider matrix.
-        let (a, b) = (randn([7, 5], 4), randn([3, 7], 5));
-        let wide = Tensor::zeros([5, 8], o);
-        gemm(1.0, Mat::of(&a), true, Mat::of(&b), true, 0.0, Mat::of(&wide).columns(1, 3));
-        assert!(close(&wide.narrow(1, 1, 3), &a.tr().matmul(&b.tr())) < 1e-5);
-        assert_eq!(f64::try_from(wide.narrow(1, 4, 4).abs().sum(Kind::Float)).unwrap(), 0.0);
-    }
-
     /// Units in the last place between `a` and the correctly rounded `b`.
     fn ulps(a: f32, b: f64) -> f64 {
         let b32 = b as f32;
@@ -500,7 +478,7 @@ mod tests {
     }
 
     #[test]
-    fn the_fused_head_is_the_same_on_both_paths() {
+    fn the_fused_head_is_the_same_on_every_path() {
         // 37 columns: two blocks of sixteen lanes and a tail; bitwise equal.
         let o = (Kind::Float, Device::Cpu);
         let (x, b, w) = (randn([5, 37], 6), randn([1, 37], 7).view([-1]), randn([1, 37], 8).view([-1]));
@@ -510,8 +488,19 @@ mod tests {
             f(Mat::of(&x), &b, &w, 0.25, Mat::of(&q));
             (Vec::<f32>::try_from(x.flatten(0, -1)).unwrap(), Vec::<f32>::try_from(q.flatten(0, -1)).unwrap())
         };
-        let (x_ours, q_ours) = run(bias_relu_dot_rows);
-        assert_eq!((x_ours.clone(), q_ours.clone()), run(bias_relu_dot_rows_portable));
+        let (x_ours, q_ours) = run(bias_relu_dot_rows_portable);
+        for level in Level::ALL.into_iter().filter(|l| *l <= Level::detected()) {
+            assert_eq!(
+                (x_ours.clone(), q_ours.clone()),
+                run(match level {
+                    Level::Portable => |x, b, w, hb, q| bias_relu_dot_rows_at(Level::Portable, x, b, w, hb, q),
+                    Level::Avx2 => |x, b, w, hb, q| bias_relu_dot_rows_at(Level::Avx2, x, b, w, hb, q),
+                    Level::Avx512 => |x, b, w, hb, q| bias_relu_dot_rows_at(Level::Avx512, x, b, w, hb, q),
+                }),
+                "{}",
+                level.name()
+            );
+        }
         let relu: Vec<f32> = Vec::<f32>::try_from(x.flatten(0, -1))
             .unwrap()
             .chunks(37)
