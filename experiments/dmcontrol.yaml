@@ -58,6 +58,35 @@ groups:
     regularisers: [vanilla]
     seeds: [0]
 
+  # Which loss is Grad-CAPS? The paper writes both terms as unsquared norms with
+  # λ_T = 1 "as in CAPS"; CAPS's own code squares its term (λ·½‖Δ‖², batch mean).
+  # On walker-run every norm-form run of short_sac holds one constant action and
+  # lies on the floor. These groups run, at the short budget and beside short_sac's
+  # norm-form runs: CAPS in its authors' squared form and Grad-CAPS in the squared
+  # analogue of the paper's form (½‖Δa_t − Δa_{t+1}‖²·tanh(‖1/(δ_t + ε)‖)), λ_T = 1
+  # (a second full SAC table), and on walker-run the norm forms at λ_T = 0.1 and 0.01,
+  # to find the weight below which the walker moves. Constants are fixed before any
+  # run: short_sac's, only the form or λ_T changed.
+  #   bench-suite run experiments/dmcontrol.yaml --profile forms --results reports/results/short --jobs 2
+  forms_squared:
+    label: "squared forms"
+    only_in: [forms]
+    tasks: [walker_run, reacher_easy, cartpole_swingup, ball_in_cup_catch]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2]
+    settings:
+      caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
+      grad_caps: {lambda_t: 1.0, reduction: squared}
+  forms_walker_lambda:
+    label: "norm forms, small λ_T"
+    only_in: [forms]
+    tasks: [walker_run]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2]
+    lambda_t: [0.1, 0.01]
+
 profiles:
   # Runs on 2 cores in about 2.5 hours; see the head of this file.
   short:
@@ -73,6 +102,11 @@ profiles:
     steps: 100000
     eval_every: 10000
     seeds: [2]
+  # The loss-form experiment's 36 runs (the groups above), into the short folder.
+  forms:
+    groups: [forms_squared, forms_walker_lambda]
+    steps: 100000
+    eval_every: 10000
   # Every combination once, with 64×64 networks so that 10k steps take
   # seconds: enough for SAC to start swinging the cartpole up.
   smoke:

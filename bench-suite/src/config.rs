@@ -131,6 +131,11 @@ macro_rules! plain_settings {
             /// not given takes its built-in default). For a group whose task needs
             /// its own (CarRacing's pixel SAC).
             pub sac: Option<SacConfig>,
+            /// CAPS's parameters; they replace the file's `caps` whole. For a
+            /// group that runs another form of the loss (`reduction: squared`).
+            pub caps: Option<CapsConfig>,
+            /// Grad-CAPS's parameters; they replace the file's `grad_caps` whole.
+            pub grad_caps: Option<GradCapsConfig>,
         }
 
         impl Overrides {
@@ -140,6 +145,12 @@ macro_rules! plain_settings {
                 })+
                 if let Some(c) = &self.sac {
                     s.sac = c.clone();
+                }
+                if let Some(c) = &self.caps {
+                    s.caps = c.clone();
+                }
+                if let Some(c) = &self.grad_caps {
+                    s.grad_caps = c.clone();
                 }
                 if let Some(h) = &self.hidden {
                     s.sac.hidden = h.clone();

@@ -10,11 +10,22 @@
 //! * [`GradCapsLoss`] (Grad-CAPS, eq. of §III-B):
 //!   `λ_T·‖Δa_t − Δa_{t+1}‖₂ · tanh(‖1/(δ_t + ε)‖₂)` with `Δa_t = a_t − a_{t−1}`,
 //!   `δ_t = a_{t+1} − a_{t−1}` on the consecutive states `s_{t−1}, s_t, s_{t+1}`.
-//!   That is the default (`reduction: norm`, `normalisation: tanh`); the
-//!   public re-implementation AIRLABkhu/ASAP computes another form, offered
-//!   as `reduction: asap` ([`Reduction::Asap`]).
 //!
-//! Every per-sample term is averaged over the batch.
+//! Each term comes in the forms its public sources give, named by source:
+//!
+//! | regulariser | `reduction` | per-sample term | source |
+//! |---|---|---|---|
+//! | CAPS | `norm` (default) | `‖Δ‖₂` | the Grad-CAPS paper's text (eq. of §III-A; "λ_T = 1 as in CAPS") and the CAPS paper's equations |
+//! | CAPS | `squared` | `½‖Δ‖₂²` | CAPS's own code: `λ·tf.nn.l2_loss(μ(s′) − μ(s)) / B`; AIRLABkhu/ASAP's CAPS (`0.5·mse`, which also averages over action dimensions) |
+//! | Grad-CAPS | `norm` (default) | `‖Δa_t − Δa_{t+1}‖₂ · tanh(‖1/(δ_t + ε)‖₂)` | the Grad-CAPS paper's text and its table of loss examples (square roots written out) |
+//! | Grad-CAPS | `squared` | `½‖Δa_t − Δa_{t+1}‖₂² · tanh(‖1/(δ_t + ε)‖₂)` | the paper's form squared as CAPS's code squares CAPS's (no Grad-CAPS code is public) |
+//! | Grad-CAPS | `squared_elementwise` | `mean_i (Δa_t − Δa_{t+1})_i² · tanh(1/|δ_t + ε|_i)` | the element-wise reading |
+//! | Grad-CAPS | `asap` | ASAP's element-wise form, whole ([`Reduction::Asap`]) | AIRLABkhu/ASAP's re-implementation |
+//!
+//! The norm forms' gradient keeps its size however small the change (a
+//! total-variation penalty: it holds a constant policy still until the
+//! critic's pull on the action exceeds `λ`); the squared forms' vanishes
+//! with the change. Every per-sample term is averaged over the batch.
 use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -55,6 +66,17 @@ impl RegulariserKind {
     }
 }
 
+/// How CAPS reduces a difference of actions `Δ` (both terms).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CapsReduction {
+    /// `‖Δ‖₂`: the Grad-CAPS paper's text.
+    #[default]
+    Norm,
+    /// `½‖Δ‖₂² = ½ Σ_i Δ_i²`: CAPS's own code (`tf.nn.l2_loss`).
+    Squared,
+}
+
 /// Parameters of CAPS.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -66,11 +88,22 @@ pub struct CapsConfig {
     pub lambda_s: f64,
     /// Standard deviation `σ` of the state perturbation `s̃ ~ N(s, σ²)`.
     pub sigma: f64,
+    /// Norm (the paper's text, the default) or half its square (CAPS's code).
+    #[serde(skip_serializing_if = "CapsReduction::is_norm")]
+    pub reduction: CapsReduction,
+}
+
+impl CapsReduction {
+    /// The default, which a result file leaves out (so that result files
+    /// written before the choice existed keep their specs).
+    fn is_norm(&self) -> bool {
+        *self == CapsReduction::Norm
+    }
 }
 
 impl Default for CapsConfig {
     fn default() -> Self {
-        Self { lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05 }
+        Self { lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: CapsReduction::Norm }
     }
 }
 
@@ -93,6 +126,11 @@ pub enum Normalisation {
 pub enum Reduction {
     /// The paper: the Euclidean norm over action dimensions.
     Norm,
+    /// Half the square of the paper's norm, `½‖Δa_t − Δa_{t+1}‖²`, weighted
+    /// as the chosen normalisation weights the norm (for `tanh`:
+    /// `tanh(‖1/(δ_t + ε)‖)`): the paper's form squared as CAPS's code
+    /// squares CAPS's (for `divide`: `½‖(Δa_t − Δa_{t+1})/(δ_t + ε)‖²`).
+    Squared,
     /// The element-wise square, weighted element-wise by the chosen
     /// normalisation (`tanh(1/|δ + ε|)` for `tanh`), averaged over dimensions.
     SquaredElementwise,
@@ -212,12 +250,20 @@ impl CapsLoss<'_> {
         let perturbed = s.current + gaussian_like(s.current, c.sigma, rng);
         let actions = policy(&Tensor::cat(&[s.current, s.next, &perturbed], 0));
         let parts = actions.split(b, 0);
-        self.temporal(&parts[0], &parts[1]) * c.lambda_t + pairwise_norm(&parts[0], &parts[2]).mean(Kind::Float) * c.lambda_s
+        self.temporal(&parts[0], &parts[1]) * c.lambda_t + self.per_sample(&parts[0], &parts[2]).mean(Kind::Float) * c.lambda_s
     }
 
-    /// `mean_B ‖a_t − a_{t+1}‖₂` (unweighted).
+    /// `mean_B ‖a_t − a_{t+1}‖₂` (or `mean_B ½‖a_t − a_{t+1}‖₂²`), unweighted.
     pub fn temporal(&self, a_t: &Tensor, a_next: &Tensor) -> Tensor {
-        pairwise_norm(a_t, a_next).mean(Kind::Float)
+        self.per_sample(a_t, a_next).mean(Kind::Float)
+    }
+
+    /// The reduced difference of each sample, shape `[B]`.
+    pub fn per_sample(&self, a: &Tensor, b: &Tensor) -> Tensor {
+        match self.0.reduction {
+            CapsReduction::Norm => pairwise_norm(a, b),
+            CapsReduction::Squared => half_squared_norm(&(a - b)),
+        }
     }
 }
 
@@ -250,6 +296,9 @@ impl GradCapsLoss<'_> {
             (Reduction::Norm, Normalisation::None) => vector_norm(&change),
             (Reduction::Norm, Normalisation::Divide) => vector_norm(&(&change / maybe_detach(shifted))),
             (Reduction::Norm, Normalisation::Tanh) => vector_norm(&change) * maybe_detach(tanh(&vector_norm(&shifted.reciprocal()))),
+            (Reduction::Squared, Normalisation::None) => half_squared_norm(&change),
+            (Reduction::Squared, Normalisation::Divide) => half_squared_norm(&(&change / maybe_detach(shifted))),
+            (Reduction::Squared, Normalisation::Tanh) => half_squared_norm(&change) * maybe_detach(tanh(&vector_norm(&shifted.reciprocal()))),
             (Reduction::SquaredElementwise | Reduction::Asap, n) => {
                 let sq = change.square();
                 let weighted = match n {
@@ -270,6 +319,11 @@ fn vector_norm(x: &Tensor) -> Tensor {
 
 fn pairwise_norm(a: &Tensor, b: &Tensor) -> Tensor {
     vector_norm(&(a - b))
+}
+
+/// `½‖x‖₂² = ½ Σ_i x_i²` over the last dimension.
+fn half_squared_norm(x: &Tensor) -> Tensor {
+    x.square().sum_dim_intlist(-1, false, x.kind()) * 0.5
 }
 
 /// `N(0, σ²)` noise shaped like `like`, drawn from the run's own RNG (never
@@ -444,9 +498,62 @@ mod tests {
         assert!(bool::try_from(g.isfinite().all()).unwrap());
     }
 
+    /// Value and `∂/∂a_{t+1}` of a CAPS term on `a_t = (0, 0)`, `a_{t+1} = (3, 4)`.
+    fn caps_value_and_grad(reduction: CapsReduction) -> (f64, Vec<f64>) {
+        let cfg = CapsConfig { reduction, ..CapsConfig::default() };
+        let a_t = Tensor::from_slice(&[0.0f64, 0.0]).reshape([1, 2]);
+        let a_next = Tensor::from_slice(&[3.0f64, 4.0]).reshape([1, 2]).set_requires_grad(true);
+        let l = CapsLoss(&cfg).temporal(&a_t, &a_next);
+        l.backward();
+        (f64::try_from(&l).unwrap(), Vec::<f64>::try_from(a_next.grad().flatten(0, -1)).unwrap())
+    }
+
+    #[test]
+    fn caps_norm_and_squared_forms_by_hand() {
+        // ‖(3, 4)‖ = 5, with gradient (3, 4)/5: a unit vector however small Δ is.
+        let (v, g) = caps_value_and_grad(CapsReduction::Norm);
+        assert_close(&[v], &[5.0]);
+        assert_close(&g, &[0.6, 0.8]);
+        // CAPS's code: ½‖Δ‖² = 12.5, with gradient Δ itself.
+        let (v, g) = caps_value_and_grad(CapsReduction::Squared);
+        assert_close(&[v], &[12.5]);
+        assert_close(&g, &[3.0, 4.0]);
+        // The batch mean: two one-dimensional samples, Δ = 3 and Δ = 1.
+        let cfg = CapsConfig { reduction: CapsReduction::Squared, ..CapsConfig::default() };
+        let v = f64::try_from(CapsLoss(&cfg).temporal(&d(&[0.0, 0.0]), &d(&[3.0, 1.0]))).unwrap();
+        assert_close(&[v], &[(4.5 + 0.5) / 2.0]);
+    }
+
+    #[test]
+    fn grad_caps_squared_form_by_hand() {
+        // The paper's table, squared and halved: ½·25²·tanh(1/5), ½·5²·tanh(1), ½·5²·tanh(1/25), ½·tanh(1/5).
+        let sq = |n| GradCapsConfig { reduction: Reduction::Squared, ..grad_caps(n) };
+        let want = [0.5 * 625.0 * (0.2f64).tanh(), 0.5 * 25.0 * 1f64.tanh(), 0.5 * 25.0 * (0.04f64).tanh(), 0.5 * (0.2f64).tanh()];
+        assert_close(&per_sample(&sq(Normalisation::Tanh)), &want);
+        assert_close(&per_sample(&sq(Normalisation::None)), &[312.5, 12.5, 12.5, 0.5]);
+        assert_close(&per_sample(&sq(Normalisation::Divide)), &[12.5, 12.5, 0.5 / 25.0, 0.5 / 25.0]);
+        // ∂/∂a_{t+1} on 0, 3, 1 (ε = 0): c = 2a_t − a_{t−1} − a_{t+1} = 5, δ = 1,
+        // L = ½c²·tanh(1/δ): ∂L/∂a_{t+1} = −c·tanh(1) + ½c²·(1 − tanh²(1))·(−1/δ²).
+        let cfg = sq(Normalisation::Tanh);
+        let a_next = d(&[1.0]).set_requires_grad(true);
+        GradCapsLoss(&cfg).of_actions(&d(&[0.0]), &d(&[3.0]), &a_next).backward();
+        let t = 1f64.tanh();
+        let want = -5.0 * t - 12.5 * (1.0 - t * t);
+        let g = f64::try_from(a_next.grad().sum(Kind::Double)).unwrap();
+        assert!((g - want).abs() < 1e-9, "{g} vs {want}");
+    }
+
+    #[test]
+    fn an_unknown_reduction_names_the_choices() {
+        let err = serde_json::from_str::<CapsConfig>(r#"{"reduction": "cube"}"#).unwrap_err().to_string();
+        assert!(err.contains("norm") && err.contains("squared"), "{err}");
+        let err = serde_json::from_str::<GradCapsConfig>(r#"{"reduction": "cube"}"#).unwrap_err().to_string();
+        assert!(["norm", "squared", "squared_elementwise", "asap"].iter().all(|c| err.contains(c)), "{err}");
+    }
+
     #[test]
     fn caps_spatial_term_uses_the_run_rng() {
-        let cfg = RegulariserConfig::Caps(CapsConfig { lambda_t: 0.0, lambda_s: 1.0, sigma: 0.1 });
+        let cfg = RegulariserConfig::Caps(CapsConfig { lambda_t: 0.0, lambda_s: 1.0, sigma: 0.1, ..CapsConfig::default() });
         let s = Tensor::zeros([8, 2], (Kind::Float, tch::Device::Cpu));
         let identity = |x: &Tensor| x.shallow_clone();
         let window = StateWindow { prev: None, current: &s, next: &s };

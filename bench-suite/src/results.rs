@@ -62,6 +62,17 @@ pub struct LearnerPoint {
     /// SAC: mean `min_k Q_k(s, a)` over the policy's samples.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub q_policy: Option<f64>,
+    /// Mean `‖∇_θ J‖` over the stretch's actor steps: the policy
+    /// objective's gradient on the actor's parameters (absent in result
+    /// files written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objective_grad_norm: Option<f64>,
+    /// Mean `‖∇_θ (λ·L)‖`: what the regulariser added to that gradient.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regulariser_grad_norm: Option<f64>,
+    /// Mean `‖∂Q/∂a‖` per sample at the policy's action: the critic's pull.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub critic_pull: Option<f64>,
 }
 
 /// A recorded evaluation episode.

@@ -9,7 +9,7 @@ use std::sync::mpsc;
 
 use rand::{Rng, RngCore};
 
-use crate::agents::{ActorCopy, ActorParams, Agent, AlgorithmConfig, D4pg, Ddpg, DistributedActing, PixelSac, Sac, Td3, UpdateStats};
+use crate::agents::{ActorCopy, ActorForces, ActorParams, Agent, AlgorithmConfig, D4pg, Ddpg, DistributedActing, PixelSac, Sac, Td3, UpdateStats};
 use crate::config::RunSpec;
 use crate::metrics;
 use crate::nn::{RunRng, run_rng};
@@ -256,6 +256,9 @@ struct UpdateSums {
     temperature: Option<f64>,
     entropy: Option<f64>,
     q_policy: Option<f64>,
+    /// Updates with an actor step, and the sums of their forces.
+    actor_steps: u64,
+    forces: ActorForces,
 }
 
 impl UpdateSums {
@@ -272,6 +275,12 @@ impl UpdateSums {
         add_some(&mut self.temperature, s.temperature);
         add_some(&mut self.entropy, s.entropy);
         add_some(&mut self.q_policy, s.q_policy);
+        if let Some(f) = &s.forces {
+            self.actor_steps += 1;
+            self.forces.objective_grad_norm += f.objective_grad_norm;
+            self.forces.regulariser_grad_norm += f.regulariser_grad_norm;
+            self.forces.critic_pull += f.critic_pull;
+        }
     }
 
     /// The means, as the point ending at `step`; none without updates.
@@ -286,6 +295,9 @@ impl UpdateSums {
             temperature: self.temperature.map(|v| v / n),
             entropy: self.entropy.map(|v| v / n),
             q_policy: self.q_policy.map(|v| v / n),
+            objective_grad_norm: (self.actor_steps > 0).then(|| self.forces.objective_grad_norm / self.actor_steps as f64),
+            regulariser_grad_norm: (self.actor_steps > 0).then(|| self.forces.regulariser_grad_norm / self.actor_steps as f64),
+            critic_pull: (self.actor_steps > 0).then(|| self.forces.critic_pull / self.actor_steps as f64),
         })
     }
 }

@@ -272,7 +272,13 @@ impl Agent for D4pg {
             self.actor.soft_update(1.0);
             self.critic.soft_update(1.0);
         }
-        UpdateStats { critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN), actor_loss, regulariser_loss, ..Default::default() }
+        UpdateStats {
+            critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
+            actor_loss,
+            regulariser_loss,
+            forces: self.actor_step.take_forces(),
+            ..Default::default()
+        }
     }
 }
 

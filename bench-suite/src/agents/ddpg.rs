@@ -171,6 +171,12 @@ impl Agent for Ddpg {
 
         self.actor.soft_update(c.tau);
         self.critic.soft_update(c.tau);
-        UpdateStats { critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN), actor_loss, regulariser_loss, ..Default::default() }
+        UpdateStats {
+            critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
+            actor_loss,
+            regulariser_loss,
+            forces: self.actor_step.take_forces(),
+            ..Default::default()
+        }
     }
 }

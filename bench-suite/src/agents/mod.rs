@@ -135,6 +135,54 @@ pub struct UpdateStats {
     pub entropy: Option<f64>,
     /// SAC: `mean min_k Q_k(s, a)` over the policy's actions.
     pub q_policy: Option<f64>,
+    /// The two pulls on the actor in this update's actor step (none in an
+    /// update without one, as TD3's delayed ones).
+    pub forces: Option<ActorForces>,
+}
+
+/// What steers the actor in one step: the norms of the actor's parameter
+/// gradient from the policy objective and from the regulariser `λ·L`, and
+/// the critic's pull on the action, `mean_B ‖∂Q/∂a‖` at the policy's
+/// action. A regulariser whose gradient outweighs the objective's holds the
+/// actor where it is (with the norm forms, however small the change).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct ActorForces {
+    /// `‖∇_θ J‖`, the policy objective's gradient alone.
+    pub objective_grad_norm: f64,
+    /// `‖∇_θ (λ·L)‖`, what the regulariser added to it (0 for Vanilla).
+    pub regulariser_grad_norm: f64,
+    /// `mean_B ‖∂Q/∂a‖` at the policy's actions (SAC: of `min_k Q_k`).
+    pub critic_pull: f64,
+}
+
+impl ActorForces {
+    /// `‖x‖₂` of a CPU or CUDA tensor, summed in `f64` in one fixed order.
+    fn norm(x: &Tensor) -> f64 {
+        Vec::<f32>::try_from(x.flatten(0, -1).to_device(Device::Cpu)).map_or(f64::NAN, |v| v.iter().map(|&g| (g as f64).powi(2)).sum::<f64>().sqrt())
+    }
+
+    /// `mean_rows ‖scale·row‖₂` of a `[B, d]` gradient (`scale = −B` turns
+    /// `∂J/∂a` of `J = −mean_B Q` into `∂Q/∂a`).
+    fn mean_row_norm(x: &Tensor, scale: f64) -> f64 {
+        let cols = x.size().last().copied().unwrap_or(1).max(1) as usize;
+        let v = Vec::<f32>::try_from(x.flatten(0, -1).to_device(Device::Cpu)).unwrap_or_default();
+        let rows = v.len() / cols;
+        let total: f64 = v.chunks(cols).map(|r| r.iter().map(|&g| (g as f64 * scale).powi(2)).sum::<f64>().sqrt()).sum();
+        total / rows.max(1) as f64
+    }
+
+    /// The forces of an actor step whose objective wrote `∇J` into
+    /// `grads` (`objective_grads`, taken before the regulariser's
+    /// gradient was added) and whose action gradient was `grad_action`
+    /// (`∂J/∂a`, `J = −mean_B Q + …`).
+    fn measure(objective_grads: &Tensor, grads_after: &Tensor, grad_action: &Tensor, regularised: bool) -> Self {
+        let batch = grad_action.size().first().copied().unwrap_or(1) as f64;
+        ActorForces {
+            objective_grad_norm: Self::norm(objective_grads),
+            regulariser_grad_norm: if regularised { Self::norm(&(grads_after - objective_grads)) } else { 0.0 },
+            critic_pull: Self::mean_row_norm(grad_action, -batch),
+        }
+    }
 }
 
 /// An acting-and-learning agent over continuous actions in environment units.
@@ -237,12 +285,21 @@ pub(crate) struct DeterministicActorStep {
     actor: Tape,
     critic: Tape,
     regulariser: Tape,
+    /// The forces of the last step, until an update takes them.
+    forces: Option<ActorForces>,
 }
 
 impl DeterministicActorStep {
     /// The step for `actor`, with Adam at learning rate `lr`.
     pub(crate) fn new(actor: &WithTarget<DeterministicActor>, lr: f64) -> Self {
-        Self { opt: Adam::new(&actor.params, lr), clip_grad_norm: None, actor: Tape::default(), critic: Tape::default(), regulariser: Tape::default() }
+        Self {
+            opt: Adam::new(&actor.params, lr),
+            clip_grad_norm: None,
+            actor: Tape::default(),
+            critic: Tape::default(),
+            regulariser: Tape::default(),
+            forces: None,
+        }
     }
 
     /// Clips the actor's gradient by its global norm before each step.
@@ -273,12 +330,19 @@ impl DeterministicActorStep {
         let grad_action = tch::no_grad(|| critic.backward_action(&mut self.critic, &grad_q));
         let grad_pre = vjp(&action, &grad_action, &pre);
         tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), None));
+        let objective_grads = actor.params.grads.copy();
         let reg = regulariser_step(regulariser, &policy.net, &|p| policy.head(p), &actor.params, window, rng, &mut self.regulariser);
+        self.forces = Some(ActorForces::measure(&objective_grads, &actor.params.grads, &grad_action, *regulariser != RegulariserConfig::Vanilla));
         if let Some(max) = self.clip_grad_norm {
             clip_grad_norm(&actor.params.grads, max);
         }
         self.opt.step(&mut actor.params);
         (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)
+    }
+
+    /// The forces of the step [`DeterministicActorStep::run`] took last, once.
+    pub(crate) fn take_forces(&mut self) -> Option<ActorForces> {
+        self.forces.take()
     }
 }
 
@@ -429,7 +493,7 @@ impl ActorCopy {
 mod tests {
     use super::*;
     use crate::nn::{run_rng, standard_normal};
-    use crate::regularisers::{CapsConfig, GradCapsConfig};
+    use crate::regularisers::{CapsConfig, CapsReduction, GradCapsConfig, Reduction};
     use tch::Kind;
 
     /// The whole gradient of `J + λ·L_reg` on the actor's flat parameters,
@@ -443,8 +507,10 @@ mod tests {
         let regularisers = [
             RegulariserConfig::Vanilla,
             RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, ..CapsConfig::default() }),
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1 }),
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, ..CapsConfig::default() }),
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, reduction: CapsReduction::Squared }),
             RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() }),
+            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, reduction: Reduction::Squared, ..GradCapsConfig::default() }),
         ];
         let support = crate::agents::d4pg::CategoricalSupport::new(-2.0, 2.0, 5, Device::Cpu);
         for outputs in [1i64, 5] {

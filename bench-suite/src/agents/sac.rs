@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
 use super::pixel_sac::EncoderConfig;
-use super::{Agent, Phase, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
+use super::{ActorForces, Agent, Phase, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
 use crate::nn::{
     Adam, FlatParams, GradWrite, PolicyObjective, RunRng, SquashedGaussianActor, Tape, TwinCritic, WithTarget, first_row, obs_tensor, soft_bellman_target,
 };
@@ -169,8 +169,9 @@ impl Sac {
 }
 
 impl Sac {
-    /// Writes `∇_θ J_π` on `obs` into the actor's gradient buffer.
-    fn policy_gradient_step(&mut self, obs: &Tensor, alpha: f64, rng: &mut RunRng) -> PolicyObjective {
+    /// Writes `∇_θ J_π` on `obs` into the actor's gradient buffer; returns
+    /// the objective and `∂J/∂a` of its critic part.
+    fn policy_gradient_step(&mut self, obs: &Tensor, alpha: f64, rng: &mut RunRng) -> (PolicyObjective, Tensor) {
         let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
         let batch = obs.size()[0] as f64;
         tch::no_grad(|| {
@@ -181,7 +182,7 @@ impl Sac {
             let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &policy.q1_smaller, -1.0 / batch);
             let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
             actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
-            policy
+            (policy, grad_action)
         })
     }
 
@@ -233,9 +234,11 @@ impl Agent for Sac {
         // train them), each sample through the smaller critic only, which is
         // all the minimum's gradient reaches; the squashed Gaussian's
         // derivative is written out in `policy_gradient`.
-        let policy = self.policy_gradient_step(&b.obs, alpha, rng);
+        let (policy, grad_action) = self.policy_gradient_step(&b.obs, alpha, rng);
+        let objective_grads = self.actor_params.grads.copy();
         let states = RegulariserStates::sample(&self.regulariser, &b, replay, self.config.batch_size, rng, self.device);
         let regulariser_loss = self.regulariser_gradient_step(&states.window(), rng);
+        let forces = ActorForces::measure(&objective_grads, &self.actor_params.grads, &grad_action, self.regulariser != RegulariserConfig::Vanilla);
         self.actor_opt.step(&mut self.actor_params);
         self.timer.lap(Phase::ActorStep);
 
@@ -252,6 +255,7 @@ impl Agent for Sac {
             entropy: Some(-policy.mean_log_pi),
             // J_π = α·mean log π − mean min Q.
             q_policy: Some(alpha * policy.mean_log_pi - policy.loss),
+            forces: Some(forces),
         };
         self.timer.lap(Phase::LossReadBack);
         stats
@@ -314,12 +318,14 @@ mod tests {
     /// the same actor and critics, same draws, for every regulariser.
     #[test]
     fn the_whole_actor_gradient_matches_autograd() {
-        use crate::regularisers::{CapsConfig, GradCapsConfig};
+        use crate::regularisers::{CapsConfig, CapsReduction, GradCapsConfig, Reduction};
         let regularisers = [
             RegulariserConfig::Vanilla,
             RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, ..CapsConfig::default() }),
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1 }),
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, ..CapsConfig::default() }),
+            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, reduction: CapsReduction::Squared }),
             RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() }),
+            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, reduction: Reduction::Squared, ..GradCapsConfig::default() }),
         ];
         for reg in regularisers {
             let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };

@@ -159,6 +159,7 @@ impl Agent for Td3 {
                 self.actor_step.run(&mut self.actor, &self.critic.online.q1, &objective, &b.obs, &self.regulariser, &window, rng);
             stats.actor_loss = actor_loss;
             stats.regulariser_loss = regulariser_loss;
+            stats.forces = self.actor_step.take_forces();
             self.actor.soft_update(c.tau);
             self.critic.soft_update(c.tau);
         }
