@@ -78,14 +78,32 @@ groups:
     settings:
       caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
       grad_caps: {lambda_t: 1.0, reduction: squared}
-  forms_walker_lambda:
-    label: "norm forms, small λ_T"
+  # short_sac's walker-run norm-form runs again (seed 0): they were made before the
+  # learner recorded the actor's force balance, which these runs exist to read.
+  forms_walker_forces:
+    label: "norm forms, forces recorded"
+    only_in: [forms]
+    tasks: [walker_run]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0]
+  # One group per λ_T, so that a table's row is one weight.
+  forms_walker_lambda_0p1:
+    label: "norm forms, λ_T = 0.1"
     only_in: [forms]
     tasks: [walker_run]
     algorithms: [sac]
     regularisers: [caps, grad_caps]
     seeds: [0, 1, 2]
-    lambda_t: [0.1, 0.01]
+    lambda_t: [0.1]
+  forms_walker_lambda_0p01:
+    label: "norm forms, λ_T = 0.01"
+    only_in: [forms]
+    tasks: [walker_run]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2]
+    lambda_t: [0.01]
 
 profiles:
   # Runs on 2 cores in about 2.5 hours; see the head of this file.
@@ -102,9 +120,9 @@ profiles:
     steps: 100000
     eval_every: 10000
     seeds: [2]
-  # The loss-form experiment's 36 runs (the groups above), into the short folder.
+  # The loss-form experiment's 38 runs (the groups above), into the short folder.
   forms:
-    groups: [forms_squared, forms_walker_lambda]
+    groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     steps: 100000
     eval_every: 10000
   # Every combination once, with 64×64 networks so that 10k steps take
@@ -163,6 +181,24 @@ tables:
     scale: 100.0
     decimals: 2
 
+  # The loss-form experiment: the short SAC rows (the paper's norm forms, λ_T = 1) beside
+  # the squared forms and the norm forms at smaller λ_T (walker-run).
+  - name: dmc_forms_reward
+    caption: "SAC at 100k steps by the smoothness loss's form and weight: the paper's norm forms (λ_T = 1, short_sac), CAPS's code's squared form and the paper's form squared (λ_T = 1), and on walker-run the norm forms at λ_T = 0.1 and 0.01 (best evaluation; higher is better)"
+    group: short_sac
+    more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
+    metric: score
+    higher_is_better: true
+    decimals: 1
+  - name: dmc_forms_fluctuation
+    caption: "SAC at 100k steps by the smoothness loss's form and weight: action fluctuation, in units of 10^-2 (lower is smoother; a constant action scores 0)"
+    group: short_sac
+    more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100.0
+    decimals: 2
+
 # Performance profiles (rliable's score distributions): the fraction of runs of every
 # task whose best evaluation, ÷ 1000, is above τ; one panel per algorithm.
 figures:
@@ -170,3 +206,10 @@ figures:
   - {name: dmc_short_profiles, kind: performance_profile, group: short_sac, normaliser: 0.001}
   # SAC's evaluation return against training steps per task, mean and 95 % band over seeds.
   - {name: dmc_short_learning_curves, kind: learning_curves, group: short_sac}
+  # The actor's force balance on walker-run under each form and weight: whether the
+  # regulariser's gradient or the critic's steers the actor.
+  - name: dmc_forms_walker_forces
+    kind: actor_forces
+    group: forms_walker_forces
+    more_groups: [forms_squared, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
+    tasks: [walker_run]

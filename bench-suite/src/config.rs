@@ -297,6 +297,10 @@ pub enum FigureKind {
     /// (of every task) whose score × `normaliser` exceeds τ, with its 95 %
     /// band; one panel per algorithm.
     PerformanceProfile,
+    /// The actor's force balance against training steps (means over seeds):
+    /// the policy objective's gradient norm, the regulariser's, and the
+    /// critic's pull on the action; one panel per task, group and regulariser.
+    ActorForces,
 }
 
 /// A report figure of one group.
@@ -309,6 +313,12 @@ pub struct FigureSpec {
     pub kind: FigureKind,
     /// The group whose runs it shows.
     pub group: String,
+    /// Further groups whose runs it shows beside them (`actor_forces`).
+    #[serde(default)]
+    pub more_groups: Vec<String>,
+    /// Only these tasks (absent: every task of the groups).
+    #[serde(default)]
+    pub tasks: Option<Vec<TaskId>>,
     /// Scores are multiplied by this before a performance profile (DMControl: 0.001).
     #[serde(default = "one")]
     pub normaliser: f64,
@@ -677,7 +687,7 @@ impl Experiment {
         }
         let refs =
             self.file.tables.iter().flat_map(|t| std::iter::once(&t.group).chain(&t.more_groups).chain(&t.column_groups).map(move |g| ("tables", &t.name, g)));
-        let refs = refs.chain(self.file.figures.iter().map(|f| ("figures", &f.name, &f.group)));
+        let refs = refs.chain(self.file.figures.iter().flat_map(|f| std::iter::once(&f.group).chain(&f.more_groups).map(move |g| ("figures", &f.name, g))));
         for (section, name, group) in refs {
             if self.file.groups.get(group).is_none() {
                 return Err(self.invalid_at_reference(

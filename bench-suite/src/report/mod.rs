@@ -633,7 +633,12 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             }
         }
         for fig in &exp.file.figures {
-            let group_runs: Vec<&RunResult> = exp_runs.iter().copied().filter(|r| r.spec.group == fig.group).collect();
+            let group_runs: Vec<&RunResult> = exp_runs
+                .iter()
+                .copied()
+                .filter(|r| r.spec.group == fig.group || fig.more_groups.contains(&r.spec.group))
+                .filter(|r| fig.tasks.as_ref().is_none_or(|t| t.contains(&r.spec.task)))
+                .collect();
             if group_runs.is_empty() {
                 continue;
             }
@@ -681,6 +686,7 @@ fn figure_title(kind: crate::config::FigureKind) -> &'static str {
         FigureKind::LambdaAblation => "Trajectories for each λ_T",
         FigureKind::LearningCurves => "Evaluation return against environment steps (mean and 95 % band over seeds)",
         FigureKind::PerformanceProfile => "Performance profiles (fraction of runs above τ, 95 % bands)",
+        FigureKind::ActorForces => "The actor's force balance: gradient norms of the objective and of the regulariser, and the critic's pull on the action",
     }
 }
 
