@@ -120,6 +120,15 @@ profiles:
     steps: 100000
     eval_every: 10000
     seeds: [2]
+  # Every cell of Tables III and IV at 100k steps with 3 seeds (the main groups: SAC, TD3,
+  # DDPG, D4PG × Vanilla, CAPS, Grad-CAPS × the four tasks), the paper's norm forms at
+  # λ_T = 1, into its own folder so that budgets never mix in one table:
+  #   bench-suite run experiments/dmcontrol.yaml --profile grid100k --results reports/results/grid100k --jobs 2
+  grid100k:
+    groups: [main]
+    steps: 100000
+    eval_every: 10000
+    seeds: [0, 1, 2]
   # The loss-form experiment's 38 runs (the groups above), into the short folder.
   forms:
     groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]

@@ -93,6 +93,13 @@ profiles:
   short:
     groups: [short_half_cheetah]
     steps: 100000
+  # HalfCheetah and Humanoid × SAC × the three regularisers at 100k steps with 3 seeds
+  # (Table V's MuJoCo columns; CarRacing needs a GPU or a cluster), into its own folder:
+  #   bench-suite run experiments/gym.yaml --profile grid100k --results reports/results/grid100k --jobs 2
+  grid100k:
+    groups: [main]
+    steps: 100000
+    seeds: [0, 1, 2]
   # Every combination once, briefly, with 64×64 networks; CarRacing as its smoke group says.
   smoke:
     groups: [main, car_racing_smoke]

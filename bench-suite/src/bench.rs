@@ -211,6 +211,23 @@ pub fn gemm_shapes() -> Vec<GemmShape> {
         .collect()
 }
 
+/// The products of [`gemm_shapes`] as `bench learner` and `bench gemm` print them.
+pub fn gemm_table(shapes: &[GemmShape]) -> String {
+    let mut out = format!("matrix products of an update, the suite's fixed-order kernel ({}) against MKL's sgemm:\n", bench_suite::nn::isa::level().name());
+    for g in shapes {
+        let (m, n, k) = g.shape;
+        out += &format!(
+            "  {:<34} {:>12} {:>7.1} GFLOP/s  MKL {:>7.1}  ours/MKL {:.2}\n",
+            g.label,
+            format!("{m}x{n}x{k}"),
+            g.ours / 1e9,
+            g.mkl / 1e9,
+            g.ours / g.mkl
+        );
+    }
+    out
+}
+
 /// FLOP/s of a 256×256×256 single-precision matmul on this thread (best of 7).
 pub fn gemm_rate() -> f64 {
     let a = bench_suite::nn::standard_normal(&[256, 256], &mut run_rng(0, 2), Device::Cpu);
@@ -394,19 +411,7 @@ impl std::fmt::Display for LearnerReport {
         if let Some(n) = &self.pytorch_note {
             writeln!(f, "PyTorch reference: {n}")?;
         }
-        writeln!(f, "matrix products of an update, the suite's fixed-order kernel ({}) against MKL's sgemm:", bench_suite::nn::isa::level().name())?;
-        for g in &self.gemm_shapes {
-            let (m, n, k) = g.shape;
-            writeln!(
-                f,
-                "  {:<34} {:>12} {:>7.1} GFLOP/s  MKL {:>7.1}  ours/MKL {:.2}",
-                g.label,
-                format!("{m}x{n}x{k}"),
-                g.ours / 1e9,
-                g.mkl / 1e9,
-                g.ours / g.mkl
-            )?;
-        }
+        write!(f, "{}", gemm_table(&self.gemm_shapes))?;
         let total: f64 = self.sac_phases.iter().map(|(_, t, _)| t).sum();
         writeln!(f, "SAC update, time by phase ({:.2} ms per update; floor: its GEMMs at their shapes' rates):", total * 1e3)?;
         for (p, t, floor) in &self.sac_phases {

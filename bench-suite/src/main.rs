@@ -543,18 +543,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Command::Bench { what: BenchCommand::Gemm } => {
             bench_suite::nn::use_one_compute_thread();
-            println!("matrix products, the suite's fixed-order kernel ({}) against MKL's sgemm:", bench_suite::nn::isa::level().name());
-            for g in bench::gemm_shapes() {
-                let (m, n, k) = g.shape;
-                println!(
-                    "  {:<34} {:>12} {:>7.1} GFLOP/s  MKL {:>7.1}  ours/MKL {:.2}",
-                    g.label,
-                    format!("{m}x{n}x{k}"),
-                    g.ours / 1e9,
-                    g.mkl / 1e9,
-                    g.ours / g.mkl
-                );
-            }
+            print!("{}", bench::gemm_table(&bench::gemm_shapes()));
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Sweep { file, profile, jobs, repeats } } => {
