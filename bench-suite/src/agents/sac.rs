@@ -336,7 +336,7 @@ mod tests {
             let alpha = 0.3;
             let draws = run_rng(7, 0);
             let mut r = draws.clone();
-            a.policy_gradient_step(&states[0], alpha, &mut r);
+            let _ = a.policy_gradient_step(&states[0], alpha, &mut r);
             a.regulariser_gradient_step(&window, &mut r);
             let ours = a.actor_params.grads.copy();
 
