@@ -153,7 +153,8 @@ where
         if !lo.is_finite() {
             continue;
         }
-        let title = format!("{} · {} · {} λ_T = {lambda} ({} seeds)", super::task_label(task.name()), group, reg.paper_label(), rs.len());
+        let seeds = if rs.len() == 1 { "1 seed".to_string() } else { format!("{} seeds", rs.len()) };
+        let title = format!("{} · {} · {} λ_T = {lambda} ({seeds})", super::task_label(task.name()), group, reg.paper_label());
         let (legend, plot) = panel.split_vertically(28);
         for (k, (label, c, _)) in lines.iter().enumerate() {
             let (x, y) = (20 + 150 * k as i32, 14);
