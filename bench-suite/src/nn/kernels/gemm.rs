@@ -14,9 +14,10 @@
 //! over `k` in ways that depend on the CPU (MKL: its instruction set and
 //! vendor), which is what this replaces.
 //!
-//! The shape is the textbook one (Goto's): `B` is packed into panels of
-//! `NR` columns and `A` into panels of `MR` rows, and a micro-kernel keeps
-//! an `MR × NR` block of `C` in registers while it runs down `k`. A long
+//! The shape is the textbook one (Goto's): a micro-kernel keeps an
+//! `MR × NR` block of `C` in registers while it runs down `k`, reading `A`
+//! and `B` where they lie when their rows are contiguous and from packed
+//! panels (`MR` rows of `A`, `NR` columns of `B`) otherwise. A long
 //! `k` is cut into blocks of [`KC`]; the next block resumes from the `f32`
 //! partial sums in `C`, so the cut changes nothing. Where it is cheaper
 //! (a `C` narrower than a vector, an operand that would need a transposing
