@@ -51,7 +51,7 @@ defaults:
     lambda_t: 1.0
     epsilon: 1.0e-6
     normalisation: tanh          # tanh | divide | none
-    reduction: norm              # norm | squared_elementwise | asap (AIRLABkhu/ASAP's form; set epsilon: 1.0e-4)
+    reduction: norm              # norm | squared (the norm squared) | squared_elementwise | asap (AIRLABkhu/ASAP's form; set epsilon: 1.0e-4)
     detach_weight: false
   tasks:
     wave:
@@ -118,10 +118,31 @@ groups:
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 
+  # The loss-form experiment (experiments/dmcontrol.yaml says why): main_100k once
+  # more with CAPS in its authors' squared form (λ·½‖Δ‖², batch mean) and Grad-CAPS
+  # in the paper's form squared (½‖Δa_t − Δa_{t+1}‖²·tanh(‖1/(δ_t + ε)‖)), λ_T = 1,
+  # 10 seeds, into the long folder beside main_100k's norm-form runs. Constants are
+  # main_100k's, only the form changed, fixed before any run:
+  #   bench-suite run experiments/wave_tracking.yaml --profile forms --results reports/results/long --jobs 2
+  forms_squared_100k:
+    label: "squared forms, 100k steps"
+    only_in: [forms]
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    settings:
+      caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
+      grad_caps: {lambda_t: 1.0, epsilon: 1.0e-6, normalisation: tanh, reduction: squared, detach_weight: false}
+
 profiles:
   # The main comparison at 100k steps (see `main_100k`).
   long:
     groups: [main_100k]
+    steps: 100000
+  # The loss-form experiment's 40 wave runs (see `forms_squared_100k`).
+  forms:
+    groups: [forms_squared_100k]
     steps: 100000
   # Every group, one seed, a tenth of the budget: minutes on 2 cores.
   smoke:
@@ -156,6 +177,20 @@ tables:
     caption: "Trajectory tracking at 100k steps (the long profile), action fluctuation (lower is smoother)"
     group: main_100k
     paper_table: wave_fluctuation
+    metric: fluctuation
+    higher_is_better: false
+    decimals: 4
+  - name: wave_forms_reward
+    caption: "Trajectory tracking at 100k steps by the smoothness loss's form: the paper's norm forms (main_100k) and the squared forms (CAPS's code; the paper's Grad-CAPS form squared), λ_T = 1, 10 seeds, average reward (higher is better)"
+    group: main_100k
+    more_groups: [forms_squared_100k]
+    metric: score
+    higher_is_better: true
+    decimals: 2
+  - name: wave_forms_fluctuation
+    caption: "Trajectory tracking at 100k steps by the smoothness loss's form, action fluctuation (lower is smoother)"
+    group: main_100k
+    more_groups: [forms_squared_100k]
     metric: fluctuation
     higher_is_better: false
     decimals: 4
