@@ -10,7 +10,8 @@ fn result_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
-        if !name.ends_with(".timing.json") {
+        // Hidden files are the harness's own records (`.experiment-file`), not results.
+        if !name.ends_with(".timing.json") && !name.starts_with('.') {
             out.insert(name, std::fs::read(&p).unwrap());
         }
     }
@@ -150,7 +151,7 @@ fn submit_writes_one_array_task_per_missing_run_and_status_lists_them() {
     assert!(out.contains("2 of 3 runs written (dry run, not submitted) as one array (1 CPUs"), "{out}");
     assert!(out.contains("#SBATCH --array=0-1\n"), "{out}");
     let script = std::fs::read_to_string(dir.path().join("r/.slurm/tiny-001/job.sbatch")).unwrap();
-    assert!(script.contains("  main-wave_cosine-sac-vanilla-s0\n  main-wave_cosine-sac-grad_caps-s0\n"), "{script}");
+    assert!(script.contains("  'main-wave_cosine-sac-vanilla-s0'\n  'main-wave_cosine-sac-grad_caps-s0'\n"), "{script}");
     let record: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("r/.slurm/tiny-001/submission.json")).unwrap()).unwrap();
     assert_eq!(record["job_id"], serde_json::Value::Null);
     let out = run_ok(&["status", "tiny.yaml", "--profile", "smoke", "--results", "r"], dir.path());

@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 
 use crate::agents::{AlgorithmConfig, AlgorithmKind, D4pgConfig, DdpgConfig, SacConfig, Td3Config};
+use crate::names;
 use crate::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
 use envs::{TaskId, TaskParams};
 
@@ -418,6 +419,26 @@ pub struct Experiment {
 /// The largest replay buffer a run may ask for, in bytes.
 const MAX_REPLAY_BYTES: f64 = 16.0 * (1u64 << 30) as f64;
 
+// Bounds on every size a run allocates or loops over, checked before it
+// trains, so that a typo costs an error and not a machine: far above anything
+// the paper or a workstation sweep asks for, far below what would exhaust one.
+/// Training steps: 100 times the paper's longest run (1M steps).
+pub const MAX_STEPS: u64 = 100_000_000;
+/// Evaluation episodes per evaluation (evaluation seeds are `seed·1000 + j`).
+pub const MAX_EVAL_EPISODES: usize = 1000;
+/// Gradient-update batch.
+pub const MAX_BATCH: usize = 65_536;
+/// Hidden layer width.
+pub const MAX_WIDTH: i64 = 16_384;
+/// Hidden layers.
+pub const MAX_LAYERS: usize = 16;
+/// D4PG's atoms.
+pub const MAX_ATOMS: i64 = 10_000;
+/// D4PG's actor threads.
+pub const MAX_ACTORS: usize = 64;
+/// The wave task's steps per episode.
+pub const MAX_EPISODE_LENGTH: usize = 1_000_000;
+
 impl Experiment {
     /// Reads and validates `path`.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
@@ -472,6 +493,29 @@ impl Experiment {
         ConfigError::Invalid { file: self.path.clone(), line, column, path, message }
     }
 
+    /// An error at the line `name: <name>` of the first entry of `section`
+    /// (`tables`, `figures`) with that name.
+    fn invalid_at_named(&self, text: &str, section: &str, name: &str, path: String, message: String) -> ConfigError {
+        self.invalid_at_named_nth(text, section, name, 1, path, message)
+    }
+
+    /// As [`Self::invalid_at_named`], at the `nth` entry with that name.
+    fn invalid_at_named_nth(&self, text: &str, section: &str, name: &str, nth: usize, path: String, message: String) -> ConfigError {
+        let lines: Vec<&str> = text.lines().collect();
+        let start = lines.iter().position(|l| l.trim_start().starts_with(&format!("{section}:"))).unwrap_or(0);
+        let quoted = [format!("name: {name}"), format!("name: \"{name}\""), format!("name: '{name}'")];
+        let found = (start..lines.len())
+            .filter_map(|i| {
+                let at = quoted.iter().find_map(|q| {
+                    lines[i].find(q.as_str()).filter(|&c| lines[i][c + q.len()..].starts_with([',', '}', ' ', '#']) || lines[i].len() == c + q.len())
+                })?;
+                Some((i as u64 + 1, at as u64 + 1))
+            })
+            .nth(nth.saturating_sub(1));
+        let (line, column) = found.unwrap_or((0, 0));
+        ConfigError::Invalid { file: self.path.clone(), line, column, path, message }
+    }
+
     /// An error at the line of the last of `keys`, each looked up after the
     /// line of the one before (a section, then a key in it); where that
     /// chain is not in the file, at the first line of the last key.
@@ -512,14 +556,30 @@ impl Experiment {
                 format!("`car_racing` observes pixels, and only `sac` has a pixel encoder (not `{alg}`)"),
             );
         }
-        for (key, v, min) in [("steps", spec.steps, 1), ("eval_every", spec.eval_every, 1), ("eval_episodes", spec.eval_episodes as u64, 1)] {
+        for (key, v, min, max, why) in [
+            ("steps", spec.steps, 1, MAX_STEPS, "100 times the paper's longest run"),
+            ("eval_every", spec.eval_every, 1, u64::MAX, ""),
+            (
+                "eval_episodes",
+                spec.eval_episodes as u64,
+                1,
+                MAX_EVAL_EPISODES as u64,
+                "evaluation seeds are `seed·1000 + episode`: more would reuse the next seed's",
+            ),
+        ] {
             if v < min {
                 return fail(&[key], key.into(), format!("`{key}` is {v}: it must be at least {min}"));
+            }
+            if v > max {
+                return fail(&[key], key.into(), format!("`{key}` is {v}: at most {max} ({why})"));
             }
         }
         let batch = spec.algorithm.batch_size();
         if batch == 0 {
             return fail(&[alg, "batch_size"], format!("{alg}.batch_size"), "`batch_size` is 0".into());
+        }
+        if batch > MAX_BATCH {
+            return fail(&[alg, "batch_size"], format!("{alg}.batch_size"), format!("`batch_size` is {batch}: at most {MAX_BATCH}"));
         }
         if spec.buffer_size < batch {
             return fail(&["buffer_size"], "buffer_size".into(), format!("`buffer_size` {} is smaller than the batch ({batch})", spec.buffer_size));
@@ -538,8 +598,11 @@ impl Experiment {
                 ),
             );
         }
-        if let Some(w) = spec.algorithm.hidden().iter().find(|w| **w < 1) {
-            return fail(&[alg, "hidden"], format!("{alg}.hidden"), format!("a hidden width of {w}: widths must be at least 1"));
+        if let Some(w) = spec.algorithm.hidden().iter().find(|w| **w < 1 || **w > MAX_WIDTH) {
+            return fail(&[alg, "hidden"], format!("{alg}.hidden"), format!("a hidden width of {w}: widths must be at least 1 and at most {MAX_WIDTH}"));
+        }
+        if spec.algorithm.hidden().len() > MAX_LAYERS {
+            return fail(&[alg, "hidden"], format!("{alg}.hidden"), format!("{} hidden layers: at most {MAX_LAYERS}", spec.algorithm.hidden().len()));
         }
         let (lrs, gamma, tau): (Vec<(&str, f64)>, f64, Option<f64>) = match &spec.algorithm {
             AlgorithmConfig::Sac(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr), ("alpha_lr", c.alpha_lr)], c.gamma, Some(c.tau)),
@@ -582,8 +645,13 @@ impl Experiment {
                 ("noise_clip", c.noise_clip.is_finite() && c.noise_clip >= 0.0, format!("`noise_clip` is {}: it must be finite and at least 0", c.noise_clip)),
             ],
             AlgorithmConfig::D4pg(c) => vec![
-                ("n_step", c.n_step >= 1, format!("`n_step` is {}: it must be at least 1", c.n_step)),
-                ("atoms", c.atoms >= 2, format!("`atoms` is {}: a categorical distribution needs at least 2", c.atoms)),
+                ("n_step", (1..=1000).contains(&c.n_step), format!("`n_step` is {}: it must be at least 1 and at most 1000", c.n_step)),
+                (
+                    "atoms",
+                    (2..=MAX_ATOMS).contains(&c.atoms),
+                    format!("`atoms` is {}: a categorical distribution needs at least 2 (and at most {MAX_ATOMS})", c.atoms),
+                ),
+                ("actors", c.actors <= MAX_ACTORS, format!("`actors` is {}: at most {MAX_ACTORS} actor threads", c.actors)),
                 (
                     "v_max",
                     c.v_min.is_finite() && c.v_max.is_finite() && c.v_min < c.v_max,
@@ -615,7 +683,11 @@ impl Experiment {
             let wave: [(&str, bool, String); 4] = [
                 ("amplitude", w.amplitude.is_finite() && w.amplitude > 0.0, format!("`amplitude` is {}: it must be positive and finite", w.amplitude)),
                 ("period", w.period >= 2, format!("`period` is {}: a wave needs at least 2 steps per period", w.period)),
-                ("episode_length", w.episode_length >= 1, format!("`episode_length` is {}: it must be at least 1", w.episode_length)),
+                (
+                    "episode_length",
+                    (1..=MAX_EPISODE_LENGTH).contains(&w.episode_length),
+                    format!("`episode_length` is {}: it must be at least 1 and at most {MAX_EPISODE_LENGTH}", w.episode_length),
+                ),
                 (
                     "action_bound",
                     w.action_bound.is_finite() && w.action_bound > 0.0,
@@ -625,6 +697,32 @@ impl Experiment {
             if let Some((key, _, what)) = wave.into_iter().find(|(_, ok, _)| !ok) {
                 return fail(&["wave", key], format!("tasks.wave.{key}"), what);
             }
+        }
+        if spec.task == TaskId::CarRacing {
+            let c = &spec.task_params.car_racing;
+            let car: [(&str, bool, String); 2] = [
+                (
+                    "action_repeat",
+                    (1..=100).contains(&c.action_repeat),
+                    format!("`action_repeat` is {}: it must be at least 1 and at most 100", c.action_repeat),
+                ),
+                ("frame_stack", (1..=16).contains(&c.frame_stack), format!("`frame_stack` is {}: it must be at least 1 and at most 16", c.frame_stack)),
+            ];
+            if let Some((key, _, what)) = car.into_iter().find(|(_, ok, _)| !ok) {
+                return fail(&["car_racing", key], format!("tasks.car_racing.{key}"), what);
+            }
+        }
+        if spec.id.len() > names::MAX_RUN_ID_LEN {
+            return fail(
+                &["groups", &spec.group],
+                format!("groups.{}", spec.group),
+                format!(
+                    "the run id `{}…` has {} characters: its files' names would pass the 255 bytes a file name may have (at most {}; λ_T is written out in full)",
+                    &spec.id[..40],
+                    spec.id.len(),
+                    names::MAX_RUN_ID_LEN
+                ),
+            );
         }
         if spec.device == DeviceKind::Cuda && !tch::Cuda::is_available() {
             return fail(&["device"], "device".into(), "`device: cuda`, but no CUDA device is usable here (the set-up fetches libtorch's CPU part)".into());
@@ -649,25 +747,57 @@ impl Experiment {
                 return Err(self.invalid_at_keys(text, &["groups", name, "lambda_t"], format!("groups.{name}.lambda_t"), format!("λ_T {l} is listed twice")));
             }
         }
-        // Names become folder and file names: plain names only, so that no
-        // result is ever written outside the results folder.
-        let plain = |n: &str| !n.is_empty() && n != "." && n != ".." && n.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
-        if !plain(&self.file.experiment) {
-            return Err(self.invalid_at_key(
-                text,
-                "experiment",
-                "experiment".into(),
-                format!("`{}` is not a plain name (letters, digits, `_`, `-`, `.`; not `..`): it names the results folder", self.file.experiment),
-            ));
+        // Names become folder and file names (`names`): plain names only, so
+        // that no file is ever written outside the folder it belongs in.
+        if let Err(why) = names::check(&self.file.experiment) {
+            return Err(self.invalid_at_key(text, "experiment", "experiment".into(), format!("{why}: it names the results folder")));
+        }
+        for name in self.file.profiles.keys() {
+            if let Err(why) = names::check(name) {
+                return Err(self.invalid_at_keys(
+                    text,
+                    &["profiles", name],
+                    format!("profiles.{name}"),
+                    format!("{why}: it names its results and report folders"),
+                ));
+            }
+        }
+        for (section, named) in [
+            ("tables", self.file.tables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>()),
+            ("figures", self.file.figures.iter().map(|f| f.name.as_str()).collect()),
+        ] {
+            for (i, name) in named.iter().enumerate() {
+                if let Err(why) = names::check(name) {
+                    return Err(self.invalid_at_named(text, section, name, format!("{section}[{i}].name"), format!("{why}: it names the report's files")));
+                }
+                if named[..i].contains(name) {
+                    return Err(self.invalid_at_named_nth(
+                        text,
+                        section,
+                        name,
+                        2,
+                        format!("{section}[{i}].name"),
+                        format!("`{name}` names two {section}: the second would overwrite the first"),
+                    ));
+                }
+            }
         }
         for (name, g) in self.file.groups.iter() {
-            if !plain(name) {
-                return Err(self.invalid_at_key(
-                    text,
-                    name,
-                    format!("groups.{name}"),
-                    format!("`{name}` is not a plain name (letters, digits, `_`, `-`, `.`; not `..`): it is part of every result file's name"),
-                ));
+            if let Err(why) = names::check(name) {
+                return Err(self.invalid_at_key(text, name, format!("groups.{name}"), format!("{why}: it is part of every result file's name")));
+            }
+            // A repeated entry would give two runs one id (one result file).
+            if let Some(t) = g.tasks.iter().enumerate().find(|(i, t)| g.tasks[..*i].iter().any(|u| u.value == t.value)).map(|(_, t)| t) {
+                return Err(self.invalid(Some(&t.referenced), format!("groups.{name}.tasks"), format!("`{}` is listed twice", t.value)));
+            }
+            let twice = |names: Vec<&'static str>| names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)).map(|(_, n)| *n);
+            for (axis, repeated) in [
+                ("algorithms", twice(g.algorithms.iter().map(|a| a.name()).collect())),
+                ("regularisers", twice(g.regularisers.iter().map(|r| r.name()).collect())),
+            ] {
+                if let Some(n) = repeated {
+                    return Err(self.invalid_at_keys(text, &["groups", name, axis], format!("groups.{name}.{axis}"), format!("`{n}` is listed twice")));
+                }
             }
             for (axis, empty) in [
                 ("tasks", g.tasks.is_empty()),
@@ -683,6 +813,18 @@ impl Experiment {
                         format!("`{axis}` is empty: the group would expand to no runs"),
                     ));
                 }
+            }
+        }
+        for (name, p) in &self.file.profiles {
+            if let Some(ls) = &p.lambda_t
+                && let Some(l) = ls.iter().enumerate().find(|(i, l)| ls[..*i].iter().any(|m| m == *l)).map(|(_, l)| l)
+            {
+                return Err(self.invalid_at_keys(
+                    text,
+                    &["profiles", name, "lambda_t"],
+                    format!("profiles.{name}.lambda_t"),
+                    format!("λ_T {l} is listed twice"),
+                ));
             }
         }
         let refs =

@@ -151,17 +151,49 @@ pub const PIXEL_FLOPS_PER_SECOND: f64 = 5.1e10;
 
 /// Estimated seconds one run takes on one core: its updates at the
 /// measured rate of its algorithm (scaled by FLOPs), or at
-/// [`CPU_FLOPS_PER_SECOND`] without measurements, plus its environment steps;
-/// a pixel task's updates at [`PIXEL_FLOPS_PER_SECOND`].
+/// [`CPU_FLOPS_PER_SECOND`] without measurements, plus its environment steps
+/// and its evaluations' ([`evaluation_steps`]); a pixel task's updates at
+/// [`PIXEL_FLOPS_PER_SECOND`].
 pub fn estimated_seconds(spec: &RunSpec, rates: Option<&MeasuredRates>) -> f64 {
     let shape = spec.task.shape();
+    let env_seconds = (spec.steps as f64 + evaluation_steps(spec)) * shape.step_micros * 1e-6;
+    let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
     if spec.task == envs::TaskId::CarRacing {
-        let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
-        return updates * (pixel_update_flops(spec) / PIXEL_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS) + spec.steps as f64 * shape.step_micros * 1e-6;
+        return updates * (pixel_update_flops(spec) / PIXEL_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS) + env_seconds;
     }
     let rate = rates.and_then(|r| r.flop_rate(spec.algorithm.kind().name())).unwrap_or(CPU_FLOPS_PER_SECOND);
-    let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
-    updates * (update_flops(spec, shape.obs_dim, shape.act_dim) / rate + UPDATE_OVERHEAD_SECONDS) + spec.steps as f64 * shape.step_micros * 1e-6
+    updates * (update_flops(spec, shape.obs_dim, shape.act_dim) / rate + UPDATE_OVERHEAD_SECONDS) + env_seconds
+}
+
+/// Environment steps of a run's evaluations at most (episodes may end
+/// early): one evaluation every `eval_every` steps and one at the end, plus
+/// the best policy's on fresh episodes, each `eval_episodes` whole episodes.
+pub fn evaluation_steps(spec: &RunSpec) -> f64 {
+    let episode = match spec.task {
+        envs::TaskId::WaveSquare | envs::TaskId::WaveCosine => spec.task_params.wave.episode_length,
+        task => task.shape().episode_length,
+    };
+    let evaluations = (spec.steps / spec.eval_every.max(1)) as f64 + 2.0;
+    evaluations * spec.eval_episodes as f64 * episode as f64
+}
+
+/// The default of `--max-run-hours`: a run estimated above it is refused
+/// before anything trains (the paper's longest, 1M steps of Humanoid, is
+/// estimated well below it).
+pub const DEFAULT_MAX_RUN_HOURS: f64 = 200.0;
+
+/// Fails, naming the first such run, if a run's estimate exceeds
+/// `max_hours` core-hours: a typo in a budget (a step count, an episode
+/// length) costs an error, not a cluster's week.
+pub fn check_ceiling(planned: &[PlannedRun], max_hours: f64) -> anyhow::Result<()> {
+    if let Some(p) = planned.iter().find(|p| p.seconds > max_hours * 3600.0) {
+        anyhow::bail!(
+            "run `{}` is estimated at {:.0} core-hours, above the ceiling of {max_hours} per run: check its budget, or raise the ceiling with --max-run-hours",
+            p.spec.id,
+            p.seconds / 3600.0
+        );
+    }
+    Ok(())
 }
 
 /// A planned run and its estimated cost.
@@ -269,6 +301,9 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar) -> Outcome
         Ok(results::ClaimOutcome::AlreadyComplete) => return Outcome::Complete,
         Err(e) => return Outcome::Failed(format!("{e:#}")),
     };
+    if let Err(e) = results::check_destinations(results_dir, spec) {
+        return Outcome::Failed(format!("{e:#}"));
+    }
     let reported = AtomicU64::new(0);
     let progress = |steps: u64| {
         let before = reported.swap(steps, Ordering::Relaxed);

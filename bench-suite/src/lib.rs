@@ -28,6 +28,7 @@ pub mod agents;
 pub mod config;
 pub mod harness;
 pub mod metrics;
+pub mod names;
 pub mod nn;
 pub mod regularisers;
 pub mod replay;

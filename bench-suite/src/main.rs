@@ -5,6 +5,24 @@ use std::process::ExitCode;
 use anyhow::Context;
 use bench_suite::{config::Experiment, harness, report, slurm};
 
+/// `println!` that returns the write's error instead of panicking: a reader
+/// that stops early (`plan … | head -1`) closes the pipe, and the command then
+/// ends quietly, as `ripgrep` and the other tools of a pipeline do.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
+/// `print!` of [`outln!`]'s kind.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
 /// The `bench` subcommands: what they measure is the CLI's business, not the library's.
 mod bench;
 use clap::{Parser, Subcommand};
@@ -25,7 +43,7 @@ enum Command {
         /// Experiment file (YAML).
         file: PathBuf,
         /// Profile to apply (e.g. `smoke`); none runs the full experiment.
-        #[arg(long)]
+        #[arg(long, value_parser = profile_name)]
         profile: Option<String>,
         /// Parallel runs assumed for the wall-time estimate.
         #[arg(long, default_value_t = default_jobs())]
@@ -33,13 +51,16 @@ enum Command {
         /// Learner rates measured by `bench-suite bench learner` (the built-in model without it).
         #[arg(long, default_value = "reports/bench/learner.json")]
         rates: PathBuf,
+        /// Refuse any run estimated (as `plan`'s) above this many core-hours.
+        #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
+        max_run_hours: f64,
     },
     /// Run every run of an experiment file that has no complete result yet.
     Run {
         /// Experiment file (YAML).
         file: PathBuf,
         /// Profile to apply (e.g. `smoke`); none runs the full experiment.
-        #[arg(long)]
+        #[arg(long, value_parser = profile_name)]
         profile: Option<String>,
         /// Runs in parallel (one libtorch thread each).
         #[arg(long, default_value_t = default_jobs())]
@@ -54,13 +75,19 @@ enum Command {
         /// Run only the run with this id (repeatable); what each Slurm array task does.
         #[arg(long, value_name = "RUN_ID")]
         only: Vec<String>,
+        /// Refuse any run estimated (as `plan`'s) above this many core-hours.
+        #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
+        max_run_hours: f64,
+        /// Learner rates for that estimate (as `plan`'s).
+        #[arg(long, default_value = "reports/bench/learner.json")]
+        rates: PathBuf,
     },
     /// Submit every run without a complete result as one Slurm job array (one task per run).
     Submit {
         /// Experiment file (YAML).
         file: PathBuf,
         /// Profile to apply; none runs the full experiment.
-        #[arg(long)]
+        #[arg(long, value_parser = profile_name)]
         profile: Option<String>,
         /// Results folder, shared by the cluster's nodes [default: as `run`'s].
         #[arg(long)]
@@ -80,13 +107,16 @@ enum Command {
         /// Write the script and print it; do not call sbatch.
         #[arg(long)]
         dry_run: bool,
+        /// Refuse any run estimated (as `plan`'s) above this many core-hours.
+        #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
+        max_run_hours: f64,
     },
     /// Where each run of an experiment stands: complete, failed (with the reason), running, queued or missing.
     Status {
         /// Experiment file (YAML).
         file: PathBuf,
         /// Profile to apply; none means the full experiment.
-        #[arg(long)]
+        #[arg(long, value_parser = profile_name)]
         profile: Option<String>,
         /// Results folder [default: as `run`'s].
         #[arg(long)]
@@ -95,7 +125,7 @@ enum Command {
     /// Aggregate result files into tables, figures and a README.
     Report {
         /// Profile whose results to read (sets the default --results and --out).
-        #[arg(long)]
+        #[arg(long, value_parser = profile_name)]
         profile: Option<String>,
         /// Results folder [default: every committed result, reports/results/, without a profile;
         /// the profile's results folder (as `run`'s) with one].
@@ -302,6 +332,8 @@ fn main() -> ExitCode {
     }
     match real_main(Cli::parse()) {
         Ok(code) => code,
+        // The reader of standard output has gone (see `outln!`): nothing more to say.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
@@ -309,17 +341,27 @@ fn main() -> ExitCode {
     }
 }
 
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
+}
+
+/// A `--profile` value: a plain name (`bench_suite::names`), since it names folders.
+fn profile_name(s: &str) -> Result<String, String> {
+    bench_suite::names::check(s).map(|()| s.to_owned())
+}
+
 fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        Command::Plan { file, profile, jobs, rates } => {
+        Command::Plan { file, profile, jobs, rates, max_run_hours } => {
             let exp = Experiment::load(&file)?;
             let runs = exp.expand(profile.as_deref())?;
             let measured = harness::MeasuredRates::load(&rates);
             let planned = harness::plan(&runs, measured.as_ref());
-            println!("{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9}", "id", "task", "algo", "regulariser", "seed", "steps", "est. s");
+            harness::check_ceiling(&planned, max_run_hours)?;
+            outln!("{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9}", "id", "task", "algo", "regulariser", "seed", "steps", "est. s");
             for p in &planned {
                 let s = &p.spec;
-                println!(
+                outln!(
                     "{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9.0}",
                     s.id,
                     s.task.name(),
@@ -339,10 +381,10 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 Some(_) => format!("learner rates measured in {}", rates.display()),
                 None => format!("built-in cost model ({} not found: run `bench-suite bench learner`)", rates.display()),
             };
-            println!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
+            outln!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run { file, profile, jobs, results, quiet, only } => {
+        Command::Run { file, profile, jobs, results, quiet, only, max_run_hours, rates } => {
             let exp = Experiment::load(&file)?;
             let mut runs = exp.expand(profile.as_deref())?;
             if !only.is_empty() {
@@ -355,10 +397,12 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 }
                 runs.retain(|r| only.contains(&r.id));
             }
+            harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
             let dir = results_dir(&profile, results);
+            bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
             let start = std::time::Instant::now();
             let summary = harness::run_sweep(&runs, &dir, jobs, !quiet)?;
-            println!(
+            outln!(
                 "{}: {} runs completed, {} already complete, {} failed, {} being trained by another process, in {:.1} s; results in {}",
                 file.display(),
                 summary.completed.len(),
@@ -373,11 +417,13 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             Ok(if summary.failed.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
-        Command::Submit { file, profile, results, partition, max_parallel, time_factor, rates, dry_run } => {
+        Command::Submit { file, profile, results, partition, max_parallel, time_factor, rates, dry_run, max_run_hours } => {
             let exp = Experiment::load(&file)?;
             let runs = exp.expand(profile.as_deref())?;
+            harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
             let dir = results_dir(&profile, results);
             std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
             let absolute = |p: &std::path::Path| std::path::absolute(p).with_context(|| format!("resolving {}", p.display()));
             let how = slurm::Invocation {
                 exe: std::env::current_exe().context("locating this binary")?,
@@ -389,13 +435,13 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let opts = slurm::SubmitOptions { partition, max_parallel, time_factor };
             let submitted = slurm::submit(&runs, &how, harness::MeasuredRates::load(&rates).as_ref(), &opts, dry_run)?;
             if submitted.is_empty() {
-                println!("{}: all {} runs are complete in {}; nothing to submit", file.display(), runs.len(), dir.display());
+                outln!("{}: all {} runs are complete in {}; nothing to submit", file.display(), runs.len(), dir.display());
             }
             for (folder, job, submission) in &submitted {
                 if dry_run {
-                    print!("{}", job.script);
+                    out!("{}", job.script);
                 }
-                println!(
+                outln!(
                     "{}: {} of {} runs {} as one array ({} CPUs, {} MiB, {} each); script, logs and record in {}",
                     file.display(),
                     job.runs.len(),
@@ -421,12 +467,12 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             for (id, state) in &states {
                 *counts.entry(state.name()).or_default() += 1;
                 match state {
-                    slurm::RunState::Failed(why) => println!("{:<9} {id}: {why}", state.name()),
-                    _ => println!("{:<9} {id}", state.name()),
+                    slurm::RunState::Failed(why) => outln!("{:<9} {id}: {why}", state.name()),
+                    _ => outln!("{:<9} {id}", state.name()),
                 }
             }
             let counts: Vec<String> = counts.iter().map(|(k, v)| format!("{v} {k}")).collect();
-            println!("{}: {} runs: {}", file.display(), states.len(), counts.join(", "));
+            outln!("{}: {} runs: {}", file.display(), states.len(), counts.join(", "));
             Ok(ExitCode::SUCCESS)
         }
         Command::Report { profile, results, out, experiments, paper, references } => {
@@ -437,14 +483,14 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let results = results.unwrap_or_else(|| if profile.is_none() { PathBuf::from("reports/results") } else { results_dir(&profile, None) });
             let paths = report::ReportPaths { results, experiments, paper, references, out };
             let summary = report::make_report(&paths).context("making the report")?;
-            println!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
+            outln!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Stats { file } => {
             let text = std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
             let input: report::stats::StatsInput = serde_json::from_str(&text).with_context(|| format!("{}: not a stats input", file.display()))?;
             let out = report::stats::estimates(&input).with_context(|| file.display().to_string())?;
-            println!("{}", serde_json::to_string_pretty(&out)?);
+            outln!("{}", serde_json::to_string_pretty(&out)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Rollout { task, seed, actions, out } => {
@@ -469,7 +515,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 }
             }
             bench_suite::results::write_atomic(&out, (lines.join("\n") + "\n").as_bytes())?;
-            println!("{}: {} steps of {task} from seed {seed}", out.display(), lines.len() - 1);
+            outln!("{}: {} steps of {task} from seed {seed}", out.display(), lines.len() - 1);
             Ok(ExitCode::SUCCESS)
         }
         Command::InitStates { task, seeds, out } => {
@@ -482,7 +528,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 })
                 .collect();
             bench_suite::results::write_atomic(&out, (lines.join("\n") + "\n").as_bytes())?;
-            println!("{}: {seeds} initial states of {task}", out.display());
+            outln!("{}: {seeds} initial states of {task}", out.display());
             Ok(ExitCode::SUCCESS)
         }
         Command::CarRacingTrack { seeds, out } => {
@@ -503,7 +549,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 })
                 .collect();
             bench_suite::results::write_atomic(&out, (lines.join("\n") + "\n").as_bytes())?;
-            println!("{}: CarRacing tracks of seeds 0..{seeds}", out.display());
+            outln!("{}: CarRacing tracks of seeds 0..{seeds}", out.display());
             Ok(ExitCode::SUCCESS)
         }
         Command::CarRacingRollout { seed, actions, out, frames } => {
@@ -530,33 +576,33 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             if let Some(frames) = &frames {
                 bench_suite::results::write_atomic(frames, &pixels)?;
             }
-            println!("{}: {} CarRacing steps on the track of seed {seed}", out.display(), lines.len() - 1);
+            outln!("{}: {} CarRacing steps on the track of seed {seed}", out.display(), lines.len() - 1);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Env { steps, repeats, python, script } } => {
-            print!("{}", bench::env(steps, repeats, &python, &script)?);
+            out!("{}", bench::env(steps, repeats, &python, &script)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Train { steps, learning_starts, repeats, python, script } } => {
-            print!("{}", bench::train(steps, learning_starts, repeats, &python, &script)?);
+            out!("{}", bench::train(steps, learning_starts, repeats, &python, &script)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Gemm } => {
             bench_suite::nn::use_one_compute_thread();
-            print!("{}", bench::gemm_table(&bench::gemm_shapes()));
+            out!("{}", bench::gemm_table(&bench::gemm_shapes()));
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Sweep { file, profile, jobs, repeats } } => {
             let runs = Experiment::load(&file)?.expand(Some(&profile))?;
-            print!("{}", bench::sweep(&runs, jobs, repeats)?);
+            out!("{}", bench::sweep(&runs, jobs, repeats)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Learner { updates, repeats, python, script, save } } => {
             let report = bench::learner(updates, repeats, &python, &script)?;
-            print!("{report}");
+            out!("{report}");
             if let Some(path) = save {
                 bench_suite::results::write_atomic(&path, &serde_json::to_vec_pretty(&report.measured_rates())?)?;
-                println!("rates saved to {} (`bench-suite plan` uses them)", path.display());
+                outln!("rates saved to {} (`bench-suite plan` uses them)", path.display());
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -222,7 +222,10 @@ pub fn try_claim(results: &Path, spec: &RunSpec) -> anyhow::Result<ClaimOutcome>
     let dir = path.parent().context("claim path has no folder")?;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     loop {
-        let file = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&path).with_context(|| format!("opening {}", path.display()))?;
+        let file = match open_lock(&path)? {
+            Some(f) => f,
+            None => continue,
+        };
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => return Ok(ClaimOutcome::HeldElsewhere),
@@ -243,10 +246,88 @@ pub fn try_claim(results: &Path, spec: &RunSpec) -> anyhow::Result<ClaimOutcome>
     }
 }
 
+/// Opens (or creates) the lock file at `path` without following a symbolic
+/// link there: a link is refused, not opened, so that a planted link never
+/// makes a run create or lock its target. `None`: the file changed between
+/// looking and opening; look again.
+fn open_lock(path: &Path) -> anyhow::Result<Option<std::fs::File>> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.file_type().is_file() => {
+            anyhow::bail!("{} exists and is not a plain file (a link or a folder): it is not opened as a run's lock; remove it", path.display())
+        }
+        Ok(_) => match std::fs::OpenOptions::new().write(true).open(path) {
+            Ok(f) => Ok(Some(f)),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(e).with_context(|| format!("opening {}", path.display())),
+        },
+        // `create_new` (O_CREAT | O_EXCL) creates the file itself, and fails on
+        // anything already there, a dangling link included.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => match std::fs::OpenOptions::new().write(true).create_new(true).open(path) {
+            Ok(f) => Ok(Some(f)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(None),
+            Err(e) => Err(e).with_context(|| format!("creating {}", path.display())),
+        },
+        Err(e) => Err(e).with_context(|| format!("looking at {}", path.display())),
+    }
+}
+
+/// Fails unless every file a finished run of `spec` writes (its result, its
+/// timing, its failure record) can be put in place: a folder or a link where
+/// one of them belongs is found before the run trains, not at the rename.
+pub fn check_destinations(results: &Path, spec: &RunSpec) -> anyhow::Result<()> {
+    let result = result_path(results, spec);
+    for path in [result.with_extension("timing.json"), failure_path(results, spec), result] {
+        if let Ok(m) = std::fs::symlink_metadata(&path)
+            && !m.file_type().is_file()
+        {
+            anyhow::bail!("{} exists and is not a plain file: the run's result could not be saved there; move it away", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// The file in an experiment's results folder that names the experiment file
+/// whose results it holds.
+pub const SOURCE_FILE: &str = ".experiment-file";
+
+/// Claims `<results>/<experiment>/` for the experiment file `file`: the
+/// first file to run into it is recorded (by its file name, so that a clone
+/// elsewhere or a cluster node is the same file), and a second file with the
+/// same `experiment:` name is refused, naming both, instead of overwriting
+/// the first one's results run by run.
+pub fn claim_namespace(results: &Path, experiment: &str, file: &Path) -> anyhow::Result<()> {
+    let dir = crate::names::file_in(results, experiment)?;
+    std::fs::create_dir_all(&dir).with_context(|| format!("the results folder {} cannot be created", dir.display()))?;
+    let marker = dir.join(SOURCE_FILE);
+    let ours = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    if !marker.exists() {
+        let mut tmp = tempfile::Builder::new().prefix(TEMP_PREFIX).tempfile_in(&dir).with_context(|| format!("writing in {}", dir.display()))?;
+        writeln!(tmp, "{ours}")?;
+        // Without replacing: of two sweeps starting at once, one records its file.
+        if let Err(e) = tmp.persist_noclobber(&marker)
+            && e.error.kind() != std::io::ErrorKind::AlreadyExists
+        {
+            return Err(e.error).with_context(|| format!("writing {}", marker.display()));
+        }
+    }
+    let recorded = std::fs::read_to_string(&marker).with_context(|| format!("reading {}", marker.display()))?;
+    let recorded = recorded.trim();
+    anyhow::ensure!(
+        recorded == ours,
+        "{}: its experiment `{experiment}` already names {}, which holds the results of another file, `{recorded}` (recorded in {}): \
+         rename this file's `experiment:` or use another --results folder",
+        file.display(),
+        dir.display(),
+        marker.display()
+    );
+    Ok(())
+}
+
 #[cfg(unix)]
 fn same_file(file: &std::fs::File, path: &Path) -> bool {
     use std::os::unix::fs::MetadataExt;
-    match (file.metadata(), std::fs::metadata(path)) {
+    // `symlink_metadata`: a link put at `path` is not the file we hold.
+    match (file.metadata(), std::fs::symlink_metadata(path)) {
         (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
         _ => false,
     }
@@ -340,10 +421,15 @@ pub fn is_complete(results: &Path, spec: &RunSpec) -> bool {
 /// Every result file below `dir` (sorted by path), skipping timing files,
 /// failure records and hidden entries.
 pub fn load_all(dir: &Path) -> anyhow::Result<Vec<RunResult>> {
+    Ok(load_all_located(dir)?.into_iter().map(|(_, r)| r).collect())
+}
+
+/// [`load_all`], each result with its file.
+pub fn load_all_located(dir: &Path) -> anyhow::Result<Vec<(PathBuf, RunResult)>> {
     let mut files = Vec::new();
     collect_with(dir, &mut files, &|name| name.ends_with(".json") && !name.ends_with(".timing.json") && !name.ends_with(".failed.json"))?;
     files.sort();
-    files.iter().map(|p| load(p)).collect()
+    files.into_iter().map(|p| load(&p).map(|r| (p, r))).collect()
 }
 
 fn collect_with(dir: &Path, out: &mut Vec<PathBuf>, wanted: &dyn Fn(&str) -> bool) -> anyhow::Result<()> {

@@ -78,6 +78,24 @@ fn shell_quote(s: &str) -> String {
     format!("'{}'", s.replace('\'', r"'\''"))
 }
 
+/// Quotes `s` as one argument of an `#SBATCH` line: sbatch reads such a line
+/// as a command line of its own, where a backslash escapes the next
+/// character (inside quotes too), quotes group, and an unquoted `#` begins a
+/// comment; inside double quotes with `\` and `"` escaped, every character
+/// stands for itself.
+fn sbatch_quote(s: &str) -> String {
+    format!("\"{}\"", s.replace('\\', r"\\").replace('"', "\\\""))
+}
+
+/// Refuses a value with a control character: a newline in a value written
+/// into `job.sbatch` would end its line there and run the rest as a command.
+fn no_control_characters(what: &str, value: &str) -> anyhow::Result<()> {
+    match value.chars().find(|c| c.is_control()) {
+        Some(c) => anyhow::bail!("{what} `{}` holds the control character {c:?}: it cannot be written into a job script", value.escape_debug()),
+        None => Ok(()),
+    }
+}
+
 /// `D-HH:MM:SS`, Slurm's `--time` form.
 pub fn slurm_time(seconds: u64) -> String {
     let (d, rest) = (seconds / 86_400, seconds % 86_400);
@@ -87,7 +105,18 @@ pub fn slurm_time(seconds: u64) -> String {
 /// The array job for `pending` (non-empty): one task per run, the resources
 /// of the most demanding run for every task (`submit` groups runs by thread
 /// count first).
-pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Option<&MeasuredRates>, opts: &SubmitOptions) -> ArrayJob {
+pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Option<&MeasuredRates>, opts: &SubmitOptions) -> anyhow::Result<ArrayJob> {
+    for (what, value) in [
+        ("the bench-suite binary's path", how.exe.to_string_lossy()),
+        ("the experiment file's path", how.file.to_string_lossy()),
+        ("the results folder", how.results.to_string_lossy()),
+        ("the working folder", how.workdir.to_string_lossy()),
+        ("the logs folder", logs.to_string_lossy()),
+        ("the partition", opts.partition.as_deref().unwrap_or_default().into()),
+        ("the profile", how.profile.as_deref().unwrap_or_default().into()),
+    ] {
+        no_control_characters(what, &value)?;
+    }
     let cpus = pending.iter().map(|s| s.algorithm.threads()).max().unwrap_or(1);
     let mem = pending.iter().map(config::replay_bytes).fold(0.0, f64::max) + BASE_MEMORY_BYTES;
     let mem_mib = (mem / (1u64 << 20) as f64).ceil() as u64;
@@ -97,21 +126,22 @@ pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Opti
     let experiment = pending.first().map_or("runs", |s| s.experiment.as_str());
     let throttle = opts.max_parallel.map(|n| format!("%{n}")).unwrap_or_default();
     let mut s = String::from("#!/bin/bash\n");
-    s += &format!("#SBATCH --job-name=gradcaps-{experiment}\n");
+    s += &format!("#SBATCH --job-name={}\n", sbatch_quote(&format!("gradcaps-{experiment}")));
     s += &format!("#SBATCH --array=0-{}{throttle}\n", runs.len() - 1);
     s += &format!("#SBATCH --cpus-per-task={cpus}\n");
     s += &format!("#SBATCH --mem={mem_mib}M\n");
     s += &format!("#SBATCH --time={}\n", slurm_time(time_seconds));
-    s += &format!("#SBATCH --output={}\n", logs.join("%a.log").display());
-    s += &format!("#SBATCH --chdir={}\n", how.workdir.display());
+    // `%` begins one of Slurm's file-name patterns (`%a`: the array index); `%%` is a `%`.
+    s += &format!("#SBATCH --output={}\n", sbatch_quote(&format!("{}/%a.log", logs.to_string_lossy().replace('%', "%%"))));
+    s += &format!("#SBATCH --chdir={}\n", sbatch_quote(&how.workdir.to_string_lossy()));
     if let Some(p) = &opts.partition {
-        s += &format!("#SBATCH --partition={p}\n");
+        s += &format!("#SBATCH --partition={}\n", sbatch_quote(p));
     }
     s += "set -euo pipefail\n";
     s += "# Run ids are plain identifiers (the experiment file's names), one per array index.\n";
     s += "runs=(\n";
     for id in &runs {
-        s += &format!("  {id}\n");
+        s += &format!("  {}\n", shell_quote(id));
     }
     s += ")\n";
     let profile = how.profile.as_ref().map(|p| format!(" --profile {}", shell_quote(p))).unwrap_or_default();
@@ -121,7 +151,7 @@ pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Opti
         shell_quote(&how.file.to_string_lossy()),
         shell_quote(&how.results.to_string_lossy()),
     );
-    ArrayJob { script: s, cpus, mem_mib, time_seconds, runs }
+    Ok(ArrayJob { script: s, cpus, mem_mib, time_seconds, runs })
 }
 
 /// The folder of every submission under `results`.
@@ -154,7 +184,7 @@ pub fn submit(
         let dir = base.join(format!("{}-{n:03}", runs[0].experiment));
         let logs = dir.join("logs");
         std::fs::create_dir_all(&logs).with_context(|| format!("creating {}", logs.display()))?;
-        let job = array_job(runs, how, &logs, rates, opts);
+        let job = array_job(runs, how, &logs, rates, opts)?;
         let script = dir.join("job.sbatch");
         results::write_atomic(&script, job.script.as_bytes())?;
         let mut submission = Submission { job_id: None, runs: job.runs.clone() };
@@ -316,17 +346,17 @@ mod tests {
     fn one_array_task_per_run_with_the_runs_own_command() {
         let runs = specs("experiments/wave_tracking.yaml", Some("smoke"));
         let opts = SubmitOptions { time_factor: 2.0, max_parallel: Some(8), partition: Some("cpu".into()) };
-        let job = array_job(&runs, &how(), Path::new("/scratch/r/.slurm/x/logs"), None, &opts);
+        let job = array_job(&runs, &how(), Path::new("/scratch/r/.slurm/x/logs"), None, &opts).unwrap();
         assert_eq!(job.runs.len(), runs.len());
         assert!(job.script.contains(&format!("#SBATCH --array=0-{}%8\n", runs.len() - 1)), "{}", job.script);
         assert!(job.script.contains("#SBATCH --cpus-per-task=1\n"));
-        assert!(job.script.contains("#SBATCH --partition=cpu\n"));
+        assert!(job.script.contains("#SBATCH --partition=\"cpu\"\n"));
         assert!(job.script.contains("#SBATCH --time=0-00:15:00\n"), "short runs get the 15-minute floor: {}", job.script);
-        assert!(job.script.contains("#SBATCH --output=/scratch/r/.slurm/x/logs/%a.log\n"));
+        assert!(job.script.contains("#SBATCH --output=\"/scratch/r/.slurm/x/logs/%a.log\"\n"));
         // Every run id once, in order, and the task's command: the local `run`
         // of exactly one run, paths quoted for the shell.
         let listed: Vec<&str> = job.script.lines().skip_while(|l| *l != "runs=(").skip(1).take_while(|l| *l != ")").map(str::trim).collect();
-        assert_eq!(listed, runs.iter().map(|r| r.id.as_str()).collect::<Vec<_>>());
+        assert_eq!(listed, runs.iter().map(|r| format!("'{}'", r.id)).collect::<Vec<_>>());
         assert!(
             job.script.contains(
                 "exec '/opt/suite/bench-suite' run '/home/me/it'\\''s/wave.yaml' --profile 'smoke' --results '/scratch/r' --only \"${runs[$SLURM_ARRAY_TASK_ID]}\" --jobs 1 --quiet\n"
@@ -342,17 +372,107 @@ mod tests {
         let d4pg: Vec<RunSpec> = runs.iter().filter(|r| r.algorithm.kind().name() == "d4pg").cloned().collect();
         let sac: Vec<RunSpec> = runs.iter().filter(|r| r.algorithm.kind().name() == "sac").cloned().collect();
         let opts = SubmitOptions { time_factor: 1.5, ..Default::default() };
-        let job = array_job(&d4pg, &how(), Path::new("/l"), None, &opts);
+        let job = array_job(&d4pg, &how(), Path::new("/l"), None, &opts).unwrap();
         assert_eq!(job.cpus, 1 + 4, "the learner and D4PG's four actor threads");
-        let sac_job = array_job(&sac, &how(), Path::new("/l"), None, &opts);
+        let sac_job = array_job(&sac, &how(), Path::new("/l"), None, &opts).unwrap();
         assert_eq!(sac_job.cpus, 1);
         let longest = sac.iter().map(|s| harness::estimated_seconds(s, None)).fold(0.0, f64::max);
         assert!(sac_job.time_seconds as f64 >= 1.5 * longest && (sac_job.time_seconds as f64) < 1.5 * longest + 60.0);
         // A 1M-transition buffer of walker (24 + 24 + 6 + 3 floats, 48 bytes of
         // bookkeeping) plus the 2 GiB base.
         let walker = sac.iter().filter(|s| s.task.name() == "walker_run").cloned().collect::<Vec<_>>();
-        let mem = array_job(&walker, &how(), Path::new("/l"), None, &opts).mem_mib;
+        let mem = array_job(&walker, &how(), Path::new("/l"), None, &opts).unwrap().mem_mib;
         assert_eq!(mem, ((1e6 * ((2 * 24 + 6 + 3) * 4 + 48) as f64 + BASE_MEMORY_BYTES) / 1048576.0).ceil() as u64);
+    }
+
+    /// One `#SBATCH` line's arguments as sbatch reads them (its rules, see
+    /// [`sbatch_quote`]): the stand-in for sbatch's parser.
+    fn sbatch_arguments(line: &str) -> Vec<String> {
+        let (mut args, mut cur, mut quote, mut escaped, mut any) = (Vec::new(), String::new(), None, false, false);
+        for c in line.chars() {
+            if escaped {
+                cur.push(c);
+                escaped = false;
+            } else if c == '\\' {
+                (escaped, any) = (true, true);
+            } else if let Some(q) = quote {
+                if c == q { quote = None } else { cur.push(c) }
+            } else if c == '"' || c == '\'' {
+                (quote, any) = (Some(c), true);
+            } else if c == '#' {
+                break;
+            } else if c.is_whitespace() {
+                if any {
+                    args.push(std::mem::take(&mut cur));
+                    any = false;
+                }
+            } else {
+                cur.push(c);
+                any = true;
+            }
+        }
+        if any {
+            args.push(cur);
+        }
+        args
+    }
+
+    #[test]
+    fn hostile_paths_reach_sbatch_and_bash_as_themselves_and_run_nothing_else() {
+        let tmp = tempfile::tempdir().unwrap();
+        let weird = tmp.path().join("a b'c\"d$(touch PWNED)`touch PWNED2`#e %x;f");
+        std::fs::create_dir_all(&weird).unwrap();
+        // The stand-in for bench-suite: writes its arguments, one per line.
+        let exe = weird.join("stand-in bench-suite");
+        let argv = tmp.path().join("argv");
+        std::fs::write(&exe, format!("#!/bin/bash\nprintf '%s\\n' \"$@\" > {}\n", shell_quote(&argv.to_string_lossy()))).unwrap();
+        std::fs::set_permissions(&exe, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
+        let how =
+            Invocation { exe: exe.clone(), file: weird.join("x.yaml"), profile: Some("smoke".into()), results: weird.join("results"), workdir: weird.clone() };
+        let logs = weird.join("logs");
+        let runs = specs("experiments/wave_tracking.yaml", Some("smoke"));
+        let opts = SubmitOptions { time_factor: 2.0, max_parallel: None, partition: Some("p q\"#r".into()) };
+        let job = array_job(&runs[..2], &how, &logs, None, &opts).unwrap();
+        let directive = |key: &str| -> Vec<String> {
+            let line = job.script.lines().find(|l| l.starts_with(&format!("#SBATCH --{key}="))).unwrap();
+            sbatch_arguments(&line["#SBATCH ".len()..])
+        };
+        assert_eq!(directive("chdir"), vec![format!("--chdir={}", weird.display())]);
+        assert_eq!(directive("output"), vec![format!("--output={}/%a.log", logs.display().to_string().replace('%', "%%"))]);
+        assert_eq!(directive("partition"), vec!["--partition=p q\"#r".to_owned()]);
+        // The script as Slurm's second array task would run it.
+        let status = std::process::Command::new("bash").arg("-c").arg(&job.script).current_dir(tmp.path()).env("SLURM_ARRAY_TASK_ID", "1").status().unwrap();
+        assert!(status.success());
+        let got: Vec<String> = std::fs::read_to_string(&argv).unwrap().lines().map(str::to_owned).collect();
+        let want = [
+            "run",
+            &how.file.to_string_lossy(),
+            "--profile",
+            "smoke",
+            "--results",
+            &how.results.to_string_lossy(),
+            "--only",
+            &runs[1].id,
+            "--jobs",
+            "1",
+            "--quiet",
+        ];
+        assert_eq!(got, want);
+        for canary in ["PWNED", "PWNED2"] {
+            assert!(!tmp.path().join(canary).exists() && !weird.join(canary).exists(), "the script ran `touch {canary}`");
+        }
+    }
+
+    #[test]
+    fn a_control_character_in_any_value_is_refused() {
+        let runs = specs("experiments/wave_tracking.yaml", Some("smoke"));
+        let opts = SubmitOptions { time_factor: 2.0, max_parallel: None, partition: Some("cpu\ntouch /tmp/x".into()) };
+        let e = array_job(&runs, &how(), Path::new("/l"), None, &opts).unwrap_err().to_string();
+        assert!(e.contains("the partition") && e.contains("control character"), "{e}");
+        let mut h = how();
+        h.results = "/scratch/r\n#SBATCH --x".into();
+        let e = array_job(&runs, &h, Path::new("/l"), None, &SubmitOptions { time_factor: 2.0, ..Default::default() }).unwrap_err().to_string();
+        assert!(e.contains("the results folder"), "{e}");
     }
 
     #[test]

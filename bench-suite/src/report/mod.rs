@@ -6,6 +6,7 @@
 pub mod aggregate;
 pub mod claims;
 pub mod figures;
+pub mod inputs;
 pub mod references;
 pub mod stats;
 pub mod table;
@@ -572,9 +573,14 @@ pub fn load_experiments(dir: &Path) -> anyhow::Result<Vec<Experiment>> {
 
 /// Writes tables, figures and `README.md` under `paths.out`.
 pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
-    let runs = results::load_all(&paths.results).with_context(|| "no results to report on: run `bench-suite run` first")?;
-    anyhow::ensure!(!runs.is_empty(), "no result files under {}: nothing to report (run `bench-suite run` first)", paths.results.display());
+    let located = results::load_all_located(&paths.results).with_context(|| "no results to report on: run `bench-suite run` first")?;
+    anyhow::ensure!(!located.is_empty(), "no result files under {}: nothing to report (run `bench-suite run` first)", paths.results.display());
+    inputs::check_cells(&located)?;
     let experiments = load_experiments(&paths.experiments)?;
+    for warning in inputs::stale_results(&located, &experiments) {
+        tracing::warn!("{warning}");
+    }
+    let runs: Vec<RunResult> = located.into_iter().map(|(_, r)| r).collect();
     let paper_files = load_paper(&paths.paper)?;
     let paper: Vec<&PaperValue> = paper_files.iter().flat_map(|f| &f.values).collect();
     let reference_files = references::load(&paths.references)?;

@@ -1,0 +1,102 @@
+//! Checks on the result files a report reads, before any is aggregated: a
+//! cell's runs are seeds of one configuration, each run is read once, and
+//! results whose experiment file has since changed are named.
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+
+use crate::config::{Experiment, RunSpec};
+use crate::results::RunResult;
+
+/// The spec with what tells seeds apart (the seed, and the id made of it) cleared.
+fn without_seed(spec: &RunSpec) -> RunSpec {
+    RunSpec { seed: 0, id: String::new(), ..spec.clone() }
+}
+
+/// The first top-level field in which two specs differ, for messages.
+fn first_difference(a: &RunSpec, b: &RunSpec) -> String {
+    let (a, b) = (serde_json::to_value(a).unwrap_or_default(), serde_json::to_value(b).unwrap_or_default());
+    let (Some(a), Some(b)) = (a.as_object(), b.as_object()) else { return "the spec".into() };
+    a.iter()
+        .find(|(k, v)| b.get(*k) != Some(*v))
+        .map_or_else(|| "the spec".into(), |(k, v)| format!("`{k}` ({v} against {})", b.get(k).cloned().unwrap_or_default()))
+}
+
+/// Fails where two result files hold one run, or where the runs of one table
+/// cell (experiment, group, task, algorithm, regulariser, λ_T) differ in
+/// anything but the seed: averaging two budgets or two sets of
+/// hyperparameters as if they were seeds would print a number no run made.
+pub fn check_cells(located: &[(PathBuf, RunResult)]) -> anyhow::Result<()> {
+    let mut by_id: HashMap<(&str, &str), &PathBuf> = HashMap::new();
+    let mut cells: BTreeMap<(String, String, String, String, String, String), (&PathBuf, RunSpec)> = BTreeMap::new();
+    for (path, r) in located {
+        let s = &r.spec;
+        if let Some(other) = by_id.insert((s.experiment.as_str(), s.id.as_str()), path) {
+            anyhow::bail!("{} and {} both hold run `{}` of experiment `{}`: keep one of them", other.display(), path.display(), s.id, s.experiment);
+        }
+        let key = (
+            s.experiment.clone(),
+            s.group.clone(),
+            s.task.name().to_owned(),
+            s.algorithm.kind().name().to_owned(),
+            s.regulariser.kind().name().to_owned(),
+            super::aggregate::lambda_key(s.regulariser.lambda_t()),
+        );
+        let bare = without_seed(s);
+        match cells.get(&key) {
+            Some((first, spec)) if *spec != bare => anyhow::bail!(
+                "{} and {} are runs of one table cell ({}/{}: {} {} {} on {}) that differ in more than the seed, in {}: \
+                 report them from separate --results folders",
+                first.display(),
+                path.display(),
+                s.experiment,
+                s.group,
+                key.3,
+                key.4,
+                key.5,
+                key.2,
+                first_difference(spec, &bare)
+            ),
+            Some(_) => {}
+            None => {
+                cells.insert(key, (path, bare));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A line for each result whose run its experiment file no longer expands to
+/// (under no profile, or under any of its profiles), or expands to with
+/// another spec: the file has changed since the result was made.
+pub fn stale_results(located: &[(PathBuf, RunResult)], experiments: &[Experiment]) -> Vec<String> {
+    let mut expanded: HashMap<&str, (&Experiment, HashMap<String, Vec<RunSpec>>)> = HashMap::new();
+    for exp in experiments {
+        let mut by_id: HashMap<String, Vec<RunSpec>> = HashMap::new();
+        let profiles = std::iter::once(None).chain(exp.file.profiles.keys().map(|p| Some(p.as_str())));
+        for runs in profiles.filter_map(|p| exp.expand(p).ok()) {
+            for r in runs {
+                by_id.entry(r.id.clone()).or_default().push(r);
+            }
+        }
+        expanded.insert(exp.file.experiment.as_str(), (exp, by_id));
+    }
+    let mut out = Vec::new();
+    for (path, r) in located {
+        let Some((exp, by_id)) = expanded.get(r.spec.experiment.as_str()) else {
+            out.push(format!("{}: no experiment file names `{}`", path.display(), r.spec.experiment));
+            continue;
+        };
+        match by_id.get(&r.spec.id) {
+            None => out.push(format!("{}: {} no longer has run `{}` under any profile", path.display(), exp.path.display(), r.spec.id)),
+            Some(specs) if !specs.contains(&r.spec) => out.push(format!(
+                "{}: {} now expands run `{}` differently, in {}: the result is of the file as it was",
+                path.display(),
+                exp.path.display(),
+                r.spec.id,
+                first_difference(&r.spec, &specs[0])
+            )),
+            Some(_) => {}
+        }
+    }
+    out
+}
