@@ -112,3 +112,30 @@ fn a_run_above_the_cost_ceiling_is_refused_unless_raised() {
     assert!(!dir.path().join("r").exists(), "nothing was written");
     run_ok(&["plan", "tiny.yaml", "--max-run-hours", "1"], dir.path());
 }
+
+/// A FIFO given as the experiment file is refused at once, not read forever.
+#[test]
+fn a_fifo_as_the_experiment_file_is_refused_without_blocking() {
+    let dir = tempfile::tempdir().unwrap();
+    assert!(Command::new("mkfifo").arg(dir.path().join("pipe.yaml")).status().unwrap().success());
+    let out = Command::new("timeout").arg("60").arg(common::bin()).args(["plan", "pipe.yaml"]).current_dir(dir.path()).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("cannot read experiment file pipe.yaml") && err.contains("not a regular file"), "{err}");
+}
+
+/// Two experiment files of one `experiment:` name, or naming a table alike,
+/// cannot both be reported: one folder of results, one table file.
+#[test]
+fn report_refuses_two_experiment_files_naming_one_thing_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    for d in ["experiments", "paper"] {
+        std::fs::create_dir_all(dir.path().join(d)).unwrap();
+    }
+    std::fs::write(dir.path().join("experiments/tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    run_ok(&["run", "experiments/tiny.yaml", "--profile", "smoke", "--results", "r", "--quiet", "--only", "main-wave_cosine-sac-vanilla-s0"], dir.path());
+    let other = common::tiny_experiment("other", 400).replace("name: other_reward", "name: tiny_reward");
+    std::fs::write(dir.path().join("experiments/other.yaml"), other).unwrap();
+    let (ok, err) = stderr_of(&["report", "--results", "r", "--out", "out", "--experiments", "experiments", "--paper", "paper"], dir.path());
+    assert!(!ok && err.contains("other.yaml and") && err.contains("tiny.yaml both name the table `tiny_reward`"), "{err}");
+}

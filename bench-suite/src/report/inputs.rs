@@ -100,3 +100,23 @@ pub fn stale_results(located: &[(PathBuf, RunResult)], experiments: &[Experiment
     }
     out
 }
+
+/// Fails where two experiment files share an `experiment:` name (their
+/// results would be one folder's) or where two of them name a table or a
+/// figure alike (one would overwrite the other's file).
+pub fn check_experiment_names(experiments: &[Experiment]) -> anyhow::Result<()> {
+    let mut seen: HashMap<(&str, &str), &Experiment> = HashMap::new();
+    for exp in experiments {
+        let names = std::iter::once(("experiment", exp.file.experiment.as_str()))
+            .chain(exp.file.tables.iter().map(|t| ("table", t.name.as_str())))
+            .chain(exp.file.figures.iter().map(|f| ("figure", f.name.as_str())));
+        for (kind, name) in names {
+            if let Some(other) = seen.insert((kind, name), exp)
+                && !std::ptr::eq(other, exp)
+            {
+                anyhow::bail!("{} and {} both name the {kind} `{name}`: rename one", other.path.display(), exp.path.display());
+            }
+        }
+    }
+    Ok(())
+}

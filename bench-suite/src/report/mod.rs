@@ -577,6 +577,7 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     anyhow::ensure!(!located.is_empty(), "no result files under {}: nothing to report (run `bench-suite run` first)", paths.results.display());
     inputs::check_cells(&located)?;
     let experiments = load_experiments(&paths.experiments)?;
+    inputs::check_experiment_names(&experiments)?;
     for warning in inputs::stale_results(&located, &experiments) {
         tracing::warn!("{warning}");
     }
