@@ -445,7 +445,10 @@ impl Experiment {
         let io = |source| ConfigError::Io { file: path.to_owned(), source };
         // A FIFO or a device would block the read, or never end it.
         if !std::fs::metadata(path).map_err(io)?.is_file() {
-            return Err(io(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a folder, a FIFO or a device): an experiment file is read whole")));
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "not a regular file (a folder, a FIFO or a device): an experiment file is read whole",
+            )));
         }
         let text = std::fs::read_to_string(path).map_err(io)?;
         Self::parse(path, &text)
