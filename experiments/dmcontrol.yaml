@@ -1,4 +1,4 @@
-# DMControl (Grad-CAPS paper §IV-C, Tables I and II): cartpole-swingup,
+# DMControl (Grad-CAPS paper §IV-C, Tables III and IV): cartpole-swingup,
 # reacher-easy, ball_in_cup-catch and walker-run × SAC, TD3, DDPG, D4PG ×
 # Vanilla, CAPS, Grad-CAPS × 5 seeds = 240 runs.
 #
@@ -16,14 +16,14 @@
 #
 # The short profile is what a 2-core machine can run (`plan`: ≈ 2.8 hours): the full
 # profile's networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k
-# steps, for the SAC rows of Tables I and II with 2 seeds (the `short_sac`
+# steps, for the SAC rows of Tables III and IV with 2 seeds (the `short_sac`
 # group; `short_seed2` adds a third) and one Vanilla seed of TD3, DDPG and D4PG on cartpole-swingup and
 # reacher-easy (`short_baselines`). At 100k steps the spread between seeds is
 # as large as the regularisers' effects the paper reports: read the intervals.
 experiment: dmcontrol
 description: >
   DMControl tasks with four off-policy algorithms, each without a smoothness
-  term (Vanilla), with CAPS and with Grad-CAPS (paper Tables I and II).
+  term (Vanilla), with CAPS and with Grad-CAPS (paper Tables III and IV).
 
 defaults:
   steps: 500000

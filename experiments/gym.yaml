@@ -22,7 +22,7 @@
 experiment: gym
 description: >
   Gymnasium MuJoCo tasks with SAC without a smoothness term, with CAPS and
-  with Grad-CAPS (paper Table "Results of SAC agent ... OpenAI Gym").
+  with Grad-CAPS (paper §IV-D, Table V "Results of SAC agent ... OpenAI Gym").
 
 defaults:
   steps: 1000000

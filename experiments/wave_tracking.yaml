@@ -1,10 +1,10 @@
-# Trajectory tracking (Grad-CAPS paper §IV-A "Trajectory Tracking"): SAC with no
+# Trajectory tracking (Grad-CAPS paper §IV-B "Trajectory Tracking"): SAC with no
 # regulariser, CAPS and Grad-CAPS on a square and a cosine wave, 10 seeds; the
 # λ_T ablation (λ_T from 0.05 to 3.0, 3 seeds) for CAPS and Grad-CAPS; the main
 # comparison once more on the task's other reading; and the action-scale test
 # the paper motivates but never runs (amplitude 0.1, 1, 10).
 #
-# The task. §IV-A gives the state [dist_t, pos_t] and says the square wave tests
+# The task. §IV-B gives the state [dist_t, pos_t] and says the square wave tests
 # expressiveness, the cosine wave smoothness. Those sentences hold only if the
 # next target point is determined by the state: here pos_t is where along the
 # wave's axis the agent is (one period = [0, 1)) and dist_t the signed offset
@@ -22,7 +22,7 @@
 # action 1), A = 1, P = 100, 200 steps per episode, actions in [−1.5, 1.5].
 experiment: wave_tracking
 description: >
-  Trajectory tracking of a square and a cosine wave with SAC (paper §IV, Table
+  Trajectory tracking of a square and a cosine wave with SAC (paper §IV-B, Table II
   "Results of trajectory tracking", Fig. "square/cosine wave", Fig. "λ_T ablation").
 
 defaults:

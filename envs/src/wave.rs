@@ -1,4 +1,4 @@
-//! The trajectory-tracking toy task of the Grad-CAPS paper (§IV-A, "Trajectory Tracking").
+//! The trajectory-tracking toy task of the Grad-CAPS paper (§IV-B, "Trajectory Tracking").
 //!
 //! The paper fixes the interface — state `s_t = [dist_t, pos_t]`, where
 //! `pos_t` is "the current position of the agent" and `dist_t` "the distance

@@ -5,29 +5,29 @@
 # every algorithm), better (one regulariser than another), and
 # less_sensitive_to_lambda (the spread of means over λ_T).
 claims:
-  - section: "§IV-A"
+  - section: "§IV-B"
     sentence: "From the table, Grad-CAPS clearly outperforms the other two in terms of average rewards."
     table: wave_reward
     kind: best
     regulariser: grad_caps
-  - section: "§IV-A"
+  - section: "§IV-B"
     sentence: "Excessive regularization of action differences in the CAPS agent leads to a significant loss in policy expressiveness in both tests [lowest reward] …"
     table: wave_reward
     kind: worst
     regulariser: caps
-  - section: "§IV-A"
+  - section: "§IV-B"
     sentence: "… though the agent has the least action fluctuation."
     table: wave_fluctuation
     kind: best
     regulariser: caps
-  - section: "§IV-A"
+  - section: "§IV-B"
     sentence: "In the cosine wave tracking task, the lack of smoothness regularization results in a zigzagging trajectory [Vanilla fluctuates more than Grad-CAPS]."
     table: wave_fluctuation
     tasks: [wave_cosine]
     kind: better
     regulariser: grad_caps
     than: vanilla
-  - section: "§IV-A"
+  - section: "§IV-B"
     sentence: "The performance of our Grad-CAPS agent in wave tracking remains consistent regardless of different weights … it is sensitive for the CAPS agent [reward spread over λ_T]."
     table: wave_lambda_reward
     kind: less_sensitive_to_lambda
@@ -60,22 +60,22 @@ claims:
     kind: best
     regulariser: grad_caps
   # The wave claims once more at five times the budget (the long profile).
-  - section: "§IV-A (long profile)"
+  - section: "§IV-B (long profile)"
     sentence: "Grad-CAPS clearly outperforms the other two in terms of average rewards [at 100k steps]."
     table: wave_100k_reward
     kind: best
     regulariser: grad_caps
-  - section: "§IV-A (long profile)"
+  - section: "§IV-B (long profile)"
     sentence: "… CAPS … loss in policy expressiveness in both tests [lowest reward, at 100k steps] …"
     table: wave_100k_reward
     kind: worst
     regulariser: caps
-  - section: "§IV-A (long profile)"
+  - section: "§IV-B (long profile)"
     sentence: "… though the agent has the least action fluctuation [at 100k steps]."
     table: wave_100k_fluctuation
     kind: best
     regulariser: caps
-  - section: "§IV-A (long profile)"
+  - section: "§IV-B (long profile)"
     sentence: "In the cosine wave … zigzagging trajectory [Vanilla fluctuates more than Grad-CAPS, at 100k steps]."
     table: wave_100k_fluctuation
     tasks: [wave_cosine]

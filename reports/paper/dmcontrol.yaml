@@ -1,7 +1,7 @@
 # The Grad-CAPS paper's DMControl numbers, as printed: Table "The average
 # reward on DMControl" (dmc_reward) and Table "Action fluctuation on
 # DMControl" (dmc_fluctuation, in units of 10^-2, as the paper prints them).
-source: "Grad-CAPS (IROS 2024), Tables I and II (DMControl)"
+source: "Grad-CAPS (IROS 2024), Tables III and IV (DMControl)"
 values:
   - {table: dmc_reward, task: reacher_easy, algorithm: sac, regulariser: vanilla, mean: 977.20, std: 10.30}
   - {table: dmc_reward, task: cartpole_swingup, algorithm: sac, regulariser: vanilla, mean: 856.45, std: 0.31}
@@ -11,22 +11,22 @@ values:
   - {table: dmc_reward, task: cartpole_swingup, algorithm: sac, regulariser: caps, mean: 807.50, std: 6.39}
   - {table: dmc_reward, task: walker_run, algorithm: sac, regulariser: caps, mean: 498.37, std: 86.77}
   - {table: dmc_reward, task: ball_in_cup_catch, algorithm: sac, regulariser: caps, mean: 977.55, std: 15.27}
-  - {table: dmc_reward, task: reacher_easy, algorithm: sac, regulariser: grad_caps, mean: 982.20, std: 11.40}
-  - {table: dmc_reward, task: cartpole_swingup, algorithm: sac, regulariser: grad_caps, mean: 856.60, std: 0.39}
-  - {table: dmc_reward, task: walker_run, algorithm: sac, regulariser: grad_caps, mean: 561.15, std: 12.97}
-  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: sac, regulariser: grad_caps, mean: 979.79, std: 16.62}
+  - {table: dmc_reward, task: reacher_easy, algorithm: sac, regulariser: grad_caps, mean: 982.20, std: 11.40, bold: true}
+  - {table: dmc_reward, task: cartpole_swingup, algorithm: sac, regulariser: grad_caps, mean: 856.60, std: 0.39, bold: true}
+  - {table: dmc_reward, task: walker_run, algorithm: sac, regulariser: grad_caps, mean: 561.15, std: 12.97, bold: true}
+  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: sac, regulariser: grad_caps, mean: 979.79, std: 16.62, bold: true}
   - {table: dmc_reward, task: reacher_easy, algorithm: td3, regulariser: vanilla, mean: 936.94, std: 6.99}
-  - {table: dmc_reward, task: cartpole_swingup, algorithm: td3, regulariser: vanilla, mean: 860.27, std: 0.97}
+  - {table: dmc_reward, task: cartpole_swingup, algorithm: td3, regulariser: vanilla, mean: 860.27, std: 0.97, bold: true}
   - {table: dmc_reward, task: walker_run, algorithm: td3, regulariser: vanilla, mean: 186.11, std: 20.33}
   - {table: dmc_reward, task: ball_in_cup_catch, algorithm: td3, regulariser: vanilla, mean: 978.35, std: 12.26}
   - {table: dmc_reward, task: reacher_easy, algorithm: td3, regulariser: caps, mean: 909.34, std: 3.79}
   - {table: dmc_reward, task: cartpole_swingup, algorithm: td3, regulariser: caps, mean: 849.45, std: 0.45}
   - {table: dmc_reward, task: walker_run, algorithm: td3, regulariser: caps, mean: 555.90, std: 12.59}
   - {table: dmc_reward, task: ball_in_cup_catch, algorithm: td3, regulariser: caps, mean: 978.18, std: 13.02}
-  - {table: dmc_reward, task: reacher_easy, algorithm: td3, regulariser: grad_caps, mean: 985.10, std: 9.30}
+  - {table: dmc_reward, task: reacher_easy, algorithm: td3, regulariser: grad_caps, mean: 985.10, std: 9.30, bold: true}
   - {table: dmc_reward, task: cartpole_swingup, algorithm: td3, regulariser: grad_caps, mean: 854.99, std: 0.32}
-  - {table: dmc_reward, task: walker_run, algorithm: td3, regulariser: grad_caps, mean: 663.10, std: 14.70}
-  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: td3, regulariser: grad_caps, mean: 980.04, std: 12.38}
+  - {table: dmc_reward, task: walker_run, algorithm: td3, regulariser: grad_caps, mean: 663.10, std: 14.70, bold: true}
+  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: td3, regulariser: grad_caps, mean: 980.04, std: 12.38, bold: true}
   - {table: dmc_reward, task: reacher_easy, algorithm: ddpg, regulariser: vanilla, mean: 865.14, std: 8.37}
   - {table: dmc_reward, task: cartpole_swingup, algorithm: ddpg, regulariser: vanilla, mean: 877.74, std: 0.28}
   - {table: dmc_reward, task: walker_run, algorithm: ddpg, regulariser: vanilla, mean: 34.91, std: 14.27}
@@ -35,10 +35,10 @@ values:
   - {table: dmc_reward, task: cartpole_swingup, algorithm: ddpg, regulariser: caps, mean: 857.94, std: 0.24}
   - {table: dmc_reward, task: walker_run, algorithm: ddpg, regulariser: caps, mean: 627.72, std: 18.10}
   - {table: dmc_reward, task: ball_in_cup_catch, algorithm: ddpg, regulariser: caps, mean: 974.94, std: 14.29}
-  - {table: dmc_reward, task: reacher_easy, algorithm: ddpg, regulariser: grad_caps, mean: 928.26, std: 4.24}
-  - {table: dmc_reward, task: cartpole_swingup, algorithm: ddpg, regulariser: grad_caps, mean: 880.13, std: 0.36}
-  - {table: dmc_reward, task: walker_run, algorithm: ddpg, regulariser: grad_caps, mean: 670.05, std: 19.20}
-  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: ddpg, regulariser: grad_caps, mean: 980.21, std: 13.16}
+  - {table: dmc_reward, task: reacher_easy, algorithm: ddpg, regulariser: grad_caps, mean: 928.26, std: 4.24, bold: true}
+  - {table: dmc_reward, task: cartpole_swingup, algorithm: ddpg, regulariser: grad_caps, mean: 880.13, std: 0.36, bold: true}
+  - {table: dmc_reward, task: walker_run, algorithm: ddpg, regulariser: grad_caps, mean: 670.05, std: 19.20, bold: true}
+  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: ddpg, regulariser: grad_caps, mean: 980.21, std: 13.16, bold: true}
   - {table: dmc_reward, task: reacher_easy, algorithm: d4pg, regulariser: vanilla, mean: 970.10, std: 13.63}
   - {table: dmc_reward, task: cartpole_swingup, algorithm: d4pg, regulariser: vanilla, mean: 879.77, std: 0.65}
   - {table: dmc_reward, task: walker_run, algorithm: d4pg, regulariser: vanilla, mean: 752.97, std: 9.92}
@@ -46,10 +46,10 @@ values:
   - {table: dmc_reward, task: reacher_easy, algorithm: d4pg, regulariser: caps, mean: 982.00, std: 10.68}
   - {table: dmc_reward, task: cartpole_swingup, algorithm: d4pg, regulariser: caps, mean: 881.44, std: 0.73}
   - {table: dmc_reward, task: walker_run, algorithm: d4pg, regulariser: caps, mean: 748.59, std: 8.37}
-  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: d4pg, regulariser: caps, mean: 987.60, std: 10.36}
-  - {table: dmc_reward, task: reacher_easy, algorithm: d4pg, regulariser: grad_caps, mean: 989.10, std: 14.85}
-  - {table: dmc_reward, task: cartpole_swingup, algorithm: d4pg, regulariser: grad_caps, mean: 882.49, std: 0.34}
-  - {table: dmc_reward, task: walker_run, algorithm: d4pg, regulariser: grad_caps, mean: 779.87, std: 5.46}
+  - {table: dmc_reward, task: ball_in_cup_catch, algorithm: d4pg, regulariser: caps, mean: 987.60, std: 10.36, bold: true}
+  - {table: dmc_reward, task: reacher_easy, algorithm: d4pg, regulariser: grad_caps, mean: 989.10, std: 14.85, bold: true}
+  - {table: dmc_reward, task: cartpole_swingup, algorithm: d4pg, regulariser: grad_caps, mean: 882.49, std: 0.34, bold: true}
+  - {table: dmc_reward, task: walker_run, algorithm: d4pg, regulariser: grad_caps, mean: 779.87, std: 5.46, bold: true}
   - {table: dmc_reward, task: ball_in_cup_catch, algorithm: d4pg, regulariser: grad_caps, mean: 983.30, std: 15.49}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: sac, regulariser: vanilla, mean: 24.10, std: 2.90}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: sac, regulariser: vanilla, mean: 0.53, std: 0.03}
@@ -57,45 +57,45 @@ values:
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: sac, regulariser: vanilla, mean: 14.10, std: 1.71}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: sac, regulariser: caps, mean: 6.50, std: 0.40}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: sac, regulariser: caps, mean: 0.48, std: 0.03}
-  - {table: dmc_fluctuation, task: walker_run, algorithm: sac, regulariser: caps, mean: 2.74, std: 0.3}
+  - {table: dmc_fluctuation, task: walker_run, algorithm: sac, regulariser: caps, mean: 2.74, std: 0.3, bold: true}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: sac, regulariser: caps, mean: 1.30, std: 0.13}
-  - {table: dmc_fluctuation, task: reacher_easy, algorithm: sac, regulariser: grad_caps, mean: 6.37, std: 0.28}
-  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: sac, regulariser: grad_caps, mean: 0.41, std: 0.03}
+  - {table: dmc_fluctuation, task: reacher_easy, algorithm: sac, regulariser: grad_caps, mean: 6.37, std: 0.28, bold: true}
+  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: sac, regulariser: grad_caps, mean: 0.41, std: 0.03, bold: true}
   - {table: dmc_fluctuation, task: walker_run, algorithm: sac, regulariser: grad_caps, mean: 4.90, std: 0.21}
-  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: sac, regulariser: grad_caps, mean: 0.60, std: 0.27}
+  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: sac, regulariser: grad_caps, mean: 0.60, std: 0.27, bold: true}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: td3, regulariser: vanilla, mean: 67.38, std: 19.32}
-  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: td3, regulariser: vanilla, mean: 0.97, std: 0.46}
+  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: td3, regulariser: vanilla, mean: 0.97, std: 0.46, bold: true}
   - {table: dmc_fluctuation, task: walker_run, algorithm: td3, regulariser: vanilla, mean: 35.94, std: 20.23}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: td3, regulariser: vanilla, mean: 46.18, std: 7.99}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: td3, regulariser: caps, mean: 40.39, std: 19.03}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: td3, regulariser: caps, mean: 1.61, std: 0.19}
   - {table: dmc_fluctuation, task: walker_run, algorithm: td3, regulariser: caps, mean: 37.04, std: 0.73}
-  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: td3, regulariser: caps, mean: 39.29, std: 1.00}
-  - {table: dmc_fluctuation, task: reacher_easy, algorithm: td3, regulariser: grad_caps, mean: 66.20, std: 22.15}
+  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: td3, regulariser: caps, mean: 39.29, std: 1.00, bold: true}
+  - {table: dmc_fluctuation, task: reacher_easy, algorithm: td3, regulariser: grad_caps, mean: 66.20, std: 22.15, bold: true}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: td3, regulariser: grad_caps, mean: 2.14, std: 0.71}
-  - {table: dmc_fluctuation, task: walker_run, algorithm: td3, regulariser: grad_caps, mean: 33.04, std: 0.74}
+  - {table: dmc_fluctuation, task: walker_run, algorithm: td3, regulariser: grad_caps, mean: 33.04, std: 0.74, bold: true}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: td3, regulariser: grad_caps, mean: 43.59, std: 1.17}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: ddpg, regulariser: vanilla, mean: 64.94, std: 19.11}
-  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: ddpg, regulariser: vanilla, mean: 1.34, std: 0.70}
+  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: ddpg, regulariser: vanilla, mean: 1.34, std: 0.70, bold: true}
   - {table: dmc_fluctuation, task: walker_run, algorithm: ddpg, regulariser: vanilla, mean: 33.82, std: 24.29}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: ddpg, regulariser: vanilla, mean: 39.56, std: 0.96}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: ddpg, regulariser: caps, mean: 95.79, std: 21.29}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: ddpg, regulariser: caps, mean: 8.14, std: 0.38}
-  - {table: dmc_fluctuation, task: walker_run, algorithm: ddpg, regulariser: caps, mean: 31.20, std: 1.02}
+  - {table: dmc_fluctuation, task: walker_run, algorithm: ddpg, regulariser: caps, mean: 31.20, std: 1.02, bold: true}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: ddpg, regulariser: caps, mean: 10.32, std: 7.71}
-  - {table: dmc_fluctuation, task: reacher_easy, algorithm: ddpg, regulariser: grad_caps, mean: 55.45, std: 22.62}
+  - {table: dmc_fluctuation, task: reacher_easy, algorithm: ddpg, regulariser: grad_caps, mean: 55.45, std: 22.62, bold: true}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: ddpg, regulariser: grad_caps, mean: 2.13, std: 1.34}
   - {table: dmc_fluctuation, task: walker_run, algorithm: ddpg, regulariser: grad_caps, mean: 35.81, std: 0.90}
-  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: ddpg, regulariser: grad_caps, mean: 2.04, std: 4.46}
+  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: ddpg, regulariser: grad_caps, mean: 2.04, std: 4.46, bold: true}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: d4pg, regulariser: vanilla, mean: 45.47, std: 23.09}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: d4pg, regulariser: vanilla, mean: 1.56, std: 0.02}
   - {table: dmc_fluctuation, task: walker_run, algorithm: d4pg, regulariser: vanilla, mean: 27.55, std: 9.62}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: d4pg, regulariser: vanilla, mean: 18.40, std: 0.74}
-  - {table: dmc_fluctuation, task: reacher_easy, algorithm: d4pg, regulariser: caps, mean: 32.17, std: 5.71}
+  - {table: dmc_fluctuation, task: reacher_easy, algorithm: d4pg, regulariser: caps, mean: 32.17, std: 5.71, bold: true}
   - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: d4pg, regulariser: caps, mean: 1.92, std: 0.05}
-  - {table: dmc_fluctuation, task: walker_run, algorithm: d4pg, regulariser: caps, mean: 23.40, std: 5.61}
+  - {table: dmc_fluctuation, task: walker_run, algorithm: d4pg, regulariser: caps, mean: 23.40, std: 5.61, bold: true}
   - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: d4pg, regulariser: caps, mean: 18.93, std: 2.57}
   - {table: dmc_fluctuation, task: reacher_easy, algorithm: d4pg, regulariser: grad_caps, mean: 46.14, std: 31.26}
-  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: d4pg, regulariser: grad_caps, mean: 1.25, std: 0.01}
+  - {table: dmc_fluctuation, task: cartpole_swingup, algorithm: d4pg, regulariser: grad_caps, mean: 1.25, std: 0.01, bold: true}
   - {table: dmc_fluctuation, task: walker_run, algorithm: d4pg, regulariser: grad_caps, mean: 24.28, std: 3.74}
-  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: d4pg, regulariser: grad_caps, mean: 18.38, std: 1.31}
+  - {table: dmc_fluctuation, task: ball_in_cup_catch, algorithm: d4pg, regulariser: grad_caps, mean: 18.38, std: 1.31, bold: true}

@@ -40,7 +40,7 @@ pub enum ClaimKind {
 pub struct Claim {
     /// The paper's sentence, quoted.
     pub sentence: String,
-    /// Where it is (e.g. "§IV-A").
+    /// Where it is (e.g. "§IV-B").
     pub section: String,
     /// The suite table whose cells decide it.
     pub table: String,
@@ -378,6 +378,7 @@ mod tests {
             regulariser: reg.into(),
             mean,
             std: None,
+            bold: false,
         };
         let paper = [pv("grad_caps", "wave_square", -14.3), pv("vanilla", "wave_square", -14.3), pv("caps", "wave_square", -18.6)];
         let refs: Vec<&PaperValue> = paper.iter().collect();

@@ -4,6 +4,7 @@
 //! Raw data first: everything here reads result files only, so reports can
 //! be remade at any time without rerunning anything.
 pub mod aggregate;
+pub mod bolding;
 pub mod claims;
 pub mod figures;
 pub mod inputs;
@@ -40,6 +41,9 @@ pub struct PaperValue {
     /// Standard deviation (absent where the paper gives none).
     #[serde(default)]
     pub std: Option<f64>,
+    /// Whether the paper prints the cell in bold (its "best" mark).
+    #[serde(default)]
+    pub bold: bool,
 }
 
 /// A file of the paper's numbers.
@@ -614,6 +618,11 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let specs: Vec<(&Experiment, &TableSpec)> = experiments.iter().flat_map(|e| e.file.tables.iter().map(move |t| (e, t))).collect();
     if !claims.is_empty() {
         md += &claims::audit_markdown(&claims, &specs, &paper, &samples);
+    }
+    if paper.iter().any(|v| v.bold) {
+        let ranking = |table: &str| specs.iter().find(|(_, s)| s.name == table).map(|(_, s)| (s.higher_is_better, s.metric));
+        let found = bolding::check(&paper, &ranking);
+        md += &bolding::markdown(&found, &|r| short_label(r).to_owned(), &task_label);
     }
     let mut doc = Document::default();
     let mut by_exp: BTreeMap<&str, Vec<&RunResult>> = BTreeMap::new();
