@@ -4,6 +4,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
+use super::aggregate::Key;
 use crate::config::{Experiment, RunSpec};
 use crate::results::RunResult;
 
@@ -27,20 +28,20 @@ fn first_difference(a: &RunSpec, b: &RunSpec) -> String {
 /// hyperparameters as if they were seeds would print a number no run made.
 pub fn check_cells(located: &[(PathBuf, RunResult)]) -> anyhow::Result<()> {
     let mut by_id: HashMap<(&str, &str), &PathBuf> = HashMap::new();
-    let mut cells: BTreeMap<(String, String, String, String, String, String), (&PathBuf, RunSpec)> = BTreeMap::new();
+    let mut cells: BTreeMap<Key, (&PathBuf, RunSpec)> = BTreeMap::new();
     for (path, r) in located {
         let s = &r.spec;
         if let Some(other) = by_id.insert((s.experiment.as_str(), s.id.as_str()), path) {
             anyhow::bail!("{} and {} both hold run `{}` of experiment `{}`: keep one of them", other.display(), path.display(), s.id, s.experiment);
         }
-        let key = (
-            s.experiment.clone(),
-            s.group.clone(),
-            s.task.name().to_owned(),
-            s.algorithm.kind().name().to_owned(),
-            s.regulariser.kind().name().to_owned(),
-            super::aggregate::lambda_key(s.regulariser.lambda_t()),
-        );
+        let key = Key {
+            experiment: s.experiment.clone(),
+            group: s.group.clone(),
+            task: s.task.name().to_owned(),
+            algorithm: s.algorithm.kind().name().to_owned(),
+            regulariser: s.regulariser.kind().name().to_owned(),
+            lambda_t: super::aggregate::lambda_key(s.regulariser.lambda_t()),
+        };
         let bare = without_seed(s);
         match cells.get(&key) {
             Some((first, spec)) if *spec != bare => anyhow::bail!(
@@ -50,10 +51,10 @@ pub fn check_cells(located: &[(PathBuf, RunResult)]) -> anyhow::Result<()> {
                 path.display(),
                 s.experiment,
                 s.group,
-                key.3,
-                key.4,
-                key.5,
-                key.2,
+                key.algorithm,
+                key.regulariser,
+                key.lambda_t,
+                key.task,
                 first_difference(spec, &bare)
             ),
             Some(_) => {}
