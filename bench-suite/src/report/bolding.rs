@@ -55,7 +55,9 @@ pub type Ranking = (bool, Metric);
 /// ranks (tables it does not know are skipped). In table, column and
 /// algorithm order as stored.
 pub fn check(values: &[&PaperValue], ranking: &dyn Fn(&str) -> Option<Ranking>) -> Vec<Located> {
-    let mut blocks: Vec<((&str, &str, &str), Vec<&PaperValue>)> = Vec::new();
+    // (table, column, algorithm) → its rows, in the order stored.
+    type Block<'a> = ((&'a str, &'a str, &'a str), Vec<&'a PaperValue>);
+    let mut blocks: Vec<Block<'_>> = Vec::new();
     for v in values {
         let key = (v.table.as_str(), v.task.as_str(), v.algorithm.as_str());
         match blocks.iter_mut().find(|(k, _)| *k == key) {
