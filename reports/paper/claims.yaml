@@ -1,17 +1,24 @@
 # The Grad-CAPS paper's claims as checkable statements about its tables.
 # `bench-suite report` checks each against the paper's own numbers
 # (reports/paper/*.yaml) and against ours, and prints the audit at the top
-# of reports/README.md. Kinds: best, worst (a regulariser in every column of
-# every algorithm), better (one regulariser than another), and
-# less_sensitive_to_lambda (the spread of means over λ_T).
+# of reports/README.md. Every claim sentence of §IV, in the paper's order,
+# with its words. Kinds: best, worst (a regulariser in every column of every
+# algorithm), better (one regulariser than another), comparable (not worse
+# than another), algorithm_better (one algorithm than the others, row by
+# row), less_sensitive_to_lambda (the spread of means over λ_T), and
+# lower_lambda_better / lower_lambda_worse (the smallest λ_T against the
+# largest). `quantifier: most` for the paper's "generally" (more than half
+# of the cells), else every cell. Words in [brackets] are ours: what the
+# sentence is checked as.
 claims:
+  # §IV-B Trajectory tracking (Table II, Fig. "λ_T ablation").
   - section: "§IV-B"
     sentence: "From the table, Grad-CAPS clearly outperforms the other two in terms of average rewards."
     table: wave_reward
     kind: best
     regulariser: grad_caps
   - section: "§IV-B"
-    sentence: "Excessive regularization of action differences in the CAPS agent leads to a significant loss in policy expressiveness in both tests [lowest reward] …"
+    sentence: "We observe that excessive regularization of action differences in the CAPS agent leads to a significant loss in policy expressiveness in both tests [lowest reward] …"
     table: wave_reward
     kind: worst
     regulariser: caps
@@ -21,37 +28,113 @@ claims:
     kind: best
     regulariser: caps
   - section: "§IV-B"
-    sentence: "In the cosine wave tracking task, the lack of smoothness regularization results in a zigzagging trajectory [Vanilla fluctuates more than Grad-CAPS]."
+    sentence: "The baseline agent performs well in the square wave tracking task [its reward comparable to Grad-CAPS's] …"
+    table: wave_reward
+    tasks: [wave_square]
+    kind: comparable
+    regulariser: vanilla
+    than: grad_caps
+  - section: "§IV-B"
+    sentence: "… however, in the cosine wave tracking task, the lack of smoothness regularization results in a zigzagging trajectory when following the designed trajectory [Vanilla fluctuates more than Grad-CAPS]."
     table: wave_fluctuation
     tasks: [wave_cosine]
     kind: better
     regulariser: grad_caps
     than: vanilla
   - section: "§IV-B"
-    sentence: "The performance of our Grad-CAPS agent in wave tracking remains consistent regardless of different weights … it is sensitive for the CAPS agent [reward spread over λ_T]."
+    sentence: "In contrast, our regularization method outperforms other methods [best reward] …"
+    table: wave_reward
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-B"
+    sentence: "… while effectively reducing zigzagging in actions and enabling the agent to stabilize action changes [fluctuation below Vanilla's]."
+    table: wave_fluctuation
+    kind: better
+    regulariser: grad_caps
+    than: vanilla
+  - section: "§IV-B"
+    sentence: "Grad-CAPS performs well by following the reference path while maintaining a reasonably smooth trajectory [fluctuation below Vanilla's]."
+    table: wave_fluctuation
+    kind: better
+    regulariser: grad_caps
+    than: vanilla
+  - section: "§IV-B"
+    sentence: "The performance of our Grad-CAPS agent in wave tracking remains consistent regardless of different weights … it is sensitive for the CAPS agent to choose a temporal weight for the performance [reward spread over λ_T]."
     table: wave_lambda_reward
     kind: less_sensitive_to_lambda
     regulariser: grad_caps
     than: caps
+  - section: "§IV-B"
+    sentence: "The CAPS agent performs better as weights become lower [reward at the smallest λ_T above that at the largest] …"
+    table: wave_lambda_reward
+    kind: lower_lambda_better
+    regulariser: caps
+  - section: "§IV-B"
+    sentence: "… but it produces more zigzagging patterns at the same time [fluctuation at the smallest λ_T above that at the largest]."
+    table: wave_lambda_fluctuation
+    kind: lower_lambda_worse
+    regulariser: caps
+  - section: "§IV-B"
+    sentence: "On the other hand, higher weights result in a loss of expressiveness for the CAPS agent [reward at the largest λ_T below that at the smallest]."
+    table: wave_lambda_reward
+    kind: lower_lambda_better
+    regulariser: caps
+  # §IV-C DMControl (Tables III and IV).
   - section: "§IV-C"
-    sentence: "Adding the smoothness term Grad-CAPS generally outperforms other configurations (Vanilla and CAPS) in terms of average rewards … across different algorithms and tasks."
+    sentence: "The findings indicate that adding the smoothness term Grad-CAPS generally outperforms other configurations (Vanilla and CAPS) in terms of average rewards …"
     table: dmc_reward
     kind: best
+    quantifier: most
     regulariser: grad_caps
   - section: "§IV-C"
     sentence: "… and smoothness values across different algorithms and tasks."
     table: dmc_fluctuation
     kind: best
+    quantifier: most
     regulariser: grad_caps
+  - section: "§IV-C"
+    sentence: "We also observe that the SAC agent has a better smoothness value compared to TD3, DDPG, and D4PG."
+    table: dmc_fluctuation
+    kind: algorithm_better
+    algorithm: sac
+  - section: "§IV-C"
+    sentence: "Grad-CAPS consistently demonstrates improved outcomes when combined with various reinforcement learning algorithms and tasks [best reward in every cell] …"
+    table: dmc_reward
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-C"
+    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's]."
+    table: dmc_fluctuation
+    kind: comparable
+    regulariser: grad_caps
+    than: caps
+  # §IV-D OpenAI Gym (Table V).
   - section: "§IV-D"
-    sentence: "CAPS significantly emphasizes smoothness, resulting in the lowest smoothness scores in Half-Cheetah and Humanoid."
+    sentence: "We observe that CAPS significantly emphasizes smoothness, resulting in the lowest smoothness scores in Half-Cheetah and Humanoid."
     table: gym_fluctuation
     tasks: [half_cheetah, humanoid]
     kind: best
     regulariser: caps
   - section: "§IV-D"
-    sentence: "Our Grad-CAPS agent … outperforming in all tasks."
+    sentence: "However, focusing on smoothness reduces its ability to adapt to tasks requiring action changes, reducing overall performance in task completion compared to other methods [CAPS lowest reward]."
     table: gym_reward
+    kind: worst
+    regulariser: caps
+  - section: "§IV-D"
+    sentence: "In contrast, our Grad-CAPS agent still balances between performance and expressive action, therefore outperforming in all tasks …"
+    table: gym_reward
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-D"
+    sentence: "… while maintaining comparable smooth trajectories to CAPS."
+    table: gym_fluctuation
+    kind: comparable
+    regulariser: grad_caps
+    than: caps
+  - section: "§IV-D"
+    sentence: "Additionally, in Car-Racing, where achieving smoother actions is crucial for enhancing performance, our Grad-CAPS agent distinctly demonstrates better trajectory smoothness [lowest fluctuation]."
+    table: gym_fluctuation
+    tasks: [car_racing]
     kind: best
     regulariser: grad_caps
   - section: "§IV-C (short profile)"

@@ -32,6 +32,29 @@ pub enum ClaimKind {
     /// Across λ_T (a `by_lambda_t` table), the spread of `regulariser`'s means
     /// (largest − smallest) is smaller than that of `than`, in every column.
     LessSensitiveToLambda,
+    /// `regulariser` is not worse than `than`: on the paper's numbers, the
+    /// means lie within the larger printed spread; on ours, the interval of
+    /// the difference does not exclude 0 against it.
+    Comparable,
+    /// `algorithm` is better than each other algorithm of the table, in every
+    /// column and for every regulariser (or the one named).
+    AlgorithmBetter,
+    /// `regulariser` at the smallest λ_T of a `by_lambda_t` table is better
+    /// than at the largest.
+    LowerLambdaBetter,
+    /// `regulariser` at the smallest λ_T is worse than at the largest.
+    LowerLambdaWorse,
+}
+
+/// How many of a claim's cells must hold for it to hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantifier {
+    /// Every cell (the paper: "clearly", "consistently", "in all tasks").
+    #[default]
+    Every,
+    /// More than half of them (the paper: "generally").
+    Most,
 }
 
 /// One of the paper's claims.
@@ -49,8 +72,16 @@ pub struct Claim {
     pub tasks: Vec<String>,
     /// What it says.
     pub kind: ClaimKind,
-    /// The regulariser it is about.
+    /// Of how many cells (default: every).
+    #[serde(default)]
+    pub quantifier: Quantifier,
+    /// The regulariser it is about (`algorithm_better`: the one compared;
+    /// none: every regulariser of the table).
+    #[serde(default)]
     pub regulariser: String,
+    /// The algorithm it is about (`algorithm_better`).
+    #[serde(default)]
+    pub algorithm: Option<String>,
     /// The regulariser it is compared with (`better`, `less_sensitive_to_lambda`).
     #[serde(default)]
     pub than: Option<String>,
@@ -87,31 +118,44 @@ fn verdict(outcome: &'static str, evidence: Vec<String>) -> Verdict {
     Verdict { outcome, evidence: evidence.join("; ") }
 }
 
-/// Combines per-comparison outcomes: any failure fails, else any tie ties.
-/// The evidence is the comparisons that decide it: the failing ones, else
-/// the ties, else a count of those that hold.
-fn combine(outcomes: &[&'static str], evidence: Vec<String>) -> Verdict {
+/// Combines per-cell outcomes by the claim's quantifier. `Every`: any
+/// failure fails, else any tie ties. `Most`: more than half holding holds,
+/// half or more failing fails, else not told apart. The evidence starts with
+/// the count, then the cells that decide it: the failing ones, else the
+/// ties, else one that holds.
+fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<String>) -> Verdict {
     if outcomes.is_empty() {
         return verdict("no numbers", evidence);
     }
-    let o = if outcomes.contains(&"does not hold") {
-        "does not hold"
-    } else if outcomes.contains(&"not told apart") {
-        "not told apart"
-    } else {
-        "holds"
+    let n = outcomes.len();
+    let count = |o: &str| outcomes.iter().filter(|x| **x == o).count();
+    let (holds, fails) = (count("holds"), count("does not hold"));
+    let o = match quantifier {
+        Quantifier::Every if fails > 0 => "does not hold",
+        Quantifier::Every if holds < n => "not told apart",
+        Quantifier::Every => "holds",
+        Quantifier::Most if 2 * holds > n => "holds",
+        Quantifier::Most if 2 * fails >= n => "does not hold",
+        Quantifier::Most => "not told apart",
     };
     const SHOWN: usize = 4;
-    let deciding: Vec<String> = outcomes.iter().zip(evidence).filter(|(x, _)| **x == o).map(|(_, e)| e).collect();
-    let n = deciding.len();
-    let mut shown: Vec<String> = deciding.into_iter().take(SHOWN).collect();
-    if n > SHOWN {
-        shown.push(format!("and {} more", n - SHOWN));
+    let deciding = if o == "holds" && quantifier == Quantifier::Most { "does not hold" } else { o };
+    let decided: Vec<String> = outcomes.iter().zip(evidence).filter(|(x, _)| **x == deciding).map(|(_, e)| e).collect();
+    let k = decided.len();
+    let mut shown: Vec<String> = decided.into_iter().take(SHOWN).collect();
+    if k > SHOWN {
+        shown.push(format!("and {} more", k - SHOWN));
     }
-    if o == "holds" && n > 1 {
-        shown = vec![format!("all {n} comparisons, e.g. {}", shown[0])];
-    }
-    verdict(o, shown)
+    let listed = shown.join("; ");
+    let evidence = match (o, quantifier) {
+        ("holds", Quantifier::Every) if n > 1 => format!("all {n} cells, e.g. {}", shown[0]),
+        ("holds", Quantifier::Every) => listed,
+        ("holds", Quantifier::Most) if k == 0 => format!("{holds} of {n} cells hold"),
+        ("holds", Quantifier::Most) => format!("{holds} of {n} cells hold; not: {listed}"),
+        ("does not hold", _) => format!("{holds} of {n} cells hold; fail: {listed}"),
+        _ => format!("{holds} of {n} cells hold; not told apart: {listed}"),
+    };
+    Verdict { outcome: o, evidence }
 }
 
 fn better_sign(spec: &TableSpec) -> f64 {
@@ -124,7 +168,7 @@ pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&
     let mut outcomes = Vec::new();
     let mut evidence = Vec::new();
     let reg = claim.regulariser.as_str();
-    if claim.kind == ClaimKind::LessSensitiveToLambda {
+    if matches!(claim.kind, ClaimKind::LessSensitiveToLambda | ClaimKind::LowerLambdaBetter | ClaimKind::LowerLambdaWorse) {
         return verdict("no numbers", vec!["the paper shows the ablation as a figure only".into()]);
     }
     // A table at another budget than the paper's may name the paper's table it stands beside.
@@ -132,24 +176,56 @@ pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&
     let mut algorithms: Vec<&str> = paper.iter().filter(|p| p.table == table).map(|p| p.algorithm.as_str()).collect();
     algorithms.sort();
     algorithms.dedup();
+    if claim.kind == ClaimKind::AlgorithmBetter {
+        let Some(me) = claim.algorithm.as_deref() else { return verdict("no numbers", vec!["the claim names no algorithm".into()]) };
+        let mut regularisers: Vec<&str> = Vec::new();
+        for p in paper.iter().filter(|p| p.table == table && (reg.is_empty() || p.regulariser == reg)) {
+            if !regularisers.contains(&p.regulariser.as_str()) {
+                regularisers.push(&p.regulariser);
+            }
+        }
+        for task in tasks {
+            for r in &regularisers {
+                let row: Vec<&PaperValue> = paper.iter().copied().filter(|p| p.table == table && &p.task == task && p.regulariser == *r).collect();
+                let Some(mine) = row.iter().find(|p| p.algorithm == me) else { continue };
+                let ok = row.iter().all(|p| p.algorithm == me || sign * mine.mean > sign * p.mean);
+                outcomes.push(if ok { "holds" } else { "does not hold" });
+                let cells: Vec<String> = row.iter().map(|p| format!("{} {}", p.algorithm.to_uppercase(), p.mean)).collect();
+                evidence.push(format!("{} {}: {}", super::task_label(task), super::short_label(r), cells.join(", ")));
+            }
+        }
+        return combine(claim.quantifier, &outcomes, evidence);
+    }
     for alg in algorithms {
         for task in tasks {
             let column: Vec<&PaperValue> = paper.iter().copied().filter(|p| p.table == table && p.algorithm == alg && &p.task == task).collect();
             let Some(mine) = column.iter().find(|p| p.regulariser == reg) else { continue };
+            let than = column.iter().find(|p| Some(&p.regulariser) == claim.than.as_ref());
             let ok = match claim.kind {
-                ClaimKind::Better => match column.iter().find(|p| Some(&p.regulariser) == claim.than.as_ref()) {
+                ClaimKind::Better => match than {
                     Some(o) => sign * mine.mean > sign * o.mean,
                     None => continue,
+                },
+                // Within the larger printed spread, or better; without spreads, nothing to judge by.
+                ClaimKind::Comparable => match (than, mine.std) {
+                    (Some(o), Some(sd)) => sign * (mine.mean - o.mean) >= -sd.max(o.std.unwrap_or(0.0)),
+                    _ => continue,
                 },
                 ClaimKind::Best => column.iter().all(|p| p.regulariser == reg || sign * mine.mean > sign * p.mean),
                 _ => column.iter().all(|p| p.regulariser == reg || sign * mine.mean < sign * p.mean),
             };
             outcomes.push(if ok { "holds" } else { "does not hold" });
-            let cells: Vec<String> = column.iter().map(|p| format!("{} {}", super::short_label(&p.regulariser), p.mean)).collect();
+            let cells: Vec<String> = column
+                .iter()
+                .map(|p| match (claim.kind, p.std) {
+                    (ClaimKind::Comparable, Some(sd)) => format!("{} {} ± {sd}", super::short_label(&p.regulariser), p.mean),
+                    _ => format!("{} {}", super::short_label(&p.regulariser), p.mean),
+                })
+                .collect();
             evidence.push(format!("{}{}: {}", alg_prefix(alg), super::task_label(task), cells.join(", ")));
         }
     }
-    combine(&outcomes, evidence)
+    combine(claim.quantifier, &outcomes, evidence)
 }
 
 fn alg_prefix(alg: &str) -> String {
@@ -161,12 +237,14 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let name = &exp.file.experiment;
     let sign = better_sign(spec);
     let metric = spec.metric;
+    // A task of a column group (the Gym table's Car Racing) has its runs there.
+    let in_table = |group: &str| group == spec.group || spec.column_groups.iter().any(|g| g == group);
     let cell = |task: &str, alg: &str, reg: &str, lambda: Option<&str>| -> Option<Vec<f64>> {
         samples
             .iter()
             .find(|(k, _)| {
                 k.experiment == *name
-                    && k.group == spec.group
+                    && in_table(&k.group)
                     && k.task == task
                     && k.algorithm == alg
                     && k.regulariser == reg
@@ -215,24 +293,101 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         poi(&x, &y, sign)
                     ));
                 }
+                ClaimKind::Comparable => {
+                    let (Some(x), Some(y)) = (cell(task, alg, regulariser, None), cell(task, alg, than, None)) else { continue };
+                    // Not worse: only an interval that excludes 0 against it fails it.
+                    outcomes.push(match compare(&x, &y) {
+                        _ if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE => "not told apart",
+                        "does not hold" => "does not hold",
+                        _ => "holds",
+                    });
+                    evidence.push(format!(
+                        "{}{}: {} {} vs {} {}",
+                        alg_prefix(alg),
+                        super::task_label(task),
+                        super::short_label(regulariser),
+                        fmt(&x),
+                        super::short_label(than),
+                        fmt(&y)
+                    ));
+                }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser, None) else { continue };
                     let best = claim.kind == ClaimKind::Best;
+                    // One outcome per cell: better (or worse) than every other row.
                     let mut column = Vec::new();
+                    let mut against = Vec::new();
                     for other in group.regularisers.iter().map(|r| r.name()).filter(|r| *r != regulariser.as_str()) {
                         let Some(y) = cell(task, alg, other, None) else { continue };
                         column.push(if best { compare(&x, &y) } else { compare(&y, &x) });
+                        against.push(format!("{} {}", super::short_label(other), fmt(&y)));
+                    }
+                    if column.is_empty() {
+                        continue;
+                    }
+                    outcomes.push(combine(Quantifier::Every, &column, vec![String::new(); column.len()]).outcome);
+                    evidence.push(format!(
+                        "{}{}: {} {} vs {}",
+                        alg_prefix(alg),
+                        super::task_label(task),
+                        super::short_label(regulariser),
+                        fmt(&x),
+                        against.join(", ")
+                    ));
+                }
+                ClaimKind::AlgorithmBetter => {
+                    let Some(me) = claim.algorithm.as_deref() else { continue };
+                    if alg != me {
+                        continue;
+                    }
+                    for r in group.regularisers.iter().map(|r| r.name()).filter(|r| regulariser.is_empty() || r == regulariser) {
+                        let Some(x) = cell(task, me, r, None) else { continue };
+                        let mut row = Vec::new();
+                        let mut against = Vec::new();
+                        for other in group.algorithms.iter().map(|a| a.name()).filter(|a| *a != me) {
+                            let Some(y) = cell(task, other, r, None) else { continue };
+                            row.push(compare(&x, &y));
+                            against.push(format!("{} {}", other.to_uppercase(), fmt(&y)));
+                        }
+                        if row.is_empty() {
+                            continue;
+                        }
+                        outcomes.push(combine(Quantifier::Every, &row, vec![String::new(); row.len()]).outcome);
                         evidence.push(format!(
-                            "{}{}: {} {} vs {} {}",
-                            alg_prefix(alg),
+                            "{} {}: {} {} vs {}",
                             super::task_label(task),
-                            super::short_label(regulariser),
+                            super::short_label(r),
+                            me.to_uppercase(),
                             fmt(&x),
-                            super::short_label(other),
-                            fmt(&y)
+                            against.join(", ")
                         ));
                     }
-                    outcomes.extend(column);
+                }
+                ClaimKind::LowerLambdaBetter | ClaimKind::LowerLambdaWorse => {
+                    let mut ls: Vec<(f64, Vec<f64>)> = samples
+                        .iter()
+                        .filter(|(k, _)| {
+                            k.experiment == *name && k.group == spec.group && k.task == *task && k.algorithm == alg && k.regulariser == *regulariser
+                        })
+                        .filter_map(|(k, s)| Some((k.lambda_t.parse::<f64>().ok()?, values_of(s, metric).to_vec())))
+                        .collect();
+                    ls.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    let (Some(low), Some(high)) = (ls.first(), ls.last()) else { continue };
+                    if ls.len() < 2 {
+                        continue;
+                    }
+                    let lower_better = claim.kind == ClaimKind::LowerLambdaBetter;
+                    outcomes.push(if lower_better { compare(&low.1, &high.1) } else { compare(&high.1, &low.1) });
+                    evidence.push(format!(
+                        "{}{}: {} at λ_T {} {} vs at {} {}",
+                        alg_prefix(alg),
+                        super::task_label(task),
+                        super::short_label(regulariser),
+                        low.0,
+                        fmt(&low.1),
+                        high.0,
+                        fmt(&high.1)
+                    ));
                 }
                 ClaimKind::LessSensitiveToLambda => {
                     let spread_cells = |reg: &str| -> Vec<Vec<f64>> {
@@ -274,7 +429,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
             }
         }
     }
-    combine(&outcomes, evidence)
+    combine(claim.quantifier, &outcomes, evidence)
 }
 
 /// Largest minus smallest of the cells' means.
@@ -300,7 +455,16 @@ pub fn audit_markdown(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], pap
     for c in claims {
         let Some((exp, spec)) = specs.iter().find(|(_, s)| s.name == c.table) else { continue };
         let tasks: Vec<String> = if c.tasks.is_empty() {
-            exp.file.groups.get(&spec.group).map(|g| g.tasks.iter().map(|t| t.value.name().to_owned()).collect()).unwrap_or_default()
+            // The table's columns: its group's tasks, then its column groups' (the Gym table's Car Racing).
+            let mut tasks: Vec<String> = Vec::new();
+            for g in std::iter::once(&spec.group).chain(&spec.column_groups).filter_map(|g| exp.file.groups.get(g)) {
+                for t in &g.tasks {
+                    if !tasks.iter().any(|x| x == t.value.name()) {
+                        tasks.push(t.value.name().to_owned());
+                    }
+                }
+            }
+            tasks
         } else {
             c.tasks.clone()
         };
@@ -388,6 +552,77 @@ mod tests {
         assert_eq!(check_paper(&c, &other, &tasks, &refs).outcome, "does not hold");
         let unnamed = TableSpec { name: "t_100k".into(), ..spec.clone() };
         assert_eq!(check_paper(&c, &unnamed, &tasks, &refs).outcome, "no numbers");
+    }
+
+    #[test]
+    fn generally_is_most_cells_with_the_count() {
+        let exp = experiment(false);
+        let spec = &exp.file.tables[0];
+        let tasks = vec!["wave_square".to_owned(), "wave_cosine".to_owned()];
+        let pv = |reg: &str, task: &str, mean: f64| PaperValue {
+            table: "t".into(),
+            task: task.into(),
+            algorithm: "sac".into(),
+            regulariser: reg.into(),
+            mean,
+            std: Some(1.0),
+            bold: false,
+        };
+        let paper = [pv("grad_caps", "wave_square", 5.0), pv("caps", "wave_square", 4.0), pv("grad_caps", "wave_cosine", 1.0), pv("caps", "wave_cosine", 4.0)];
+        let refs: Vec<&PaperValue> = paper.iter().collect();
+        let every = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps}");
+        let most = claim("{sentence: s, section: x, table: t, kind: best, quantifier: most, regulariser: grad_caps}");
+        let v = check_paper(&every, spec, &tasks, &refs);
+        assert_eq!((v.outcome, v.evidence.starts_with("1 of 2 cells hold; fail: Cosine Wave")), ("does not hold", true), "{v:?}");
+        // One of two is not more than half.
+        assert_eq!(check_paper(&most, spec, &tasks, &refs).outcome, "does not hold");
+        let three = [&paper[..], &[pv("grad_caps", "wave_x", 9.0), pv("caps", "wave_x", 1.0)]].concat();
+        let tasks3 = vec!["wave_square".to_owned(), "wave_cosine".to_owned(), "wave_x".to_owned()];
+        let v = check_paper(&most, spec, &tasks3, &three.iter().collect::<Vec<_>>());
+        assert_eq!((v.outcome, v.evidence.as_str()), ("holds", "2 of 3 cells hold; not: Cosine Wave: Grad-CAPS 1, CAPS 4"), "{v:?}");
+        // Comparable: within the larger printed spread, or better.
+        let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: caps, than: grad_caps}");
+        let v = check_paper(&c, spec, &tasks, &refs);
+        assert_eq!(v.outcome, "holds", "5 − 4 ≤ 1, and 4 > 1: {v:?}");
+        let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: grad_caps, than: caps}");
+        assert_eq!(check_paper(&c, spec, &tasks, &refs).outcome, "does not hold", "1 is 3 below 4");
+        // One algorithm against the others, row by row (regulariser × task).
+        let td3 = |reg: &str, task: &str, mean: f64| PaperValue { algorithm: "td3".into(), ..pv(reg, task, mean) };
+        let both = [
+            &paper[..],
+            &[td3("grad_caps", "wave_square", 4.0), td3("caps", "wave_square", 3.0), td3("grad_caps", "wave_cosine", 0.5), td3("caps", "wave_cosine", 4.5)],
+        ]
+        .concat();
+        let c = claim("{sentence: s, section: x, table: t, kind: algorithm_better, algorithm: sac}");
+        let v = check_paper(&c, spec, &tasks, &both.iter().collect::<Vec<_>>());
+        assert_eq!((v.outcome, v.evidence.as_str()), ("does not hold", "3 of 4 cells hold; fail: Cosine Wave CAPS: SAC 4, TD3 4.5"), "{v:?}");
+    }
+
+    #[test]
+    fn comparable_algorithm_and_lambda_trend_by_the_intervals() {
+        let exp = experiment(false);
+        let spec = &exp.file.tables[0];
+        let tasks = vec!["wave_square".to_owned()];
+        let s = samples(&[
+            ("grad_caps", "wave_square", "1", &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", "1", &[5.0, 5.2, 5.1]),
+            ("vanilla", "wave_square", "-", &[1.0, 1.1, 1.2]),
+        ]);
+        let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: grad_caps, than: caps}");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "holds");
+        let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: vanilla, than: caps}");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "does not hold");
+        let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: caps, than: vanilla}");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "holds", "better is comparable");
+        // λ_T trend: the smallest λ_T against the largest.
+        let exp = experiment(true);
+        let spec = &exp.file.tables[0];
+        let s = samples(&[("caps", "wave_square", "0.1", &[5.0, 5.1, 5.2]), ("caps", "wave_square", "1", &[1.0, 1.1, 1.2])]);
+        let better = claim("{sentence: s, section: x, table: t, kind: lower_lambda_better, regulariser: caps}");
+        let worse = claim("{sentence: s, section: x, table: t, kind: lower_lambda_worse, regulariser: caps}");
+        let v = check_ours(&better, &exp, spec, &tasks, &s);
+        assert_eq!((v.outcome, v.evidence.as_str()), ("holds", "Square Wave: CAPS at λ_T 0.1 5.10 vs at 1 1.10"), "{v:?}");
+        assert_eq!(check_ours(&worse, &exp, spec, &tasks, &s).outcome, "does not hold");
     }
 
     #[test]
