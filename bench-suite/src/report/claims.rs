@@ -279,9 +279,16 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
         for task in tasks {
             let (regulariser, than) = (&claim.regulariser, claim.than.as_deref().unwrap_or(""));
             match claim.kind {
-                ClaimKind::Better => {
+                ClaimKind::Better | ClaimKind::Comparable => {
                     let (Some(x), Some(y)) = (cell(task, alg, regulariser, None), cell(task, alg, than, None)) else { continue };
-                    outcomes.push(compare(&x, &y));
+                    let few = x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE;
+                    outcomes.push(match (claim.kind, compare(&x, &y)) {
+                        (ClaimKind::Better, o) => o,
+                        // Comparable is "not worse": only an interval that excludes 0 against it fails it.
+                        _ if few => "not told apart",
+                        (_, "does not hold") => "does not hold",
+                        _ => "holds",
+                    });
                     evidence.push(format!(
                         "{}{}: {} {} vs {} {} (P = {:.2})",
                         alg_prefix(alg),
@@ -291,24 +298,6 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         super::short_label(than),
                         fmt(&y),
                         poi(&x, &y, sign)
-                    ));
-                }
-                ClaimKind::Comparable => {
-                    let (Some(x), Some(y)) = (cell(task, alg, regulariser, None), cell(task, alg, than, None)) else { continue };
-                    // Not worse: only an interval that excludes 0 against it fails it.
-                    outcomes.push(match compare(&x, &y) {
-                        _ if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE => "not told apart",
-                        "does not hold" => "does not hold",
-                        _ => "holds",
-                    });
-                    evidence.push(format!(
-                        "{}{}: {} {} vs {} {}",
-                        alg_prefix(alg),
-                        super::task_label(task),
-                        super::short_label(regulariser),
-                        fmt(&x),
-                        super::short_label(than),
-                        fmt(&y)
                     ));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
