@@ -276,6 +276,8 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let fmt = |v: &[f64]| format!("{:.d$}", stats::mean(v) * spec.scale);
     for alg in &group.algorithms {
         let alg = alg.name();
+        // "TD3 Walker: CAPS 31.20": one cell of ours.
+        let cell_text = |task: &str, reg: &str, x: &[f64]| format!("{}{}: {} {}", alg_prefix(alg), super::task_label(task), super::short_label(reg), fmt(x));
         for task in tasks {
             let (regulariser, than) = (&claim.regulariser, claim.than.as_deref().unwrap_or(""));
             match claim.kind {
@@ -289,16 +291,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         (_, "does not hold") => "does not hold",
                         _ => "holds",
                     });
-                    evidence.push(format!(
-                        "{}{}: {} {} vs {} {} (P = {:.2})",
-                        alg_prefix(alg),
-                        super::task_label(task),
-                        super::short_label(regulariser),
-                        fmt(&x),
-                        super::short_label(than),
-                        fmt(&y),
-                        poi(&x, &y, sign)
-                    ));
+                    evidence.push(format!("{} vs {} {} (P = {:.2})", cell_text(task, regulariser, &x), super::short_label(than), fmt(&y), poi(&x, &y, sign)));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser, None) else { continue };
@@ -315,14 +308,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         continue;
                     }
                     outcomes.push(combine(Quantifier::Every, &column, vec![String::new(); column.len()]).outcome);
-                    evidence.push(format!(
-                        "{}{}: {} {} vs {}",
-                        alg_prefix(alg),
-                        super::task_label(task),
-                        super::short_label(regulariser),
-                        fmt(&x),
-                        against.join(", ")
-                    ));
+                    evidence.push(format!("{} vs {}", cell_text(task, regulariser, &x), against.join(", ")));
                 }
                 ClaimKind::AlgorithmBetter => {
                     let Some(me) = claim.algorithm.as_deref() else { continue };
