@@ -480,6 +480,11 @@ mod tests {
         Experiment::parse(Path::new("e.yaml"), &yaml).unwrap()
     }
 
+    /// A printed SAC value of table `t`, with a spread of 1.
+    fn paper_value(reg: &str, task: &str, mean: f64) -> PaperValue {
+        PaperValue { table: "t".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), mean, std: Some(1.0), bold: false }
+    }
+
     fn claim(yaml: &str) -> Claim {
         serde_saphyr::from_str(yaml).unwrap()
     }
@@ -510,15 +515,7 @@ mod tests {
             samples(&[("grad_caps", "wave_square", "1", &[5.0, 5.1]), ("caps", "wave_square", "1", &[9.0, 9.1]), ("vanilla", "wave_square", "-", &[9.0, 9.1])]);
         assert_eq!(check_ours(&c, &exp, spec, &tasks[..1], &two).outcome, "not told apart");
         // The paper's printed means: a tie in a column is not "best".
-        let pv = |reg: &str, task: &str, mean: f64| PaperValue {
-            table: "t".into(),
-            task: task.into(),
-            algorithm: "sac".into(),
-            regulariser: reg.into(),
-            mean,
-            std: None,
-            bold: false,
-        };
+        let pv = |reg: &str, task: &str, mean: f64| PaperValue { std: None, ..paper_value(reg, task, mean) };
         let paper = [pv("grad_caps", "wave_square", -14.3), pv("vanilla", "wave_square", -14.3), pv("caps", "wave_square", -18.6)];
         let refs: Vec<&PaperValue> = paper.iter().collect();
         assert_eq!(check_paper(&c, spec, &tasks, &refs).outcome, "does not hold");
@@ -534,15 +531,7 @@ mod tests {
         let exp = experiment(false);
         let spec = &exp.file.tables[0];
         let tasks = vec!["wave_square".to_owned(), "wave_cosine".to_owned()];
-        let pv = |reg: &str, task: &str, mean: f64| PaperValue {
-            table: "t".into(),
-            task: task.into(),
-            algorithm: "sac".into(),
-            regulariser: reg.into(),
-            mean,
-            std: Some(1.0),
-            bold: false,
-        };
+        let pv = paper_value;
         let paper = [pv("grad_caps", "wave_square", 5.0), pv("caps", "wave_square", 4.0), pv("grad_caps", "wave_cosine", 1.0), pv("caps", "wave_cosine", 4.0)];
         let refs: Vec<&PaperValue> = paper.iter().collect();
         let every = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps}");
