@@ -62,10 +62,14 @@ CONF
     as_root chown munge:munge /run/munge /var/log/munge /var/lib/munge /etc/munge/munge.key 2>/dev/null || true
     as_root runuser -u munge -- /usr/sbin/munged
   fi
-  pkill -x slurmctld 2>/dev/null || true
-  pkill -x slurmd 2>/dev/null || true
-  slurmctld -f "$CONF" -i
-  slurmd -f "$CONF"
+  # A fresh cluster every time: whatever an earlier, interrupted round trip left
+  # (daemons, job steps, saved jobs that would be requeued and hold the node) is
+  # stopped and forgotten, so the node comes up idle with an empty queue.
+  stop_daemons
+  rm -rf "$STATE/state" "$STATE/spool"
+  mkdir -p "$STATE"/{state,spool}
+  slurmctld -f "$CONF" -c -i
+  slurmd -f "$CONF" -c
   for _ in $(seq 1 60); do
     if sinfo -h -o %t 2>/dev/null | grep -qx idle; then
       echo "slurm: node $node idle ($cpus CPUs, $mem MiB); export SLURM_CONF=$CONF"
@@ -75,7 +79,24 @@ CONF
   done
   echo "slurm: the node did not come up idle; logs in $STATE/log" >&2
   sinfo >&2 || true
+  squeue >&2 || true
+  tail -n 20 "$STATE/log/slurmctld.log" "$STATE/log/slurmd.log" >&2 || true
   exit 1
+}
+
+# Stops slurmctld, slurmd and any job step still running, and waits until they are gone.
+stop_daemons() {
+  local names=(slurmctld slurmd slurmstepd)
+  for name in "${names[@]}"; do pkill -x "$name" 2>/dev/null || true; done
+  pkill -f "$STATE/spool/" 2>/dev/null || true
+  for _ in $(seq 1 20); do
+    local left=0
+    for name in "${names[@]}"; do pgrep -r R,S,D -x "$name" >/dev/null && left=1; done
+    [ "$left" = 0 ] && return
+    sleep 0.5
+  done
+  for name in "${names[@]}"; do pkill -9 -x "$name" 2>/dev/null || true; done
+  sleep 0.5
 }
 
 down() {
