@@ -21,6 +21,7 @@
 # reacher-easy (`short_baselines`). At 100k steps the spread between seeds is
 # as large as the regularisers' effects the paper reports: read the intervals.
 experiment: dmcontrol
+title: "DMControl (§IV-C, Tables III and IV)"
 description: >
   DMControl tasks with four off-policy algorithms, each without a smoothness
   term (Vanilla), with CAPS and with Grad-CAPS (paper Tables III and IV).
@@ -44,14 +45,12 @@ groups:
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
   short_sac:
-    label: "3 seeds"
     only_in: [short, short_seed2]
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1]
   short_baselines:
-    label: "1 seed"
     only_in: [short]
     tasks: [cartpole_swingup, reacher_easy]
     algorithms: [td3, ddpg, d4pg]
@@ -153,14 +152,15 @@ tables:
     decimals: 2
     aggregate_normaliser: 0.001
   - name: dmc_fluctuation
-    caption: "Action fluctuation on DMControl, in units of 10^-2 (lower is smoother)"
+    caption: "Action fluctuation on DMControl, in units of 10⁻² (lower is smoother)"
     group: main
     metric: fluctuation
     higher_is_better: false
     scale: 100.0
     decimals: 2
   - name: dmc_short_reward
-    caption: "The average reward on DMControl at 100k steps (the short profile; higher is better)"
+    caption: "The average reward on DMControl at 100k steps (the short profile; higher is better), the paper's Table III beside ours at the paper's own, larger budget"
+    paper_table: dmc_reward
     group: short_sac
     more_groups: [short_baselines]
     metric: score
@@ -182,7 +182,8 @@ tables:
     higher_is_better: true
     decimals: 1
   - name: dmc_short_fluctuation
-    caption: "Action fluctuation on DMControl at 100k steps, in units of 10^-2 (the short profile)"
+    caption: "Action fluctuation on DMControl at 100k steps, in units of 10⁻² (the short profile; lower is smoother), the paper's Table IV beside ours at the paper's own, larger budget"
+    paper_table: dmc_fluctuation
     group: short_sac
     more_groups: [short_baselines]
     metric: fluctuation
@@ -193,14 +194,14 @@ tables:
   # The loss-form experiment: the short SAC rows (the paper's norm forms, λ_T = 1) beside
   # the squared forms and the norm forms at smaller λ_T (walker-run).
   - name: dmc_forms_reward
-    caption: "SAC at 100k steps by the smoothness loss's form and weight: the paper's norm forms (λ_T = 1, short_sac), CAPS's code's squared form and the paper's form squared (λ_T = 1), and on walker-run the norm forms at λ_T = 0.1 and 0.01 (best evaluation; higher is better)"
+    caption: "SAC at 100k steps by the smoothness loss's form and weight, average reward (higher is better): first the paper's norm forms at λ_T = 1 (the short profile's SAC rows), then CAPS's code's squared form and the paper's Grad-CAPS form squared (λ_T = 1), and on walker-run the norm forms at λ_T = 0.1 and 0.01"
     group: short_sac
     more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     metric: score
     higher_is_better: true
     decimals: 1
   - name: dmc_forms_fluctuation
-    caption: "SAC at 100k steps by the smoothness loss's form and weight: action fluctuation, in units of 10^-2 (lower is smoother; a constant action scores 0)"
+    caption: "SAC at 100k steps by the smoothness loss's form and weight, action fluctuation in units of 10⁻² (lower is smoother; a constant action scores 0), rows as in the reward table"
     group: short_sac
     more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     metric: fluctuation

@@ -20,6 +20,7 @@
 # machine), 250k agent steps = 500k frames = 500 episodes, evaluated every
 # 10k steps on 10 episodes of the same map.
 experiment: gym
+title: "OpenAI Gym (§IV-D, Table V)"
 description: >
   Gymnasium MuJoCo tasks with SAC without a smoothness term, with CAPS and
   with Grad-CAPS (paper §IV-D, Table V "Results of SAC agent ... OpenAI Gym").
@@ -81,7 +82,6 @@ groups:
       tasks: {car_racing: {map_seed: 0, action_repeat: 2, frame_stack: 3}}
   # What a 2-core machine can run beside the DMControl short profile.
   short_half_cheetah:
-    label: "1 seed"
     only_in: [short]
     tasks: [half_cheetah]
     algorithms: [sac]
@@ -119,7 +119,7 @@ tables:
     higher_is_better: true
     decimals: 0
   - name: gym_fluctuation
-    caption: "Action fluctuation on OpenAI Gym environments, SAC, in units of 10^-2 (lower is smoother)"
+    caption: "Action fluctuation on OpenAI Gym environments, SAC, in units of 10⁻² (lower is smoother)"
     group: main
     column_groups: [car_racing, car_racing_smoke]
     metric: fluctuation
@@ -127,7 +127,8 @@ tables:
     scale: 100.0
     decimals: 2
   - name: gym_short_reward
-    caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better)"
+    caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better), the paper's Table V beside ours at the paper's own, larger budget"
+    paper_table: gym_reward
     group: short_half_cheetah
     metric: score
     higher_is_better: true
@@ -145,7 +146,8 @@ tables:
     higher_is_better: true
     decimals: 0
   - name: gym_short_fluctuation
-    caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10^-2 (the short profile)"
+    caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10⁻² (the short profile; lower is smoother), the paper's Table V beside ours at the paper's own, larger budget"
+    paper_table: gym_fluctuation
     group: short_half_cheetah
     metric: fluctuation
     higher_is_better: false

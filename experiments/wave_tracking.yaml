@@ -21,6 +21,7 @@
 # 2k steps on 10 episodes, 64×64 networks (the state has 2 dimensions and the
 # action 1), A = 1, P = 100, 200 steps per episode, actions in [−1.5, 1.5].
 experiment: wave_tracking
+title: "Wave tracking (§IV-B, Table II)"
 description: >
   Trajectory tracking of a square and a cosine wave with SAC (paper §IV-B, Table II
   "Results of trajectory tracking", Fig. "square/cosine wave", Fig. "λ_T ablation").
@@ -155,33 +156,33 @@ profiles:
 
 tables:
   - name: wave_reward
-    caption: "Trajectory tracking, average reward (higher is better)"
+    caption: "Trajectory tracking, average reward (higher is better), the paper's Table II beside ours for reading only: the paper gives no amplitude, period or episode length, so its task's constants are not ours"
     group: main
     metric: score
     higher_is_better: true
     decimals: 2
   - name: wave_fluctuation
-    caption: "Trajectory tracking, action fluctuation (lower is smoother)"
+    caption: "Trajectory tracking, action fluctuation (lower is smoother), the paper's Table II beside ours for reading only: the paper gives no amplitude, period or episode length, so its task's constants are not ours"
     group: main
     metric: fluctuation
     higher_is_better: false
     decimals: 4
   - name: wave_100k_reward
-    caption: "Trajectory tracking at 100k steps (the long profile), average reward (higher is better)"
+    caption: "Trajectory tracking at 100k steps (the long profile), average reward (higher is better), the paper's Table II beside ours for reading only: the paper gives no amplitude, period or episode length, so its task's constants are not ours"
     group: main_100k
     paper_table: wave_reward
     metric: score
     higher_is_better: true
     decimals: 2
   - name: wave_100k_fluctuation
-    caption: "Trajectory tracking at 100k steps (the long profile), action fluctuation (lower is smoother)"
+    caption: "Trajectory tracking at 100k steps (the long profile), action fluctuation (lower is smoother), the paper's Table II beside ours for reading only: the paper gives no amplitude, period or episode length, so its task's constants are not ours"
     group: main_100k
     paper_table: wave_fluctuation
     metric: fluctuation
     higher_is_better: false
     decimals: 4
   - name: wave_forms_reward
-    caption: "Trajectory tracking at 100k steps by the smoothness loss's form: the paper's norm forms (main_100k) and the squared forms (CAPS's code; the paper's Grad-CAPS form squared), λ_T = 1, 10 seeds, average reward (higher is better)"
+    caption: "Trajectory tracking at 100k steps by the smoothness loss's form, average reward (higher is better): first the paper's norm forms, then the squared forms (CAPS's code's; the paper's Grad-CAPS form squared), λ_T = 1"
     group: main_100k
     more_groups: [forms_squared_100k]
     metric: score
@@ -241,6 +242,7 @@ figures:
   - {name: wave_100k_tracking, kind: tracking, group: main_100k}
   - {name: wave_100k_learning_curves, kind: learning_curves, group: main_100k}
   - {name: wave_lambda_ablation, kind: lambda_ablation, group: lambda_ablation}
+  - {name: wave_lambda_sweep, kind: lambda_sweep, group: lambda_ablation}
   - {name: wave_prediction_state_tracking, kind: tracking, group: main_prediction_state}
   - {name: wave_scale_0_1_tracking, kind: tracking, group: scale_amplitude_0_1}
   - {name: wave_scale_10_tracking, kind: tracking, group: scale_amplitude_10}

@@ -423,6 +423,35 @@ fn the_committed_reports_are_made_from_the_committed_results() {
 }
 
 #[test]
+fn the_committed_report_document_prints_maths_as_maths_and_no_internal_names_in_captions() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let Ok(tex) = std::fs::read_to_string(root.join("reports/report.tex")) else { return };
+    let tables: Vec<String> = std::fs::read_dir(root.join("reports/tables")).unwrap().map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap()).collect();
+    for text in std::iter::once(&tex).chain(&tables) {
+        assert!(!text.contains("textasciicircum"), "a caret printed literally (10^-2):\n{text}");
+        assert!(!text.contains("\\_T"), "λ_T with a literal underscore:\n{text}");
+    }
+    // The groups' names (those a reader could not take for words) appear in no caption and no section title.
+    let mut ids = Vec::new();
+    for e in std::fs::read_dir(root.join("experiments")).unwrap() {
+        let exp = bench_suite::config::Experiment::load(&e.unwrap().path()).unwrap();
+        ids.extend(exp.file.groups.keys().filter(|g| g.contains('_')).map(|g| g.replace('_', "\\_")));
+        ids.push(exp.file.experiment.replace('_', "\\_"));
+    }
+    let headings = tex.lines().chain(tables.iter().flat_map(|t| t.lines())).filter(|l| l.contains("\\caption{") || l.starts_with("\\section{"));
+    for line in headings {
+        for id in &ids {
+            let word = line.match_indices(id.as_str()).any(|(i, _)| {
+                let after = line[i + id.len()..].chars().next();
+                !after.is_some_and(|c| c.is_ascii_alphanumeric() || c == '\\')
+            });
+            assert!(!word, "the internal name {id} in: {line}");
+        }
+    }
+    assert!(tex.contains("\\section{Claims audit}") && tex.contains("\\begin{longtable}"), "the claims audit is in the PDF");
+}
+
+#[test]
 fn the_best_checkpoint_is_re_evaluated_on_fresh_episodes() {
     // With every episode starting at phase 0, fresh seeds give the same
     // episodes: the re-evaluation must then reproduce the best evaluation

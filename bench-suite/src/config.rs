@@ -264,6 +264,9 @@ pub struct Profile {
 pub struct ExperimentFile {
     /// Name; result folders and reports use it.
     pub experiment: String,
+    /// What the report's section of it is called (default: `experiment`).
+    #[serde(default)]
+    pub title: Option<String>,
     /// Free text.
     #[serde(default)]
     pub description: String,
@@ -292,6 +295,10 @@ pub enum FigureKind {
     Tracking,
     /// The λ_T ablation: trajectories for each λ_T stacked as waves.
     LambdaAblation,
+    /// The λ_T ablation in two dimensions: average reward and action
+    /// fluctuation against λ_T (log scale), one line per regulariser, with
+    /// 95 % intervals over seeds; one column per task.
+    LambdaSweep,
     /// Evaluation return against training steps, mean over seeds.
     LearningCurves,
     /// rliable's score-distribution performance profile: the fraction of runs

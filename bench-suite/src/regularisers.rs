@@ -201,6 +201,23 @@ impl RegulariserConfig {
         }
     }
 
+    /// The form of the smoothness loss in words (`norm`, `squared`, …), where there is one.
+    pub fn form_label(&self) -> Option<&'static str> {
+        match self {
+            RegulariserConfig::Vanilla => None,
+            RegulariserConfig::Caps(c) => Some(match c.reduction {
+                CapsReduction::Norm => "norm",
+                CapsReduction::Squared => "squared",
+            }),
+            RegulariserConfig::GradCaps(c) => Some(match c.reduction {
+                Reduction::Norm => "norm",
+                Reduction::Squared => "squared",
+                Reduction::SquaredElementwise => "squared element-wise",
+                Reduction::Asap => "ASAP's",
+            }),
+        }
+    }
+
     /// Whether the loss needs `s_{t−1}`, i.e. the replay must sample triples.
     pub fn needs_previous_state(&self) -> bool {
         matches!(self, RegulariserConfig::GradCaps(_))

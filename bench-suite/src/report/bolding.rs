@@ -4,6 +4,7 @@
 //! row that ties the bold one without being bold, and a spread larger than
 //! the mean of a quantity that cannot be negative are listed.
 use super::PaperValue;
+use super::table::TextTable;
 use crate::config::Metric;
 
 /// What is wrong with one bold cell.
@@ -102,29 +103,35 @@ pub fn paper_table_label(table: &str) -> String {
     }
 }
 
-/// The README's section: one row per finding; `label` names a regulariser,
-/// `column` a task.
-pub fn markdown(found: &[Located], label: &dyn Fn(&str) -> String, column: &dyn Fn(&str) -> String) -> String {
-    let mut md = String::from(
-        "## The paper's bolding\n\nEach of the paper's tables bolds the best mean of an algorithm's rows in a column. Checked from \
-         its numbers as printed (`reports/paper/*.yaml`, `bold: true` where the paper bolds): a bold cell another row beats, a row \
-         that ties the bold one unmarked, and a spread above the mean of a quantity that cannot be negative.\n\n\
-         | table | column | algorithm | finding |\n|---|---|---|---|\n",
-    );
-    for f in found {
-        let text = match &f.finding {
-            Finding::BoldNotBest { bold, better } => {
-                format!("{} {} is bold, but {} {} is better", label(&bold.0), bold.1, label(&better.0), better.1)
-            }
-            Finding::UnmarkedTie { bold, tie } => format!("{} {} is bold; {} prints the same mean and is not", label(&bold.0), bold.1, label(tie)),
-            Finding::SpreadAboveMean { row, mean, std } => format!("{} {mean} ± {std}: the spread exceeds the mean of a non-negative quantity", label(row)),
-        };
-        md += &format!("| {} | {} | {} | {text} |\n", paper_table_label(&f.table), column(&f.task), f.algorithm.to_uppercase());
+/// The section: one row per finding; `label` names a regulariser, `column` a task.
+pub fn section(found: &[Located], label: &dyn Fn(&str) -> String, column: &dyn Fn(&str) -> String) -> TextTable {
+    let mut rows: Vec<Vec<String>> = found
+        .iter()
+        .map(|f| {
+            let text = match &f.finding {
+                Finding::BoldNotBest { bold, better } => {
+                    format!("{} {} is bold, but {} {} is better", label(&bold.0), bold.1, label(&better.0), better.1)
+                }
+                Finding::UnmarkedTie { bold, tie } => format!("{} {} is bold; {} prints the same mean and is not", label(&bold.0), bold.1, label(tie)),
+                Finding::SpreadAboveMean { row, mean, std } => format!("{} {mean} ± {std}: the spread exceeds the mean of a non-negative quantity", label(row)),
+            };
+            vec![paper_table_label(&f.table), column(&f.task), f.algorithm.to_uppercase(), text]
+        })
+        .collect();
+    if rows.is_empty() {
+        rows.push(["–", "–", "–", "none"].map(String::from).to_vec());
     }
-    if found.is_empty() {
-        md += "| – | – | – | none |\n";
+    TextTable {
+        title: "The paper's bolding".into(),
+        intro: "Each of the paper's tables bolds the best mean of an algorithm's rows in a column. Checked from its numbers as printed \
+                (`reports/paper/*.yaml`, `bold: true` where the paper bolds): a bold cell another row beats, a row that ties the bold one \
+                unmarked, and a spread above the mean of a quantity that cannot be negative."
+            .into(),
+        header: ["table", "column", "algorithm", "finding"].map(String::from).to_vec(),
+        widths_cm: vec![4.0, 3.0, 2.5, 13.0],
+        bold_column: None,
+        rows,
     }
-    md + "\n"
 }
 
 #[cfg(test)]

@@ -15,9 +15,10 @@ use anyhow::Context;
 use serde::Deserialize;
 
 use super::aggregate::{Key, Samples};
-use super::stats;
+use super::table::TextTable;
 use super::{PaperValue, values_of};
-use crate::config::{Experiment, TableSpec};
+use super::{collapse, stats};
+use crate::config::{Experiment, Metric, TableSpec};
 
 /// What a claim says about a table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -239,8 +240,13 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let metric = spec.metric;
     // A task of a column group (the Gym table's Car Racing) has its runs there.
     let in_table = |group: &str| group == spec.group || spec.column_groups.iter().any(|g| g == group);
+    // On a smoothness metric a cell with a collapsed run is left out (and named in the evidence).
+    let smoothness = matches!(metric, Metric::Fluctuation | Metric::Smoothness);
+    let best_reward =
+        |task: &str| collapse::best_mean_reward(samples.iter().filter(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task == task).map(|(_, s)| s));
+    let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
     let cell = |task: &str, alg: &str, reg: &str, lambda: Option<&str>| -> Option<Vec<f64>> {
-        samples
+        let s = samples
             .iter()
             .find(|(k, _)| {
                 k.experiment == *name
@@ -250,7 +256,16 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     && k.regulariser == reg
                     && lambda.is_none_or(|l| k.lambda_t == l)
             })
-            .map(|(_, s)| values_of(s, metric).to_vec())
+            .map(|(_, s)| s)?;
+        if smoothness && collapse::collapsed_runs(s, best_reward(task)) > 0 {
+            let text = format!("{}{} {}", alg_prefix(alg), super::task_label(task), super::short_label(reg));
+            let mut left = left_out.borrow_mut();
+            if !left.contains(&text) {
+                left.push(text);
+            }
+            return None;
+        }
+        Some(values_of(s, metric).to_vec())
     };
     let Some(group) = exp.file.groups.get(&spec.group) else { return verdict("no numbers", vec![]) };
     let mut outcomes = Vec::new();
@@ -404,7 +419,13 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
             }
         }
     }
-    combine(claim.quantifier, &outcomes, evidence)
+    let mut v = combine(claim.quantifier, &outcomes, evidence);
+    let left = left_out.into_inner();
+    if !left.is_empty() {
+        let sep = if v.evidence.is_empty() { "" } else { "; " };
+        v.evidence += &format!("{sep}left out as collapsed (‡): {}", left.join(", "));
+    }
+    v
 }
 
 /// Largest minus smallest of the cells' means.
@@ -418,15 +439,9 @@ fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
     stats::probability_of_improvement(&s(x), &s(y))
 }
 
-/// The audit as a Markdown table, one row per claim whose table this
-/// report has (`specs`: every experiment's tables, by name).
-pub fn audit_markdown(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> String {
-    let mut md = format!(
-        "## Claims audit\n\nEach of the paper's claims, checked against the numbers it prints (means) and against ours \
-         (95 % bootstrap intervals of the differences: *not told apart* where an interval includes 0, or where a side has fewer than {} seeds).\n\n\
-         | § | claim | paper's numbers | ours | the cells that decide it (ours) |\n|---|---|---|---|---|\n",
-        stats::MIN_SEEDS_TO_SEPARATE
-    );
+/// The audit: each claim checked against the paper's printed means and against our runs.
+pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> TextTable {
+    let mut rows = Vec::new();
     for c in claims {
         let Some((exp, spec)) = specs.iter().find(|(_, s)| s.name == c.table) else { continue };
         let tasks: Vec<String> = if c.tasks.is_empty() {
@@ -446,9 +461,20 @@ pub fn audit_markdown(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], pap
         let p = check_paper(c, spec, &tasks, paper);
         let o = check_ours(c, exp, spec, &tasks, samples);
         let paper_text = if p.evidence.is_empty() { p.outcome.to_owned() } else { format!("{} ({})", p.outcome, p.evidence) };
-        md += &format!("| {} | {} | {paper_text} | **{}** | {} |\n", c.section, c.sentence.replace('|', "\\|"), o.outcome, o.evidence);
+        rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), o.evidence]);
     }
-    md + "\n"
+    TextTable {
+        title: "Claims audit".into(),
+        intro: format!(
+            "Each of the paper's claims, checked against the numbers it prints (means) and against ours \
+             (95 % bootstrap intervals of the differences: *not told apart* where an interval includes 0, or where a side has fewer than {} seeds).",
+            stats::MIN_SEEDS_TO_SEPARATE
+        ),
+        header: ["§", "claim", "paper's numbers", "ours", "the cells that decide it (ours)"].map(String::from).to_vec(),
+        widths_cm: vec![1.6, 6.0, 6.2, 1.9, 7.4],
+        bold_column: Some(3),
+        rows,
+    }
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@
 pub mod aggregate;
 pub mod bolding;
 pub mod claims;
+pub mod collapse;
 pub mod figures;
 pub mod inputs;
 pub mod references;
@@ -202,33 +203,56 @@ fn with_failures(mut cell: Cell, failed: usize) -> Cell {
     cell
 }
 
-/// One cell of ours: `mean ± std [low, high]` (the 95 % bootstrap interval of the mean).
-fn our_text(stat: Stat, values: &[f64], spec: &TableSpec) -> String {
-    let e = stats::mean_estimate(values);
+/// One cell of ours: `mean ± std [low, high]` (the 95 % bootstrap interval of
+/// the mean); with fewer than [`stats::MIN_SEEDS_TO_SEPARATE`] seeds no
+/// interval (one seed: the value alone); `‡k` where k of its runs collapsed.
+fn our_text(cell: &CellData<'_>, spec: &TableSpec) -> String {
     let d = spec.decimals;
-    format!("{} [{:.d$}, {:.d$}]", format_stat(stat.mean, Some(stat.std), spec.scale, d), e.low * spec.scale, e.high * spec.scale)
+    let mut text = match cell.values.len() {
+        0 | 1 => format_stat(cell.stat.mean, None, spec.scale, d),
+        n if n < stats::MIN_SEEDS_TO_SEPARATE => format_stat(cell.stat.mean, Some(cell.stat.std), spec.scale, d),
+        _ => {
+            let e = stats::mean_estimate(cell.values);
+            format!("{} [{:.d$}, {:.d$}]", format_stat(cell.stat.mean, Some(cell.stat.std), spec.scale, d), e.low * spec.scale, e.high * spec.scale)
+        }
+    };
+    if cell.collapsed > 0 {
+        text += &format!(" ‡{}", cell.collapsed);
+    }
+    text
 }
 
-/// Ours minus the paper's mean, `Δ [low, high]`: our mean's 95 % bootstrap
-/// interval shifted by the paper's mean (the paper's own spread is not in
-/// it: it prints a standard deviation of unknown seeds). An interval that
-/// excludes 0 says that our mean is not the paper's.
-fn difference_text(stat: Stat, values: &[f64], paper_mean: f64, spec: &TableSpec) -> String {
-    let e = stats::mean_estimate(values);
-    let d = spec.decimals;
-    let shift = |x: f64| x * spec.scale - paper_mean;
-    format!("{:+.d$} [{:+.d$}, {:+.d$}]", shift(stat.mean), shift(e.low), shift(e.high))
+/// Whether `m` measures smoothness (where a collapsed run would win).
+fn is_smoothness(m: Metric) -> bool {
+    matches!(m, Metric::Fluctuation | Metric::Smoothness)
 }
 
-/// Cells of one column, bold and tie marks from [`stats::rank_column`].
-fn ranked_cells(column: &[Option<(Stat, &[f64])>], spec: &TableSpec) -> Vec<Cell> {
-    let values: Vec<Option<&[f64]>> = column.iter().map(|c| c.map(|(_, v)| v)).collect();
+/// What one cell of ours is made of.
+#[derive(Clone, Copy)]
+struct CellData<'a> {
+    stat: Stat,
+    /// The per-seed values of the table's metric.
+    values: &'a [f64],
+    /// How many of its runs collapsed ([`collapse`]).
+    collapsed: usize,
+}
+
+impl<'a> CellData<'a> {
+    fn new(a: &Aggregate, s: &'a Samples, m: Metric, best_mean_reward: f64) -> Self {
+        Self { stat: metric_of(a, m), values: values_of(s, m), collapsed: collapse::collapsed_runs(s, best_mean_reward) }
+    }
+}
+
+/// Cells of one column, bold and tie marks from [`stats::rank_column`]; on a
+/// smoothness metric a cell with a collapsed run takes no part.
+fn ranked_cells(column: &[Option<CellData<'_>>], spec: &TableSpec) -> Vec<Cell> {
+    let values: Vec<Option<&[f64]>> = column.iter().map(|c| c.filter(|c| !(is_smoothness(spec.metric) && c.collapsed > 0)).map(|c| c.values)).collect();
     let ranks = stats::rank_column(&values, spec.higher_is_better);
     column
         .iter()
         .zip(ranks)
         .map(|(c, r)| match c {
-            Some((stat, v)) => Cell { text: our_text(*stat, v, spec), bold: r == stats::Rank::Best, tied: r == stats::Rank::Tied },
+            Some(c) => Cell { text: our_text(c, spec), bold: r == stats::Rank::Best, tied: r == stats::Rank::Tied },
             None => Cell::plain("–"),
         })
         .collect()
@@ -251,12 +275,17 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
             lambdas.sort_by(f64::total_cmp);
             lambdas.dedup();
             let cell = |task: &str, l: f64| {
-                mine.iter()
-                    .find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l))
-                    .and_then(|(k, a)| data.samples.get(*k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
+                mine.iter().find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l)).and_then(|(k, a)| data.samples.get(*k).map(|s| (*a, s)))
             };
-            let columns: Vec<Vec<Cell>> =
-                group.tasks.iter().map(|t| ranked_cells(&lambdas.iter().map(|&l| cell(t.value.name(), l)).collect::<Vec<_>>(), spec)).collect();
+            let columns: Vec<Vec<Cell>> = group
+                .tasks
+                .iter()
+                .map(|t| {
+                    let found: Vec<_> = lambdas.iter().map(|&l| cell(t.value.name(), l)).collect();
+                    let best = collapse::best_mean_reward(found.iter().flatten().map(|(_, s)| *s));
+                    ranked_cells(&found.iter().map(|c| c.map(|(a, s)| CellData::new(a, s, spec.metric, best))).collect::<Vec<_>>(), spec)
+                })
+                .collect();
             let rows = lambdas
                 .iter()
                 .enumerate()
@@ -269,7 +298,7 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
     }
     let arrow = if spec.higher_is_better { "↑" } else { "↓" };
     Table {
-        caption: spec.caption.clone(),
+        caption: table_caption(exp, spec, data),
         label: format!("tab:{}", spec.name),
         row_header: "Method".into(),
         groups: group.tasks.iter().map(|t| ColumnGroup { title: format!("{} {arrow}", task_label(t.value.name())), columns: vec!["ours".into()] }).collect(),
@@ -328,7 +357,7 @@ fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &Tabl
                 };
                 cells.push(Cell::plain(format_stat(value, None, spec.scale, spec.decimals)));
                 if paper_columns {
-                    cells.extend([Cell::plain("–"), Cell::plain("–")]);
+                    cells.push(Cell::plain("–"));
                 }
             }
             (format!("{} (reference)", policy.label()), cells)
@@ -336,9 +365,10 @@ fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &Tabl
         .collect()
 }
 
-/// Builds one table of the paper's layout, ours beside the paper's numbers.
-/// Ours are marked by their intervals (bold: told apart from the runner-up;
-/// `=`: not told apart from the best); the paper's are printed as they are.
+/// Builds one table of the paper's layout, ours beside the paper's numbers
+/// where the paper has the table. Ours are marked by their intervals (bold:
+/// told apart from the runner-up; `⁼`: not told apart from the best); the
+/// paper's are printed as they are.
 pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, paper: &[&PaperValue]) -> Table {
     let name = &exp.file.experiment;
     let groups = table_groups(exp, spec);
@@ -347,11 +377,12 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
         data.aggregates
             .iter()
             .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
-            .and_then(|(k, a)| data.samples.get(k).map(|s| (metric_of(a, spec.metric), values_of(s, spec.metric))))
+            .and_then(|(k, a)| data.samples.get(k).map(|s| (a, s)))
     };
     let paper_table = spec.paper_table.as_deref().unwrap_or(&spec.name);
     let find_paper =
         |task: &str, alg: &str, reg: &str| paper.iter().find(|p| p.table == paper_table && p.task == task && p.algorithm == alg && p.regulariser == reg);
+    let paper_columns = paper.iter().any(|p| p.table == paper_table);
     let single_alg = groups.iter().all(|(_, g)| g.algorithms.len() == 1 && g.algorithms == first.algorithms);
     let several_groups = groups.len() > 1;
     let task_columns = table_columns(exp, spec);
@@ -361,20 +392,44 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
         Some(sources) if group == spec.group => sources.iter().find_map(|g| find(g, column.0.name(), alg, reg)),
         Some(_) => None,
     };
-    let mut sections = Vec::new();
+    // The best mean reward of each column, over every row of the table (what a collapse is judged against).
+    let best_rewards: Vec<f64> = task_columns
+        .iter()
+        .map(|c| {
+            collapse::best_mean_reward(
+                groups
+                    .iter()
+                    .flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, alg.name(), r.name()))))
+                    .filter_map(|(g, alg, reg)| find_in(g, c, alg, reg).map(|(_, s)| s)),
+            )
+        })
+        .collect();
+    let mut sections: Vec<Vec<(String, Vec<Cell>)>> = Vec::new();
+    // The seed counts of each row's cells, in row order (to say them where rows differ).
+    let mut row_seeds: Vec<std::collections::BTreeSet<usize>> = Vec::new();
     for (group_name, group) in &groups {
-        let paper_columns = !several_groups;
         for alg in &group.algorithms {
             let columns: Vec<Vec<Cell>> = task_columns
                 .iter()
-                .map(|c| ranked_cells(&group.regularisers.iter().map(|r| find_in(group_name, c, alg.name(), r.name())).collect::<Vec<_>>(), spec))
+                .zip(&best_rewards)
+                .map(|(c, &best)| {
+                    let cells: Vec<_> = group
+                        .regularisers
+                        .iter()
+                        .map(|r| find_in(group_name, c, alg.name(), r.name()).map(|(a, s)| CellData::new(a, s, spec.metric, best)))
+                        .collect();
+                    ranked_cells(&cells, spec)
+                })
                 .collect();
             let mut rows = Vec::new();
             for (i, reg) in group.regularisers.iter().enumerate() {
                 let mut label = if single_alg { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
-                if several_groups {
-                    label = format!("{}: {label}", group.label.as_deref().unwrap_or(group_name));
+                if let (true, Some(group_label)) = (several_groups, &group.label) {
+                    label = format!("{group_label}: {label}");
                 }
+                let seeds: std::collections::BTreeSet<usize> =
+                    task_columns.iter().filter_map(|c| find_in(group_name, c, alg.name(), reg.name())).map(|(_, s)| s.seeds.len()).collect();
+                row_seeds.push(seeds.clone());
                 let mut cells = Vec::new();
                 for (j, column) in task_columns.iter().enumerate() {
                     let t = &column.0;
@@ -382,11 +437,6 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
                     if paper_columns {
                         let p = find_paper(t.name(), alg.name(), reg.name());
                         cells.push(p.map_or(Cell::plain("–"), |p| Cell::plain(format_stat(p.mean, p.std, 1.0, spec.decimals))));
-                        let ours = find_in(group_name, column, alg.name(), reg.name());
-                        cells.push(match (ours, p) {
-                            (Some((stat, values)), Some(p)) => Cell::plain(difference_text(stat, values, p.mean, spec)),
-                            _ => Cell::plain("–"),
-                        });
                     }
                 }
                 rows.push((label, cells));
@@ -395,23 +445,103 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
         }
         let refs = reference_rows(group_name, group, spec, data, paper_columns);
         if !refs.is_empty() {
-            let refs = if several_groups {
-                refs.into_iter().map(|(l, c)| (format!("{}: {l}", group.label.as_deref().unwrap_or(group_name)), c)).collect()
-            } else {
-                refs
+            let refs = match (several_groups, &group.label) {
+                (true, Some(group_label)) => refs.into_iter().map(|(l, c)| (format!("{group_label}: {l}"), c)).collect(),
+                _ => refs,
             };
             sections.push(refs);
         }
     }
+    // Where rows have different numbers of seeds, each says its own (the caption gives the range).
+    let counts: std::collections::BTreeSet<usize> = row_seeds.iter().flatten().copied().collect();
+    if counts.len() > 1 {
+        let mut seeds = row_seeds.iter();
+        for section in &mut sections {
+            for (label, _) in section.iter_mut().filter(|(l, _)| !l.ends_with("(reference)")) {
+                let Some(n) = seeds.next() else { break };
+                let n: Vec<String> = n.iter().map(usize::to_string).collect();
+                if !n.is_empty() {
+                    let plural = if n.len() == 1 && n[0] == "1" { "seed" } else { "seeds" };
+                    *label = format!("{label} ({} {plural})", n.join("–"));
+                }
+            }
+        }
+    }
     let arrow = if spec.higher_is_better { "↑" } else { "↓" };
-    let sub_columns: Vec<String> = if several_groups { vec!["ours".into()] } else { vec!["ours".into(), "paper".into(), "ours − paper".into()] };
+    let sub_columns: Vec<String> = if paper_columns { vec!["ours".into(), "paper".into()] } else { vec!["ours".into()] };
     Table {
-        caption: spec.caption.clone(),
+        caption: table_caption(exp, spec, data),
         label: format!("tab:{}", spec.name),
         row_header: if single_alg { "Method".into() } else { "Algorithm".into() },
         groups: task_columns.iter().map(|(t, _)| ColumnGroup { title: format!("{} {arrow}", task_label(t.name())), columns: sub_columns.clone() }).collect(),
         sections,
     }
+}
+
+/// What a table's score is, for its caption.
+fn score_sentence(m: Metric, eval_episodes: &str) -> String {
+    match m {
+        Metric::Score => {
+            format!("Score: the best evaluation's average return over {eval_episodes} episodes (the policy selected on those same episodes, so it reads high)")
+        }
+        Metric::ScoreOnFreshSeeds => "Score: the best evaluation's policy re-evaluated on fresh episodes (not those that selected it)".into(),
+        Metric::FinalScore => format!("Score: the last evaluation's average return over {eval_episodes} episodes"),
+        Metric::Fluctuation => "Action fluctuation (the mean Euclidean norm of a(t) − a(t−1)) of the best evaluation's policy".into(),
+        Metric::Smoothness => "Sm (the CAPS paper's frequency-weighted smoothness) of the best evaluation's policy".into(),
+    }
+}
+
+/// `100000` as `100k`, `1000000` as `1M`.
+fn steps_text(steps: u64) -> String {
+    match steps {
+        s if s >= 1_000_000 && s % 1_000_000 == 0 => format!("{}M", s / 1_000_000),
+        s if s >= 1_000 && s % 1_000 == 0 => format!("{}k", s / 1_000),
+        s => s.to_string(),
+    }
+}
+
+/// A list of values in words: `a`, `a and b`, `a, b and c`.
+fn in_words(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [a] => a.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
+/// A table's caption: the experiment file's, then what the numbers are — the
+/// score, the training budget and the seeds — read from the runs it shows.
+fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> String {
+    let groups: Vec<&str> = std::iter::once(&spec.group).chain(&spec.more_groups).chain(&spec.column_groups).map(String::as_str).collect();
+    let runs: Vec<&&RunResult> = data.runs.iter().filter(|r| r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str())).collect();
+    let distinct = |f: &dyn Fn(&RunResult) -> u64| -> Vec<u64> {
+        let mut v: Vec<u64> = runs.iter().map(|r| f(r)).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let caption = spec.caption.trim_end_matches('.');
+    if runs.is_empty() {
+        return format!("{caption}. {}.", score_sentence(spec.metric, "the evaluation's"));
+    }
+    let steps = in_words(&distinct(&|r| r.spec.steps).into_iter().map(steps_text).collect::<Vec<_>>());
+    let episodes = in_words(&distinct(&|r| r.spec.eval_episodes as u64).into_iter().map(|e| e.to_string()).collect::<Vec<_>>());
+    let mut per_cell: BTreeMap<(&str, envs::TaskId, &str, &str, String), usize> = BTreeMap::new();
+    for r in &runs {
+        let lambda = r.spec.regulariser.lambda_t().map_or(String::new(), |l| l.to_string());
+        *per_cell.entry((r.spec.group.as_str(), r.spec.task, r.spec.algorithm.kind().name(), r.spec.regulariser.kind().name(), lambda)).or_default() += 1;
+    }
+    let (fewest, most) = (per_cell.values().min().copied().unwrap_or(0), per_cell.values().max().copied().unwrap_or(0));
+    let seeds = if fewest == most {
+        let list = distinct(&|r| r.spec.seed);
+        let consecutive = list.len() > 2 && list.windows(2).all(|w| w[1] == w[0] + 1);
+        let named =
+            if consecutive { format!("{}–{}", list[0], list[list.len() - 1]) } else { in_words(&list.iter().map(u64::to_string).collect::<Vec<_>>()) };
+        format!("{most} seed{} per cell (seed{} {named})", if most == 1 { "" } else { "s" }, if list.len() == 1 { "" } else { "s" })
+    } else {
+        format!("{fewest} to {most} seeds per cell (rows say how many)")
+    };
+    format!("{caption}. {}. {steps} training steps; {seeds}.", score_sentence(spec.metric, &episodes))
 }
 
 /// The regulariser pairs whose probability of improvement a table reports.
@@ -432,26 +562,43 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
     let task_columns = table_columns(exp, spec);
     let tasks: Vec<&str> = task_columns.iter().map(|(t, _)| t.name()).collect();
     let sign = if spec.higher_is_better { 1.0 } else { -1.0 };
-    let values_in = |group: &str, task: &str, alg: &str, reg: RegulariserKind| -> Option<Vec<f64>> {
+    let samples_in = |group: &str, task: &str, alg: &str, reg: &str| -> Option<&Samples> {
         data.samples
             .iter()
-            .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg.name())
-            .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| sign * v).collect())
+            .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
+            .map(|(_, s)| s)
     };
     // A column group's task has values in the first row section only (as in `build_table`).
-    let values = |group: &str, task: &str, alg: &str, reg: RegulariserKind| -> Option<Vec<f64>> {
+    let samples = |group: &str, task: &str, alg: &str, reg: &str| -> Option<&Samples> {
         match task_columns.iter().find(|(t, _)| t.name() == task).and_then(|c| c.1.as_ref()) {
-            None => values_in(group, task, alg, reg),
-            Some(sources) if group == spec.group => sources.iter().find_map(|g| values_in(g, task, alg, reg)),
+            None => samples_in(group, task, alg, reg),
+            Some(sources) if group == spec.group => sources.iter().find_map(|g| samples_in(g, task, alg, reg)),
             Some(_) => None,
         }
     };
-    // With a single seed on either side the interval is a point: never bold.
-    let cell = |e: stats::Estimate, seeds: usize| Cell {
-        text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high),
-        bold: seeds >= stats::MIN_SEEDS_TO_SEPARATE && (e.low > 0.5 || e.high < 0.5),
-        tied: false,
+    let best_rewards: Vec<f64> = tasks
+        .iter()
+        .map(|t| {
+            collapse::best_mean_reward(
+                groups
+                    .iter()
+                    .flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, alg.name(), r.name()))))
+                    .filter_map(|(g, alg, reg)| samples(g, t, alg, reg)),
+            )
+        })
+        .collect();
+    /// Why a comparison is not reported.
+    enum Missing {
+        NoRuns,
+        FewSeeds,
+        Collapsed,
+    }
+    let text = |m: &Missing| match m {
+        Missing::NoRuns => "–",
+        Missing::FewSeeds => "– (< 3 seeds)",
+        Missing::Collapsed => "– (collapsed)",
     };
+    let cell = |e: stats::Estimate| Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: e.low > 0.5 || e.high < 0.5, tied: false };
     let mut sections = Vec::new();
     for (group_name, group) in &groups {
         for alg in &group.algorithms {
@@ -460,23 +607,38 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 if !group.regularisers.contains(&x) || !group.regularisers.contains(&y) {
                     continue;
                 }
-                let per_task: Vec<Option<(Vec<f64>, Vec<f64>)>> =
-                    tasks.iter().map(|t| Some((values(group_name, t, alg.name(), x)?, values(group_name, t, alg.name(), y)?))).collect();
+                // Per task: both sides' signed values, or why the comparison is left out.
+                let per_task: Vec<Result<(Vec<f64>, Vec<f64>), Missing>> = tasks
+                    .iter()
+                    .zip(&best_rewards)
+                    .map(|(t, &best)| {
+                        let (Some(sx), Some(sy)) = (samples(group_name, t, alg.name(), x.name()), samples(group_name, t, alg.name(), y.name())) else {
+                            return Err(Missing::NoRuns);
+                        };
+                        if sx.seeds.len().min(sy.seeds.len()) < stats::MIN_SEEDS_TO_SEPARATE {
+                            return Err(Missing::FewSeeds);
+                        }
+                        if is_smoothness(spec.metric) && collapse::collapsed_runs(sx, best) + collapse::collapsed_runs(sy, best) > 0 {
+                            return Err(Missing::Collapsed);
+                        }
+                        let signed = |s: &Samples| values_of(s, spec.metric).iter().map(|v| sign * v).collect();
+                        Ok((signed(sx), signed(sy)))
+                    })
+                    .collect();
                 let mut cells: Vec<Cell> = per_task
                     .iter()
                     .map(|p| match p {
-                        Some((xs, ys)) => cell(
-                            stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement),
-                            xs.len().min(ys.len()),
-                        ),
-                        None => Cell::plain("–"),
+                        Ok((xs, ys)) => cell(stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement)),
+                        Err(m) => Cell::plain(text(m)),
                     })
                     .collect();
                 let all: Vec<(Vec<f64>, Vec<f64>)> = per_task.into_iter().flatten().collect();
+                if all.is_empty() {
+                    continue;
+                }
                 cells.push(if all.len() == tasks.len() && tasks.len() > 1 {
-                    let seeds = all.iter().map(|(x, y)| x.len().min(y.len())).min().unwrap_or(0);
                     let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = all.into_iter().unzip();
-                    cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement), seeds)
+                    cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement))
                 } else {
                     Cell::plain("–")
                 });
@@ -484,8 +646,8 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 if group.algorithms.len() > 1 {
                     label = format!("{}: {label}", alg.paper_label());
                 }
-                if groups.len() > 1 {
-                    label = format!("{}: {label}", group.label.as_deref().unwrap_or(group_name));
+                if let (true, Some(group_label)) = (groups.len() > 1, &group.label) {
+                    label = format!("{group_label}: {label}");
                 }
                 rows.push((label, cells));
             }
@@ -603,36 +765,31 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     std::fs::create_dir_all(&figures_dir)?;
     figures::register_font()?;
 
-    let mut md = String::from(
-        "# Reproduced results\n\nGenerated by `bench-suite report` from the result files; do not edit by hand.\n\
-         Each cell of ours is mean ± standard deviation over seeds (population std) and, in brackets, the 95 % \
-         bootstrap interval of the mean; *paper* are the numbers printed in the Grad-CAPS paper; *ours − paper* is the \
-         difference of the means with our interval shifted by the paper's mean (the paper's spread is not in it), so \
-         an interval that excludes 0 says our mean is not the paper's. \
-         **Bold**: the best mean of its column, told apart from the runner-up (both have 3 seeds or more, and the 95 % \
-         bootstrap interval of their difference excludes 0); ⁼: not told apart from the best. Rows marked *(reference)* are policies \
-         computed from the task itself. Probability-of-improvement tables follow rliable (Mann–Whitney \
-         form, stratified bootstrap, 2,000 replicates); bold where the interval excludes ½ (3 seeds or more).\n\n",
-    );
+    let mut md = format!("# Reproduced results\n\nGenerated by `bench-suite report` from the result files; do not edit by hand.\n{}\n\n", legend());
     let claims = claims::load(&paths.paper.join(CLAIMS_FILE))?;
     let specs: Vec<(&Experiment, &TableSpec)> = experiments.iter().flat_map(|e| e.file.tables.iter().map(move |t| (e, t))).collect();
+    let mut doc = Document::default();
     if !claims.is_empty() {
-        md += &claims::audit_markdown(&claims, &specs, &paper, &samples);
+        let audit = claims::audit(&claims, &specs, &paper, &samples);
+        md += &audit.markdown();
+        doc.text_table(&audit);
     }
     if paper.iter().any(|v| v.bold) {
         let ranking = |table: &str| specs.iter().find(|(_, s)| s.name == table).map(|(_, s)| (s.higher_is_better, s.metric));
         let found = bolding::check(&paper, &ranking);
-        md += &bolding::markdown(&found, &|r| short_label(r).to_owned(), &task_label);
+        let section = bolding::section(&found, &|r| short_label(r).to_owned(), &task_label);
+        md += &section.markdown();
+        doc.text_table(&section);
     }
-    let mut doc = Document::default();
     let mut by_exp: BTreeMap<&str, Vec<&RunResult>> = BTreeMap::new();
     for r in &runs {
         by_exp.entry(r.spec.experiment.as_str()).or_default().push(r);
     }
     for exp in &experiments {
         let Some(exp_runs) = by_exp.get(exp.file.experiment.as_str()) else { continue };
-        md += &format!("## {}\n\n{}\n\n", exp.file.experiment, exp.file.description.trim());
-        doc.section(&exp.file.experiment, exp.file.description.trim());
+        let title = exp.file.title.as_deref().unwrap_or(&exp.file.experiment);
+        md += &format!("## {title}\n\n{}\n\n", exp.file.description.trim());
+        doc.section(title, exp.file.description.trim());
         md += &settings_summary(exp_runs);
         for spec in &exp.file.tables {
             let group = exp.file.groups.get(&spec.group).expect("validated");
@@ -663,7 +820,7 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
                 summary.written.push(w.clone());
             }
             md += &format!("![{0}](figures/{0}.png)\n\n`figures/{0}.png`, `figures/{0}.svg`\n\n", fig.name);
-            doc.figure(&fig.name, &format!("{} of group {}", figure_title(fig.kind), fig.group));
+            doc.figure(&fig.name, &figure_caption(exp, fig, &group_runs));
         }
     }
     if !published.is_empty() {
@@ -691,49 +848,88 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     Ok(summary)
 }
 
+/// How to read every table, for the Markdown and the LaTeX alike (plain text;
+/// each markup escapes it).
+fn legend() -> String {
+    format!(
+        "Each cell of ours is mean ± standard deviation over seeds (population std) and, in brackets, the 95 % bootstrap interval \
+         of the mean; a cell with fewer than {min} seeds shows no interval (one seed: its value alone) and takes no part in \
+         bold, ⁼ or probabilities of improvement. Each table's caption says which score it shows, the training budget and the \
+         seeds. *paper* are the numbers printed in the Grad-CAPS paper, at the paper's budget and on the paper's task constants, \
+         which are not always ours: they stand beside ours for reading, not as a test. Bold: the best mean of one algorithm's \
+         rows in a column, told apart from every other such row (the 95 % bootstrap interval of the difference excludes 0); \
+         ⁼: not told apart from the best. {collapse}. Rows marked (reference) are policies computed from the task itself. \
+         Probability-of-improvement tables follow rliable (Mann–Whitney form, stratified bootstrap, 2,000 replicates); bold \
+         where the interval excludes ½.",
+        min = stats::MIN_SEEDS_TO_SEPARATE,
+        collapse = collapse::LEGEND
+    )
+}
+
 /// The standalone LaTeX document of every table and figure (`make report-pdf` compiles it).
 pub const REPORT_TEX: &str = "report.tex";
 
-/// What a figure kind shows, for its caption in the document.
-fn figure_title(kind: crate::config::FigureKind) -> &'static str {
+/// A figure's caption: what it shows, for which groups (by their labels), the
+/// training budget and the seeds.
+fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, runs: &[&RunResult]) -> String {
     use crate::config::FigureKind;
-    match kind {
-        FigureKind::Tracking => "Recorded trajectories against the target",
-        FigureKind::LambdaAblation => "Trajectories for each λ_T",
-        FigureKind::LearningCurves => "Evaluation return against environment steps (mean and 95 % band over seeds)",
-        FigureKind::PerformanceProfile => "Performance profiles (fraction of runs above τ, 95 % bands)",
-        FigureKind::ActorForces => "The actor's force balance: gradient norms of the objective and of the regulariser, and the critic's pull on the action",
-    }
+    let mut seeds: Vec<u64> = runs.iter().map(|r| r.spec.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let mut steps: Vec<u64> = runs.iter().map(|r| r.spec.steps).collect();
+    steps.sort_unstable();
+    steps.dedup();
+    let band = if seeds.len() > 1 { "mean and 95 % bootstrap band over seeds" } else { "one seed, so no band" };
+    let what = match fig.kind {
+        FigureKind::Tracking => "The recorded evaluation episode against the target, for each method the seed with the best score".to_string(),
+        FigureKind::LambdaAblation => {
+            "The recorded evaluation episode for each λ_T (the seed with the best score), as the paper draws its ablation".to_string()
+        }
+        FigureKind::LambdaSweep => "Average reward and action fluctuation against λ_T (mean and 95 % bootstrap interval over seeds)".to_string(),
+        FigureKind::LearningCurves => format!("Evaluation return against environment steps ({band}); the lower row zooms into the last half of training"),
+        FigureKind::PerformanceProfile => "Performance profiles: the fraction of runs whose normalised score exceeds τ, with 95 % bands".to_string(),
+        FigureKind::ActorForces => format!(
+            "The actor's force balance ({}): gradient norms of the policy objective and of the regulariser, and the critic's pull on the action",
+            if seeds.len() > 1 { "means over seeds" } else { "one seed" }
+        ),
+    };
+    let labels: Vec<String> =
+        std::iter::once(&fig.group).chain(&fig.more_groups).filter_map(|g| exp.file.groups.get(g).and_then(|g| g.label.clone())).collect();
+    let of = if labels.is_empty() { String::new() } else { format!(" ({})", in_words(&labels)) };
+    let steps = in_words(&steps.into_iter().map(steps_text).collect::<Vec<_>>());
+    let n = seeds.len();
+    format!("{what}{of}. {steps} training steps; {n} seed{}.", if n == 1 { "" } else { "s" })
 }
 
-/// The LaTeX document being assembled beside the Markdown: one `\input` per
-/// table, one figure per figure, a page break every few floats so that LaTeX
-/// never holds too many.
+/// The LaTeX document being assembled beside the Markdown: one `\\input` per
+/// table, one figure per figure. The tables' files leave their placement to
+/// the document that inputs them; this one sets it to `H` (the float
+/// package's "here"), so that they flow in order and LaTeX never holds a
+/// queue of floats or leaves a page half empty for one.
 #[derive(Default)]
 struct Document {
     body: String,
-    floats: usize,
 }
 
 impl Document {
-    const FLOATS_PER_PAGE_BREAK: usize = 3;
-
     fn section(&mut self, title: &str, text: &str) {
-        if self.floats > 0 {
+        if !self.body.is_empty() {
             self.body += "\\clearpage\n";
-            self.floats = 0;
         }
-        // No float of this section above its heading: none at the top of this page.
-        self.body += &format!("\\section{{{}}}\n{}\n\\suppressfloats[t]\n\n", table::latex_escape(title), table::latex_escape(text));
+        self.body += &format!("\\section{{{}}}\n{}\n\n", table::latex_escape(title), table::latex_escape(text));
+    }
+
+    /// A section that is one table of sentences.
+    fn text_table(&mut self, t: &table::TextTable) {
+        if !self.body.is_empty() {
+            self.body += "\\clearpage\n";
+        }
+        self.body += &t.latex();
+        self.body += "\n";
     }
 
     fn float(&mut self, text: String) {
         self.body += &text;
-        self.floats += 1;
-        if self.floats == Self::FLOATS_PER_PAGE_BREAK {
-            self.body += "\\clearpage\n";
-            self.floats = 0;
-        }
     }
 
     /// Writes `t` as `tables/<name>.tex`, adds it to the Markdown and to the document.
@@ -749,14 +945,15 @@ impl Document {
 
     fn figure(&mut self, name: &str, caption: &str) {
         self.float(format!(
-            "\\begin{{figure}}[p]\n\\centering\n\\includegraphics[width=\\textwidth,height=0.85\\textheight,keepaspectratio]{{figures/{name}.png}}\n\\caption{{{}}}\n\\end{{figure}}\n",
+            "\\begin{{figure}}\n\\centering\n\\includegraphics[width=\\textwidth,height=0.85\\textheight,keepaspectratio]{{figures/{name}.png}}\n\\caption{{{}}}\n\\end{{figure}}\n",
             table::latex_escape(caption)
         ));
     }
 
     fn finish(self) -> String {
         format!(
-            "% Generated by `bench-suite report`; do not edit. `make report-pdf` compiles it.\n\\documentclass[10pt]{{article}}\n\\usepackage[T1]{{fontenc}}\n\\usepackage[margin=2cm,landscape]{{geometry}}\n\\usepackage{{booktabs,graphicx}}\n\\title{{Grad-CAPS reproducibility suite: reproduced results}}\n\\date{{}}\n\\begin{{document}}\n\\maketitle\nEach cell of ours is mean $\\pm$ standard deviation over seeds and, in brackets, the 95\\,\\% bootstrap interval of the mean; bold: the best of its column, told apart from the runner-up (3 seeds or more on each side); $^{{=}}$: not told apart from the best. \\texttt{{reports/README.md}} has the claims audit and the settings of every group.\n\n{}\\end{{document}}\n",
+            "% Generated by `bench-suite report`; do not edit. `make report-pdf` compiles it.\n\\documentclass[10pt]{{article}}\n\\usepackage[T1]{{fontenc}}\n\\usepackage[margin=2cm,landscape]{{geometry}}\n\\usepackage{{booktabs,graphicx,longtable,float}}\n\\floatplacement{{table}}{{H}}\n\\floatplacement{{figure}}{{H}}\n\\title{{Grad-CAPS reproducibility suite: reproduced results}}\n\\date{{}}\n\\begin{{document}}\n\\maketitle\n{}\n\n{}\\end{{document}}\n",
+            table::latex_escape(&legend().replace('*', "")),
             self.body
         )
     }
@@ -781,6 +978,82 @@ fn settings_summary(runs: &[&RunResult]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Aggregates and samples of `cells` (regulariser, task, per-seed (score, fluctuation)) in experiment `e`, group `g`.
+    fn table_data(cells: &[(&str, &str, &[(f64, f64)])]) -> (HashMap<Key, Aggregate>, HashMap<Key, Samples>) {
+        let mut aggs = HashMap::new();
+        let mut samples = HashMap::new();
+        for (reg, task, runs) in cells {
+            let key = Key {
+                experiment: "e".into(),
+                group: "g".into(),
+                task: (*task).into(),
+                algorithm: "sac".into(),
+                regulariser: (*reg).into(),
+                lambda_t: if *reg == "vanilla" { String::new() } else { "1".into() },
+            };
+            let stat = |v: &[f64]| {
+                let mean = v.iter().sum::<f64>() / v.len() as f64;
+                Stat { mean, std: (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt(), n: v.len() as u32 }
+            };
+            let score: Vec<f64> = runs.iter().map(|r| r.0).collect();
+            let fluctuation: Vec<f64> = runs.iter().map(|r| r.1).collect();
+            aggs.insert(
+                key.clone(),
+                Aggregate {
+                    score: stat(&score),
+                    fluctuation: stat(&fluctuation),
+                    smoothness: stat(&score),
+                    score_on_fresh_seeds: stat(&score),
+                    final_score: stat(&score),
+                },
+            );
+            samples.insert(key, Samples { seeds: (0..runs.len() as u64).collect(), score, fluctuation, ..Default::default() });
+        }
+        (aggs, samples)
+    }
+
+    #[test]
+    fn few_seeds_show_no_interval_and_collapsed_runs_are_marked_and_never_win_smoothness() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [walker_run, reacher_easy]\n    algorithms: [sac]\n    regularisers: [vanilla, caps, grad_caps]\n    seeds: [0, 1, 2]\n\
+                    tables:\n  - {name: f, caption: c, group: g, metric: fluctuation, higher_is_better: false}\n  - {name: r, caption: c, group: g, metric: score, higher_is_better: true, decimals: 1}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        let (aggs, samples) = table_data(&[
+            // walker-run: Vanilla moves; CAPS holds one action on the floor (all three runs); Grad-CAPS has one seed.
+            ("vanilla", "walker_run", &[(275.4, 0.915), (372.3, 1.082), (421.4, 0.931)]),
+            ("caps", "walker_run", &[(37.8, 1e-5), (37.7, 8.7e-4), (41.2, 1.04e-3)]),
+            ("grad_caps", "walker_run", &[(300.0, 0.5)]),
+            // reacher-easy: all three move; CAPS is the smoothest, told apart.
+            ("vanilla", "reacher_easy", &[(788.0, 0.0061), (672.1, 0.0076), (870.9, 0.0056)]),
+            ("caps", "reacher_easy", &[(977.2, 0.0045), (786.8, 0.0040), (877.2, 0.0051)]),
+            ("grad_caps", "reacher_easy", &[(879.4, 0.0055), (886.0, 0.0050), (784.8, 0.0063)]),
+        ]);
+        let data = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
+        let cells = |t: &Table| -> Vec<Vec<(String, bool, bool)>> {
+            t.sections.iter().flatten().map(|(_, c)| c.iter().map(|c| (c.text.clone(), c.bold, c.tied)).collect()).collect()
+        };
+        let fluctuation = build_table(&exp, &exp.file.tables[0], &data, &[]);
+        let f = cells(&fluctuation);
+        // Walker: CAPS has the lowest fluctuation, but collapsed: marked, not ranked; Grad-CAPS's one seed: no interval, not ranked.
+        assert!(f[1][0].0.ends_with(" ‡3") && !f[1][0].1 && !f[1][0].2, "{:?}", f[1][0]);
+        assert_eq!(f[2][0], ("0.50".to_string(), false, false));
+        assert!(!f[0][0].1 && !f[0][0].2, "Vanilla alone in the ranking is not bold: {:?}", f[0][0]);
+        // Reacher: nothing collapsed (rewards are high); CAPS is bold.
+        assert!(f[1][1].1 && !f[1][1].0.contains('‡'), "{:?}", f[1][1]);
+        // In the reward table the collapse is marked too, and ranks as a reward.
+        let reward = cells(&build_table(&exp, &exp.file.tables[1], &data, &[]));
+        assert!(reward[1][0].0.ends_with(" ‡3"), "{:?}", reward[1][0]);
+        // Probability of improvement of fluctuation: no number where a side collapsed or has one seed.
+        let p = build_improvement_table(&exp, &exp.file.tables[0], &data).unwrap();
+        let rows: Vec<(String, Vec<String>)> = p.sections.iter().flatten().map(|(l, c)| (l.clone(), c.iter().map(|c| c.text.clone()).collect())).collect();
+        let row = |label: &str| rows.iter().find(|(l, _)| l == label).map(|(_, c)| c.clone()).unwrap();
+        assert_eq!(row("P(Grad-CAPS better than CAPS)")[0], "– (< 3 seeds)");
+        assert_eq!(row("P(Grad-CAPS better than Vanilla)")[0], "– (< 3 seeds)");
+        assert_eq!(row("P(CAPS better than Vanilla)")[0], "– (collapsed)");
+        assert!(row("P(CAPS better than Vanilla)")[1].starts_with("1.00 ["), "{:?}", row("P(CAPS better than Vanilla)"));
+        // "all tasks" needs every task.
+        assert_eq!(row("P(CAPS better than Vanilla)")[2], "–");
+    }
 
     #[test]
     fn lambda_table_has_a_row_per_lambda_and_bolds_the_best() {

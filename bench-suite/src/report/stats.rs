@@ -215,14 +215,19 @@ pub enum Rank {
 /// separation at the 5 % of the intervals (1/C(6, 3) = 1/20).
 pub const MIN_SEEDS_TO_SEPARATE: usize = 3;
 
-/// Ranks the cells of a column (`None`: no data). The best mean is `Best`
-/// only where both it and the runner-up have [`MIN_SEEDS_TO_SEPARATE`] seeds
-/// and the bootstrap interval of their difference excludes 0; otherwise it
-/// and every cell not told apart from it are `Tied`.
+/// Ranks the cells of a column (`None`: no data, or left out of the
+/// ranking). Only cells with [`MIN_SEEDS_TO_SEPARATE`] seeds or more take
+/// part; the others are `Other`. The best mean among them is `Best` where the
+/// bootstrap interval of its difference to every other one excludes 0;
+/// otherwise it and every cell not told apart from it are `Tied`. A cell alone
+/// in the ranking is `Other`: it has nothing to be told apart from.
 pub fn rank_column(cells: &[Option<&[f64]>], higher_is_better: bool) -> Vec<Rank> {
     let sign = if higher_is_better { 1.0 } else { -1.0 };
-    let present: Vec<(usize, &[f64])> = cells.iter().enumerate().filter_map(|(i, c)| c.map(|c| (i, c))).collect();
+    let present: Vec<(usize, &[f64])> = cells.iter().enumerate().filter_map(|(i, c)| c.filter(|c| c.len() >= MIN_SEEDS_TO_SEPARATE).map(|c| (i, c))).collect();
     let mut ranks = vec![Rank::Other; cells.len()];
+    if present.len() < 2 {
+        return ranks;
+    }
     let Some(&(best, best_xs)) = present.iter().max_by(|a, b| (sign * mean(a.1)).total_cmp(&(sign * mean(b.1)))) else { return ranks };
     let mut tied = Vec::new();
     for &(i, xs) in &present {
@@ -230,15 +235,10 @@ pub fn rank_column(cells: &[Option<&[f64]>], higher_is_better: bool) -> Vec<Rank
             continue;
         }
         let d = difference_of_means(best_xs, xs);
-        let enough = best_xs.len() >= MIN_SEEDS_TO_SEPARATE && xs.len() >= MIN_SEEDS_TO_SEPARATE;
-        let separated = enough && if higher_is_better { d.low > 0.0 } else { d.high < 0.0 };
+        let separated = if higher_is_better { d.low > 0.0 } else { d.high < 0.0 };
         if !separated {
             tied.push(i);
         }
-    }
-    // A cell alone in its column has nothing to be told apart from.
-    if present.len() == 1 {
-        return ranks;
     }
     ranks[best] = if tied.is_empty() { Rank::Best } else { Rank::Tied };
     for i in tied {
@@ -338,14 +338,17 @@ mod tests {
         assert_eq!(rank_column(&[Some(a), Some(b)], false), vec![Rank::Other, Rank::Best]);
         assert_eq!(rank_column(&[Some(a), Some(b), Some(c)], true), vec![Rank::Tied, Rank::Other, Rank::Tied]);
         assert_eq!(rank_column(&[None, Some(b)], true), vec![Rank::Other, Rank::Other]);
-        // One seed per cell: no interval, so no cell is told apart.
-        assert_eq!(rank_column(&[Some(&[1.0][..]), Some(&[0.0][..])], true), vec![Rank::Tied, Rank::Tied]);
+        // One seed per cell: no interval, so no cell takes part.
+        assert_eq!(rank_column(&[Some(&[1.0][..]), Some(&[0.0][..])], true), vec![Rank::Other, Rank::Other]);
         // Two seeds each, not overlapping: every resample separates them, yet under
         // exchangeable seeds that happens a third of the time; three seeds each may be told apart.
         let (two_hi, two_lo): (&[f64], &[f64]) = (&[9.0, 10.0], &[1.0, 2.0]);
         assert!(difference_of_means(two_hi, two_lo).low > 0.0);
-        assert_eq!(rank_column(&[Some(two_hi), Some(two_lo)], true), vec![Rank::Tied, Rank::Tied]);
+        assert_eq!(rank_column(&[Some(two_hi), Some(two_lo)], true), vec![Rank::Other, Rank::Other]);
         let (three_hi, three_lo): (&[f64], &[f64]) = (&[9.0, 10.0, 9.5], &[1.0, 2.0, 1.5]);
         assert_eq!(rank_column(&[Some(three_hi), Some(three_lo)], true), vec![Rank::Best, Rank::Other]);
+        // A one-seed cell with the highest mean is neither best nor tied, and does not
+        // stop the three-seed cells from being told apart.
+        assert_eq!(rank_column(&[Some(&[99.0][..]), Some(three_hi), Some(three_lo)], true), vec![Rank::Other, Rank::Best, Rank::Other]);
     }
 }
