@@ -433,6 +433,9 @@ const MAX_REPLAY_BYTES: f64 = 16.0 * (1u64 << 30) as f64;
 pub const MAX_STEPS: u64 = 100_000_000;
 /// Evaluation episodes per evaluation (evaluation seeds are `seed·1000 + j`).
 pub const MAX_EVAL_EPISODES: usize = 1000;
+/// A run's seed: its evaluation episodes' seeds (`10⁶ + seed·1000 + j`,
+/// [`crate::runner::eval_seed`]) stay below the fresh re-evaluation's (`10⁹ + …`).
+pub const MAX_SEED: u64 = 99_999;
 /// Gradient-update batch.
 pub const MAX_BATCH: usize = 65_536;
 /// Hidden layer width.
@@ -588,6 +591,16 @@ impl Experiment {
             if v > max {
                 return fail(&[key], key.into(), format!("`{key}` is {v}: at most {max} ({why})"));
             }
+        }
+        if spec.seed > MAX_SEED {
+            return fail(
+                &["seeds"],
+                "seeds".into(),
+                format!(
+                    "seed {} is too large: at most {MAX_SEED} (evaluation seeds are `10⁶ + seed·1000 + episode`, below the fresh re-evaluation's `10⁹ + …`)",
+                    spec.seed
+                ),
+            );
         }
         let batch = spec.algorithm.batch_size();
         if batch == 0 {

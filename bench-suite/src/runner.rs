@@ -17,10 +17,22 @@ use crate::replay::{ReplayBuffer, Transition};
 use crate::results::{EpisodeTrace, EvalPoint, LearnerPoint, RESULT_FORMAT, RunResult};
 use envs::Env;
 
+// The streams of a run's generator ([`run_rng`]), one per consumer.
 const STREAM_ENV: u64 = 1;
 const STREAM_EXPLORE: u64 = 2;
 const STREAM_LEARN: u64 = 3;
 const STREAM_INIT: u64 = 4;
+/// D4PG's actor thread `k` resets its episodes from stream `STREAM_ACTOR_ENV + 2k`
+/// and explores from `STREAM_ACTOR_EXPLORE + 2k` (at most `config::MAX_ACTORS` threads).
+const STREAM_ACTOR_ENV: u64 = 100;
+const STREAM_ACTOR_EXPLORE: u64 = 101;
+
+/// The stream ids a run may use with `actors` actor threads (the test holds them distinct).
+#[cfg(test)]
+fn streams(actors: usize) -> Vec<u64> {
+    let per_actor = (0..actors as u64).flat_map(|k| [STREAM_ACTOR_ENV + 2 * k, STREAM_ACTOR_EXPLORE + 2 * k]);
+    [STREAM_ENV, STREAM_EXPLORE, STREAM_LEARN, STREAM_INIT].into_iter().chain(per_actor).collect()
+}
 
 /// The seed of evaluation episode `j` of a run with seed `seed`. The same for
 /// every evaluation of the run and for every variant with that seed, so
@@ -333,8 +345,8 @@ fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, ou
     // The learner built this task already, so it exists.
     let Ok(mut env) = envs::make(spec.task, &spec.task_params) else { return };
     let act_spec = env.action_spec().clone();
-    let mut env_rng = run_rng(spec.seed, 100 + 2 * actor as u64);
-    let mut explore_rng = run_rng(spec.seed, 101 + 2 * actor as u64);
+    let mut env_rng = run_rng(spec.seed, STREAM_ACTOR_ENV + 2 * actor as u64);
+    let mut explore_rng = run_rng(spec.seed, STREAM_ACTOR_EXPLORE + 2 * actor as u64);
     let mut obs = env.reset(env_rng.next_u64());
     let mut first = true;
     let mut episode_return = 0.0;
@@ -473,4 +485,36 @@ pub fn zero_action_return(spec: &RunSpec) -> anyhow::Result<f64> {
         })
         .collect();
     Ok(metrics::mean(&returns))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{MAX_ACTORS, MAX_EVAL_EPISODES, MAX_SEED};
+
+    #[test]
+    fn no_two_consumers_share_a_stream() {
+        let s = streams(MAX_ACTORS);
+        let distinct: std::collections::BTreeSet<u64> = s.iter().copied().collect();
+        assert_eq!(distinct.len(), s.len(), "{s:?}");
+    }
+
+    #[test]
+    fn no_two_runs_or_episodes_share_an_evaluation_seed() {
+        let last = MAX_EVAL_EPISODES - 1;
+        // Within the bounds the config allows: episodes of one seed stay below the next seed's,
+        // and every evaluation seed below every fresh re-evaluation seed.
+        for seed in [0, 1, 9, 999, MAX_SEED - 1] {
+            assert!(eval_seed(seed, last) < eval_seed(seed + 1, 0));
+            assert!(fresh_eval_seed(seed, last) < fresh_eval_seed(seed + 1, 0));
+        }
+        assert!(eval_seed(MAX_SEED, last) < fresh_eval_seed(0, 0));
+        // A grid's worth, all of them.
+        let mut seen = std::collections::HashSet::new();
+        for seed in 0..10 {
+            for j in 0..MAX_EVAL_EPISODES {
+                assert!(seen.insert(eval_seed(seed, j)) && seen.insert(fresh_eval_seed(seed, j)), "seed {seed}, episode {j}");
+            }
+        }
+    }
 }

@@ -24,8 +24,8 @@ use exploration::{Exploration, NoisyActor};
 
 pub use d4pg::{D4pg, D4pgConfig};
 pub use ddpg::{Ddpg, DdpgConfig};
-pub use pixel_sac::{EncoderConfig, PixelSac};
-pub use sac::{Sac, SacConfig};
+pub use pixel_sac::PixelSac;
+pub use sac::{EncoderConfig, Sac, SacConfig};
 pub use td3::{Td3, Td3Config};
 
 /// The algorithms a YAML file may name.

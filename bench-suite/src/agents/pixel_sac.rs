@@ -25,7 +25,6 @@
 //! autograd (the convolutions have no hand-written pass); the smoothness term
 //! is [`regularisers::loss`] on the actor's deterministic actions, added to
 //! the actor loss before its backward pass.
-use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor, nn, nn::Module};
 
 use super::{Agent, RegulariserStates, UpdateStats};
@@ -35,41 +34,10 @@ use crate::replay::ReplayBuffer;
 use envs::ImageShape;
 
 use super::SacConfig;
-use super::sac::Temperature;
+use super::sac::{EncoderConfig, Temperature};
 
 const LOG_STD_MIN: f64 = -10.0;
 const LOG_STD_MAX: f64 = 2.0;
-
-/// The pixel encoder and the update schedule of SAC from pixels (DrQ's defaults).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct EncoderConfig {
-    /// Channels of every convolution.
-    pub filters: i64,
-    /// Convolutions (the first with stride 2).
-    pub layers: usize,
-    /// Width of the feature after the linear layer.
-    pub feature_dim: i64,
-    /// Random-shift augmentation: pixels of replicated border (0: none).
-    pub augment_pad: i64,
-    /// Updates per actor and temperature step.
-    pub actor_update_every: usize,
-    /// Updates per target-critic update.
-    pub target_update_every: usize,
-}
-
-impl Default for EncoderConfig {
-    fn default() -> Self {
-        Self { filters: 32, layers: 4, feature_dim: 50, augment_pad: 0, actor_update_every: 2, target_update_every: 2 }
-    }
-}
-
-impl EncoderConfig {
-    /// Whether every field has its default (the state-based runs' result files leave it out).
-    pub fn is_default(&self) -> bool {
-        *self == Self::default()
-    }
-}
 
 /// Convolutions, then linear → layer norm → tanh.
 struct Encoder {

@@ -12,7 +12,6 @@
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
-use super::pixel_sac::EncoderConfig;
 use super::{ActorForces, Agent, Phase, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
 use crate::nn::{
     Adam, FlatParams, GradWrite, PolicyObjective, RunRng, SquashedGaussianActor, Tape, TwinCritic, WithTarget, first_row, obs_tensor, soft_bellman_target,
@@ -48,6 +47,38 @@ pub struct SacConfig {
     /// ([`super::pixel_sac`]).
     #[serde(skip_serializing_if = "EncoderConfig::is_default")]
     pub encoder: EncoderConfig,
+}
+
+/// The pixel encoder and the update schedule of SAC from pixels (DrQ's
+/// defaults); [`super::pixel_sac`] builds and trains it, SAC's config carries it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EncoderConfig {
+    /// Channels of every convolution.
+    pub filters: i64,
+    /// Convolutions (the first with stride 2).
+    pub layers: usize,
+    /// Width of the feature after the linear layer.
+    pub feature_dim: i64,
+    /// Random-shift augmentation: pixels of replicated border (0: none).
+    pub augment_pad: i64,
+    /// Updates per actor and temperature step.
+    pub actor_update_every: usize,
+    /// Updates per target-critic update.
+    pub target_update_every: usize,
+}
+
+impl Default for EncoderConfig {
+    fn default() -> Self {
+        Self { filters: 32, layers: 4, feature_dim: 50, augment_pad: 0, actor_update_every: 2, target_update_every: 2 }
+    }
+}
+
+impl EncoderConfig {
+    /// Whether every field has its default (the state-based runs' result files leave it out).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 impl Default for SacConfig {
