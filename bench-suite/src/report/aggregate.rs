@@ -22,8 +22,34 @@ pub struct Key {
     pub algorithm: String,
     /// Regulariser name.
     pub regulariser: String,
-    /// λ_T as text (`-` for none), so that the key is hashable.
-    pub lambda_t: String,
+    /// λ_T.
+    pub lambda_t: LambdaT,
+}
+
+/// A cell's λ_T (`None`: its regulariser has none), hashable and ordered by
+/// value: λ_T is never negative, and a non-negative `f64`'s bits order as it does.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LambdaT(Option<u64>);
+
+impl LambdaT {
+    /// The key of `λ_T`.
+    pub fn of(lambda_t: Option<f64>) -> Self {
+        Self(lambda_t.map(f64::to_bits))
+    }
+
+    /// Its value.
+    pub fn value(self) -> Option<f64> {
+        self.0.map(f64::from_bits)
+    }
+}
+
+impl std::fmt::Display for LambdaT {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.value() {
+            Some(v) => write!(f, "{v}"),
+            None => write!(f, "-"),
+        }
+    }
 }
 
 /// Mean and spread of one metric over seeds.
@@ -52,11 +78,6 @@ pub struct Aggregate {
     pub final_score: Stat,
 }
 
-/// Formats λ_T for [`Key::lambda_t`].
-pub fn lambda_key(l: Option<f64>) -> String {
-    l.map_or_else(|| "-".to_owned(), |v| format!("{v}"))
-}
-
 /// The per-run metrics as a polars frame.
 pub fn runs_frame(results: &[RunResult]) -> PolarsResult<DataFrame> {
     let s = |f: &dyn Fn(&RunResult) -> String| results.iter().map(f).collect::<Vec<String>>();
@@ -67,7 +88,7 @@ pub fn runs_frame(results: &[RunResult]) -> PolarsResult<DataFrame> {
         "task" => s(&|r| r.spec.task.name().to_owned()),
         "algorithm" => s(&|r| r.spec.algorithm.kind().name().to_owned()),
         "regulariser" => s(&|r| r.spec.regulariser.kind().name().to_owned()),
-        "lambda_t" => s(&|r| lambda_key(r.spec.regulariser.lambda_t())),
+        "lambda_t" => results.iter().map(|r| r.spec.regulariser.lambda_t().map(f64::to_bits)).collect::<Vec<Option<u64>>>(),
         "seed" => results.iter().map(|r| r.spec.seed).collect::<Vec<u64>>(),
         "score" => x(&|r| r.best.return_mean),
         "fluctuation" => x(&|r| r.best.fluctuation),
@@ -92,7 +113,8 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
 
     let text = |name: &str| -> PolarsResult<Vec<String>> { Ok(out.column(name)?.str()?.iter().map(|v| v.unwrap_or_default().to_owned()).collect()) };
     let num = |name: &str| -> PolarsResult<Vec<f64>> { Ok(out.column(name)?.cast(&DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(0.0)).collect()) };
-    let cols: Vec<Vec<String>> = keys.iter().map(|k| text(k)).collect::<PolarsResult<_>>()?;
+    let cols: Vec<Vec<String>> = keys[..5].iter().map(|k| text(k)).collect::<PolarsResult<_>>()?;
+    let lambdas: Vec<LambdaT> = out.column("lambda_t")?.u64()?.iter().map(LambdaT).collect();
     let stat = |m: &str| -> PolarsResult<Vec<Stat>> {
         let (mean, std, n) = (num(&format!("{m}_mean"))?, num(&format!("{m}_std"))?, num(&format!("{m}_n"))?);
         Ok(mean.iter().zip(&std).zip(&n).map(|((&mean, &std), &n)| Stat { mean, std, n: n as u32 }).collect())
@@ -106,7 +128,7 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
             task: cols[2][i].clone(),
             algorithm: cols[3][i].clone(),
             regulariser: cols[4][i].clone(),
-            lambda_t: cols[5][i].clone(),
+            lambda_t: lambdas[i],
         };
         map.insert(key, Aggregate { score: score[i], fluctuation: fluct[i], smoothness: smooth[i], score_on_fresh_seeds: fresh[i], final_score: last[i] });
     }
@@ -142,7 +164,7 @@ pub fn samples(results: &[RunResult]) -> HashMap<Key, Samples> {
             task: r.spec.task.name().to_owned(),
             algorithm: r.spec.algorithm.kind().name().to_owned(),
             regulariser: r.spec.regulariser.kind().name().to_owned(),
-            lambda_t: lambda_key(r.spec.regulariser.lambda_t()),
+            lambda_t: LambdaT::of(r.spec.regulariser.lambda_t()),
         };
         let s = map.entry(key).or_default();
         s.seeds.push(r.spec.seed);

@@ -245,17 +245,10 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let best_reward =
         |task: &str| collapse::best_mean_reward(samples.iter().filter(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task == task).map(|(_, s)| s));
     let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
-    let cell = |task: &str, alg: &str, reg: &str, lambda: Option<&str>| -> Option<Vec<f64>> {
+    let cell = |task: &str, alg: &str, reg: &str| -> Option<Vec<f64>> {
         let s = samples
             .iter()
-            .find(|(k, _)| {
-                k.experiment == *name
-                    && in_table(&k.group)
-                    && k.task == task
-                    && k.algorithm == alg
-                    && k.regulariser == reg
-                    && lambda.is_none_or(|l| k.lambda_t == l)
-            })
+            .find(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task == task && k.algorithm == alg && k.regulariser == reg)
             .map(|(_, s)| s)?;
         if smoothness && collapse::collapsed_runs(s, best_reward(task)) > 0 {
             let text = format!("{}{} {}", alg_prefix(alg), super::task_label(task), super::short_label(reg));
@@ -297,7 +290,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
             let (regulariser, than) = (&claim.regulariser, claim.than.as_deref().unwrap_or(""));
             match claim.kind {
                 ClaimKind::Better | ClaimKind::Comparable => {
-                    let (Some(x), Some(y)) = (cell(task, alg, regulariser, None), cell(task, alg, than, None)) else { continue };
+                    let (Some(x), Some(y)) = (cell(task, alg, regulariser), cell(task, alg, than)) else { continue };
                     let few = x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE;
                     outcomes.push(match (claim.kind, compare(&x, &y)) {
                         (ClaimKind::Better, o) => o,
@@ -309,13 +302,13 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     evidence.push(format!("{} vs {} {} (P = {:.2})", cell_text(task, regulariser, &x), super::short_label(than), fmt(&y), poi(&x, &y, sign)));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
-                    let Some(x) = cell(task, alg, regulariser, None) else { continue };
+                    let Some(x) = cell(task, alg, regulariser) else { continue };
                     let best = claim.kind == ClaimKind::Best;
                     // One outcome per cell: better (or worse) than every other row.
                     let mut column = Vec::new();
                     let mut against = Vec::new();
                     for other in group.regularisers.iter().map(|r| r.name()).filter(|r| *r != regulariser.as_str()) {
-                        let Some(y) = cell(task, alg, other, None) else { continue };
+                        let Some(y) = cell(task, alg, other) else { continue };
                         column.push(if best { compare(&x, &y) } else { compare(&y, &x) });
                         against.push(format!("{} {}", super::short_label(other), fmt(&y)));
                     }
@@ -331,11 +324,11 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         continue;
                     }
                     for r in group.regularisers.iter().map(|r| r.name()).filter(|r| regulariser.is_empty() || r == regulariser) {
-                        let Some(x) = cell(task, me, r, None) else { continue };
+                        let Some(x) = cell(task, me, r) else { continue };
                         let mut row = Vec::new();
                         let mut against = Vec::new();
                         for other in group.algorithms.iter().map(|a| a.name()).filter(|a| *a != me) {
-                            let Some(y) = cell(task, other, r, None) else { continue };
+                            let Some(y) = cell(task, other, r) else { continue };
                             row.push(compare(&x, &y));
                             against.push(format!("{} {}", other.to_uppercase(), fmt(&y)));
                         }
@@ -359,7 +352,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         .filter(|(k, _)| {
                             k.experiment == *name && k.group == spec.group && k.task == *task && k.algorithm == alg && k.regulariser == *regulariser
                         })
-                        .filter_map(|(k, s)| Some((k.lambda_t.parse::<f64>().ok()?, values_of(s, metric).to_vec())))
+                        .filter_map(|(k, s)| Some((k.lambda_t.value()?, values_of(s, metric).to_vec())))
                         .collect();
                     ls.sort_by(|a, b| a.0.total_cmp(&b.0));
                     let (Some(low), Some(high)) = (ls.first(), ls.last()) else { continue };
@@ -384,7 +377,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         let mut ls: Vec<(f64, Vec<f64>)> = samples
                             .iter()
                             .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.task == *task && k.algorithm == alg && k.regulariser == reg)
-                            .filter_map(|(k, s)| Some((k.lambda_t.parse::<f64>().ok()?, values_of(s, metric).to_vec())))
+                            .filter_map(|(k, s)| Some((k.lambda_t.value()?, values_of(s, metric).to_vec())))
                             .collect();
                         ls.sort_by(|a, b| a.0.total_cmp(&b.0));
                         ls.into_iter().map(|(_, v)| v).collect()
@@ -480,17 +473,18 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::aggregate::LambdaT;
 
-    fn key(reg: &str, task: &str, lambda: &str) -> Key {
-        Key { experiment: "e".into(), group: "g".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: lambda.into() }
+    fn key(reg: &str, task: &str, lambda: Option<f64>) -> Key {
+        Key { experiment: "e".into(), group: "g".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: LambdaT::of(lambda) }
     }
 
-    fn samples(cells: &[(&str, &str, &str, &[f64])]) -> HashMap<Key, Samples> {
+    fn samples(cells: &[(&str, &str, Option<f64>, &[f64])]) -> HashMap<Key, Samples> {
         cells
             .iter()
             .map(|(r, t, l, v)| {
                 (
-                    key(r, t, l),
+                    key(r, t, *l),
                     Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), fluctuation: v.to_vec(), smoothness: v.to_vec(), ..Default::default() },
                 )
             })
@@ -522,23 +516,26 @@ mod tests {
         let tasks = vec!["wave_square".to_owned(), "wave_cosine".to_owned()];
         let c = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps}");
         let clear = samples(&[
-            ("grad_caps", "wave_square", "1", &[5.0, 5.1, 5.2]),
-            ("caps", "wave_square", "1", &[1.0, 1.1, 1.2]),
-            ("vanilla", "wave_square", "-", &[2.0, 2.1, 2.2]),
-            ("grad_caps", "wave_cosine", "1", &[5.0, 5.1, 5.2]),
-            ("caps", "wave_cosine", "1", &[1.0, 1.1, 1.2]),
-            ("vanilla", "wave_cosine", "-", &[2.0, 2.1, 2.2]),
+            ("grad_caps", "wave_square", Some(1.0), &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", Some(1.0), &[1.0, 1.1, 1.2]),
+            ("vanilla", "wave_square", None, &[2.0, 2.1, 2.2]),
+            ("grad_caps", "wave_cosine", Some(1.0), &[5.0, 5.1, 5.2]),
+            ("caps", "wave_cosine", Some(1.0), &[1.0, 1.1, 1.2]),
+            ("vanilla", "wave_cosine", None, &[2.0, 2.1, 2.2]),
         ]);
         assert_eq!(check_ours(&c, &exp, spec, &tasks, &clear).outcome, "holds");
         let mut tie = clear.clone();
-        tie.insert(key("vanilla", "wave_cosine", "-"), Samples { seeds: vec![0, 1, 2], score: vec![4.0, 5.1, 6.2], ..Default::default() });
+        tie.insert(key("vanilla", "wave_cosine", None), Samples { seeds: vec![0, 1, 2], score: vec![4.0, 5.1, 6.2], ..Default::default() });
         assert_eq!(check_ours(&c, &exp, spec, &tasks, &tie).outcome, "not told apart");
         let mut lose = clear.clone();
-        lose.insert(key("caps", "wave_square", "1"), Samples { seeds: vec![0, 1, 2], score: vec![9.0, 9.1, 9.2], ..Default::default() });
+        lose.insert(key("caps", "wave_square", Some(1.0)), Samples { seeds: vec![0, 1, 2], score: vec![9.0, 9.1, 9.2], ..Default::default() });
         assert_eq!(check_ours(&c, &exp, spec, &tasks, &lose).outcome, "does not hold");
         // Two seeds a side decide nothing, however far apart (as the tables' bold).
-        let two =
-            samples(&[("grad_caps", "wave_square", "1", &[5.0, 5.1]), ("caps", "wave_square", "1", &[9.0, 9.1]), ("vanilla", "wave_square", "-", &[9.0, 9.1])]);
+        let two = samples(&[
+            ("grad_caps", "wave_square", Some(1.0), &[5.0, 5.1]),
+            ("caps", "wave_square", Some(1.0), &[9.0, 9.1]),
+            ("vanilla", "wave_square", None, &[9.0, 9.1]),
+        ]);
         assert_eq!(check_ours(&c, &exp, spec, &tasks[..1], &two).outcome, "not told apart");
         // The paper's printed means: a tie in a column is not "best".
         let pv = |reg: &str, task: &str, mean: f64| PaperValue { std: None, ..paper_value(reg, task, mean) };
@@ -594,9 +591,9 @@ mod tests {
         let spec = &exp.file.tables[0];
         let tasks = vec!["wave_square".to_owned()];
         let s = samples(&[
-            ("grad_caps", "wave_square", "1", &[5.0, 5.1, 5.2]),
-            ("caps", "wave_square", "1", &[5.0, 5.2, 5.1]),
-            ("vanilla", "wave_square", "-", &[1.0, 1.1, 1.2]),
+            ("grad_caps", "wave_square", Some(1.0), &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", Some(1.0), &[5.0, 5.2, 5.1]),
+            ("vanilla", "wave_square", None, &[1.0, 1.1, 1.2]),
         ]);
         let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: grad_caps, than: caps}");
         assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "holds");
@@ -607,7 +604,7 @@ mod tests {
         // λ_T trend: the smallest λ_T against the largest.
         let exp = experiment(true);
         let spec = &exp.file.tables[0];
-        let s = samples(&[("caps", "wave_square", "0.1", &[5.0, 5.1, 5.2]), ("caps", "wave_square", "1", &[1.0, 1.1, 1.2])]);
+        let s = samples(&[("caps", "wave_square", Some(0.1), &[5.0, 5.1, 5.2]), ("caps", "wave_square", Some(1.0), &[1.0, 1.1, 1.2])]);
         let better = claim("{sentence: s, section: x, table: t, kind: lower_lambda_better, regulariser: caps}");
         let worse = claim("{sentence: s, section: x, table: t, kind: lower_lambda_worse, regulariser: caps}");
         let v = check_ours(&better, &exp, spec, &tasks, &s);
@@ -622,10 +619,10 @@ mod tests {
         let tasks = vec!["wave_square".to_owned()];
         let c = claim("{sentence: s, section: x, table: t, kind: less_sensitive_to_lambda, regulariser: grad_caps, than: caps}");
         let s = samples(&[
-            ("grad_caps", "wave_square", "0.1", &[5.0, 5.1, 5.2]),
-            ("grad_caps", "wave_square", "1", &[5.1, 5.2, 5.3]),
-            ("caps", "wave_square", "0.1", &[5.0, 5.1, 5.2]),
-            ("caps", "wave_square", "1", &[1.0, 1.1, 1.2]),
+            ("grad_caps", "wave_square", Some(0.1), &[5.0, 5.1, 5.2]),
+            ("grad_caps", "wave_square", Some(1.0), &[5.1, 5.2, 5.3]),
+            ("caps", "wave_square", Some(0.1), &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", Some(1.0), &[1.0, 1.1, 1.2]),
         ]);
         let v = check_ours(&c, &exp, spec, &tasks, &s);
         assert_eq!(v.outcome, "holds", "{v:?}");

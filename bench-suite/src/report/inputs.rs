@@ -40,7 +40,7 @@ pub fn check_cells(located: &[(PathBuf, RunResult)]) -> anyhow::Result<()> {
             task: s.task.name().to_owned(),
             algorithm: s.algorithm.kind().name().to_owned(),
             regulariser: s.regulariser.kind().name().to_owned(),
-            lambda_t: super::aggregate::lambda_key(s.regulariser.lambda_t()),
+            lambda_t: super::aggregate::LambdaT::of(s.regulariser.lambda_t()),
         };
         let bare = without_seed(s);
         match cells.get(&key) {

@@ -271,11 +271,11 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
                 .iter()
                 .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.algorithm == alg.name() && k.regulariser == reg.name())
                 .collect();
-            let mut lambdas: Vec<f64> = mine.iter().filter_map(|(k, _)| k.lambda_t.parse().ok()).collect();
+            let mut lambdas: Vec<f64> = mine.iter().filter_map(|(k, _)| k.lambda_t.value()).collect();
             lambdas.sort_by(f64::total_cmp);
             lambdas.dedup();
             let cell = |task: &str, l: f64| {
-                mine.iter().find(|(k, _)| k.task == task && k.lambda_t.parse::<f64>().ok() == Some(l)).and_then(|(k, a)| data.samples.get(*k).map(|s| (*a, s)))
+                mine.iter().find(|(k, _)| k.task == task && k.lambda_t.value() == Some(l)).and_then(|(k, a)| data.samples.get(*k).map(|s| (*a, s)))
             };
             let columns: Vec<Vec<Cell>> = group
                 .tasks
@@ -978,6 +978,7 @@ fn settings_summary(runs: &[&RunResult]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::aggregate::LambdaT;
 
     /// Aggregates and samples of `cells` (regulariser, task, per-seed (score, fluctuation)) in experiment `e`, group `g`.
     fn table_data(cells: &[(&str, &str, &[(f64, f64)])]) -> (HashMap<Key, Aggregate>, HashMap<Key, Samples>) {
@@ -990,7 +991,7 @@ mod tests {
                 task: (*task).into(),
                 algorithm: "sac".into(),
                 regulariser: (*reg).into(),
-                lambda_t: if *reg == "vanilla" { String::new() } else { "1".into() },
+                lambda_t: LambdaT::of((*reg != "vanilla").then_some(1.0)),
             };
             let stat = |v: &[f64]| {
                 let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -1064,10 +1065,10 @@ mod tests {
         let mut aggs = HashMap::new();
         let mut samples = HashMap::new();
         for (reg, l, v) in [
-            ("caps", "0.5", [-7.0, -7.2, -7.1]),
-            ("caps", "2", [-9.0, -9.2, -9.1]),
-            ("grad_caps", "0.5", [-8.0, -7.0, -7.5]),
-            ("grad_caps", "2", [-7.5, -7.3, -7.4]),
+            ("caps", 0.5, [-7.0, -7.2, -7.1]),
+            ("caps", 2.0, [-9.0, -9.2, -9.1]),
+            ("grad_caps", 0.5, [-8.0, -7.0, -7.5]),
+            ("grad_caps", 2.0, [-7.5, -7.3, -7.4]),
         ] {
             let key = Key {
                 experiment: "e".into(),
@@ -1075,7 +1076,7 @@ mod tests {
                 task: "wave_cosine".into(),
                 algorithm: "sac".into(),
                 regulariser: reg.into(),
-                lambda_t: l.into(),
+                lambda_t: LambdaT::of(Some(l)),
             };
             let mean = v.iter().sum::<f64>() / 3.0;
             let std = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 3.0).sqrt();
