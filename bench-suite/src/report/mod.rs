@@ -544,6 +544,9 @@ fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> St
     format!("{caption}. {}. {steps} training steps; {seeds}.", score_sentence(spec.metric, &episodes))
 }
 
+/// Two cells' per-seed values, signed so that higher is better.
+type SignedPair = (Vec<f64>, Vec<f64>);
+
 /// The regulariser pairs whose probability of improvement a table reports.
 const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] = [
     (RegulariserKind::GradCaps, RegulariserKind::Caps),
@@ -608,7 +611,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                     continue;
                 }
                 // Per task: both sides' signed values, or why the comparison is left out.
-                let per_task: Vec<Result<(Vec<f64>, Vec<f64>), Missing>> = tasks
+                let per_task: Vec<Result<SignedPair, Missing>> = tasks
                     .iter()
                     .zip(&best_rewards)
                     .map(|(t, &best)| {
@@ -980,8 +983,11 @@ mod tests {
     use super::*;
     use crate::report::aggregate::LambdaT;
 
-    /// Aggregates and samples of `cells` (regulariser, task, per-seed (score, fluctuation)) in experiment `e`, group `g`.
-    fn table_data(cells: &[(&str, &str, &[(f64, f64)])]) -> (HashMap<Key, Aggregate>, HashMap<Key, Samples>) {
+    /// One cell: regulariser, task, per-seed (score, fluctuation).
+    type CellRuns<'a> = (&'a str, &'a str, &'a [(f64, f64)]);
+
+    /// Aggregates and samples of `cells` in experiment `e`, group `g`.
+    fn table_data(cells: &[CellRuns<'_>]) -> (HashMap<Key, Aggregate>, HashMap<Key, Samples>) {
         let mut aggs = HashMap::new();
         let mut samples = HashMap::new();
         for (reg, task, runs) in cells {
