@@ -148,7 +148,7 @@ where
         ("regulariser ‖∇λL‖", RGBColor(214, 39, 40), |p| p.regulariser_grad_norm),
         ("critic pull ‖∂Q/∂a‖", RGBColor(120, 120, 120), |p| p.critic_pull),
     ];
-    for (panel, ((task, group, reg, lambda), rs)) in panels.iter().zip(&series) {
+    for (panel, ((task, _, reg, lambda), rs)) in panels.iter().zip(&series) {
         let curves: Vec<Vec<(f64, f64)>> = lines
             .iter()
             .map(|(_, _, pick)| {
@@ -170,7 +170,6 @@ where
         }
         let seeds = if rs.len() == 1 { "1 seed".to_string() } else { format!("{} seeds", rs.len()) };
         let form = rs[0].spec.regulariser.form_label().map_or(String::new(), |f| format!(", {f} form"));
-        let _ = group;
         let title = format!("{} · {}{form}, λ_T = {lambda} ({seeds})", super::task_label(task.name()), reg.paper_label());
         let (legend, plot) = panel.split_vertically(28);
         for (k, (label, c, _)) in lines.iter().enumerate() {
