@@ -311,6 +311,11 @@ fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(&'a str, &
     std::iter::once(&spec.group).chain(&spec.more_groups).filter_map(|g| exp.file.groups.get(g).map(|grp| (g.as_str(), grp))).collect()
 }
 
+/// Every row of a table's groups: (group, algorithm, regulariser).
+fn table_rows<'a>(groups: &[(&'a str, &'a Group)]) -> Vec<(&'a str, &'a str, &'a str)> {
+    groups.iter().flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, alg.name(), r.name())))).collect()
+}
+
 /// A table's task columns: `group`'s tasks, then each task of its
 /// `column_groups` not already there, with the groups its cells may come from
 /// (`None`: the row section's own group).
@@ -395,14 +400,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
     // The best mean reward of each column, over every row of the table (what a collapse is judged against).
     let best_rewards: Vec<f64> = task_columns
         .iter()
-        .map(|c| {
-            collapse::best_mean_reward(
-                groups
-                    .iter()
-                    .flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, alg.name(), r.name()))))
-                    .filter_map(|(g, alg, reg)| find_in(g, c, alg, reg).map(|(_, s)| s)),
-            )
-        })
+        .map(|c| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| find_in(g, c, alg, reg).map(|(_, s)| s))))
         .collect();
     let mut sections: Vec<Vec<(String, Vec<Cell>)>> = Vec::new();
     // The seed counts of each row's cells, in row order (to say them where rows differ).
@@ -579,17 +577,8 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
             Some(_) => None,
         }
     };
-    let best_rewards: Vec<f64> = tasks
-        .iter()
-        .map(|t| {
-            collapse::best_mean_reward(
-                groups
-                    .iter()
-                    .flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, alg.name(), r.name()))))
-                    .filter_map(|(g, alg, reg)| samples(g, t, alg, reg)),
-            )
-        })
-        .collect();
+    let best_rewards: Vec<f64> =
+        tasks.iter().map(|t| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| samples(g, t, alg, reg)))).collect();
     /// Why a comparison is not reported.
     enum Missing {
         NoRuns,
