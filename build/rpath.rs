@@ -1,4 +1,4 @@
-//! Shared build script of the two packages that link libtorch. It bakes in
+//! Shared build script of the two packages that link native libraries. It bakes in
 //! the run-time search path of the native libraries (libtorch from the
 //! `torch` wheel, libmujoco from the `mujoco` wheel), so nothing needs
 //! `LD_LIBRARY_PATH`, and two facts of a run's fingerprint: libtorch's
@@ -10,8 +10,8 @@ use std::process::Command;
 fn main() {
     println!("cargo::rerun-if-env-changed=LIBTORCH");
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
-    // torch-sys exports the folder it linked against (`links = "tch"`).
-    let torch_lib = std::env::var("DEP_TCH_LIBTORCH_LIB").ok().or_else(|| std::env::var("LIBTORCH").ok().map(|root| format!("{root}/lib")));
+    // `LIBTORCH` is set for every build by .cargo/config.toml (`make setup` fills it).
+    let torch_lib = std::env::var("LIBTORCH").ok().map(|root| format!("{root}/lib"));
     if let Some(dir) = &torch_lib {
         println!("cargo::rustc-link-arg=-Wl,-rpath,{dir}");
         if let Some(version) = libtorch_version(Path::new(dir)) {

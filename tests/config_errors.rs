@@ -190,13 +190,13 @@ fn cli_exits_non_zero_with_a_located_message() {
 
 #[test]
 fn dmcontrol_and_gym_plan_every_run() {
-    let dmc = Experiment::load(Path::new("experiments/dmcontrol.yaml")).unwrap();
+    let dmc = Experiment::load(&common::repo_root().join("experiments/dmcontrol.yaml")).unwrap();
     let runs = dmc.expand(None).unwrap();
     // 4 tasks × 4 algorithms × 3 regularisers × 5 seeds.
     assert_eq!(runs.len(), 240);
     assert_eq!(runs.iter().filter(|r| r.algorithm.kind().name() == "d4pg").count(), 60);
     assert!(runs.iter().all(|r| r.steps == 500_000));
-    let gym = Experiment::load(Path::new("experiments/gym.yaml")).unwrap();
+    let gym = Experiment::load(&common::repo_root().join("experiments/gym.yaml")).unwrap();
     // HalfCheetah and Humanoid × 3 × 5, and CarRacing × 3 × 5.
     assert_eq!(gym.expand(None).unwrap().len(), 30 + 15);
     // The smoke profile's `hidden` reaches every algorithm's networks; the full runs keep 256×256.
@@ -222,7 +222,7 @@ fn dmcontrol_and_gym_plan_every_run() {
     assert_eq!(gym_short.len(), 3);
     assert!(gym_short.iter().all(|r| r.task.name() == "half_cheetah" && r.steps == 100_000));
 
-    let out = common::run(&["plan", "experiments/dmcontrol.yaml"], Path::new(env!("CARGO_MANIFEST_DIR")));
+    let out = common::run(&["plan", "experiments/dmcontrol.yaml"], common::repo_root());
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("240 runs; estimated"), "{text}");
@@ -288,7 +288,7 @@ fn duplicate_seeds_and_lambdas_are_refused() {
 /// `# profile: <name>` where it breaks a profile.
 #[test]
 fn every_file_of_the_bad_input_corpus_is_refused_located() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs");
+    let dir = common::repo_root().join("tests/bad_inputs");
     let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "yaml")).collect();
     files.sort();
     assert!(files.len() >= 40, "the corpus has {} files", files.len());

@@ -388,7 +388,7 @@ fn the_committed_reports_are_made_from_the_committed_results() {
     // `bench-suite report` with no flags reads every committed result
     // (reports/results/); here into a fresh folder, compared byte for byte
     // with the committed reports/.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = common::repo_root();
     if !root.join("reports/results").exists() {
         return;
     }
@@ -424,7 +424,7 @@ fn the_committed_reports_are_made_from_the_committed_results() {
 
 #[test]
 fn the_committed_report_document_prints_maths_as_maths_and_no_internal_names_in_captions() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = common::repo_root();
     let Ok(tex) = std::fs::read_to_string(root.join("reports/report.tex")) else { return };
     let tables: Vec<String> = std::fs::read_dir(root.join("reports/tables")).unwrap().map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap()).collect();
     for text in std::iter::once(&tex).chain(&tables) {

@@ -5,6 +5,8 @@
 //! wave task's `prediction` reading, which every learner brings to about the
 //! one-step lag within 3000 steps. The `phase` reading (the experiment's
 //! default) asks for the whole wave and is given 20k steps there.
+mod common;
+
 use std::path::Path;
 
 use bench_suite::config::Experiment;
@@ -102,7 +104,7 @@ fn assert_learner_curve(spec: &bench_suite::config::RunSpec, result: &bench_suit
 #[test]
 fn sac_on_cartpole_swingup_in_the_smoke_profile_beats_the_zero_action() {
     bench_suite::nn::use_one_compute_thread();
-    let exp = Experiment::load(Path::new("experiments/dmcontrol.yaml")).unwrap();
+    let exp = Experiment::load(&common::repo_root().join("experiments/dmcontrol.yaml")).unwrap();
     let spec = exp
         .expand(Some("smoke"))
         .unwrap()

@@ -3,13 +3,14 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-/// The `bench-suite` binary of this build (`make build` / `cargo build --workspace` makes it).
+/// The `bench-suite` binary of this build: cargo builds it before the integration tests.
 pub fn bin() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable path");
-    let dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>/deps/..");
-    let bin = dir.join("bench-suite");
-    assert!(bin.exists(), "{} is missing: build the workspace first (`cargo build --release --workspace`)", bin.display());
-    bin
+    PathBuf::from(env!("CARGO_BIN_EXE_bench-suite"))
+}
+
+/// The repository's root (this package's manifest is `bench-suite/Cargo.toml`).
+pub fn repo_root() -> &'static std::path::Path {
+    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 /// Runs `bench-suite` with `args` in `cwd`.
