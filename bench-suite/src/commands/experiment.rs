@@ -1,0 +1,140 @@
+//! `plan`, `run`, `submit` and `status`: an experiment file's runs, costed, trained,
+//! sent to Slurm or looked up.
+use std::process::ExitCode;
+
+use anyhow::Context;
+use bench_suite::{config::Experiment, harness, slurm};
+
+use super::results_dir;
+use crate::cli::{PlanArgs, RunArgs, StatusArgs, SubmitArgs};
+
+/// Lists the runs with their estimated cost.
+pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
+    let PlanArgs { file, profile, jobs, rates, max_run_hours } = args;
+    let exp = Experiment::load(&file)?;
+    let runs = exp.expand(profile.as_deref())?;
+    let measured = harness::MeasuredRates::load(&rates);
+    let planned = harness::plan(&runs, measured.as_ref());
+    harness::check_ceiling(&planned, max_run_hours)?;
+    outln!("{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9}", "id", "task", "algo", "regulariser", "seed", "steps", "est. s");
+    for p in &planned {
+        let s = &p.spec;
+        outln!(
+            "{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9.0}",
+            s.id,
+            s.task.name(),
+            s.algorithm.kind().name(),
+            s.regulariser.kind().name(),
+            s.seed,
+            s.steps,
+            p.seconds
+        );
+    }
+    // Folded from +0.0: an empty sum of f64 is −0.0, which would print as "-0.00".
+    let total = planned.iter().map(|p| p.seconds).fold(0.0, |a, b| a + b);
+    let longest = planned.iter().map(|p| p.seconds).fold(0.0, f64::max);
+    let wall = (total / jobs.max(1) as f64).max(longest);
+    let wall_text = if wall < 7200.0 { format!("{:.1} min", wall / 60.0) } else { format!("{:.1} h", wall / 3600.0) };
+    let source = match &measured {
+        Some(_) => format!("learner rates measured in {}", rates.display()),
+        None => format!("built-in cost model ({} not found: run `bench-suite bench learner`)", rates.display()),
+    };
+    outln!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Trains every run without a complete result.
+pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let RunArgs { file, profile, jobs, results, quiet, only, max_run_hours, rates } = args;
+    let exp = Experiment::load(&file)?;
+    let mut runs = exp.expand(profile.as_deref())?;
+    if !only.is_empty() {
+        if let Some(missing) = only.iter().find(|id| !runs.iter().any(|r| &r.id == *id)) {
+            anyhow::bail!("{}: no run `{missing}` under profile {} (`bench-suite plan` lists them)", file.display(), profile.as_deref().unwrap_or("full"));
+        }
+        runs.retain(|r| only.contains(&r.id));
+    }
+    harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
+    let dir = results_dir(&profile, results);
+    bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
+    let start = std::time::Instant::now();
+    let summary = harness::run_sweep(&runs, &dir, jobs, !quiet)?;
+    outln!(
+        "{}: {} runs completed, {} already complete, {} failed, {} being trained by another process, in {:.1} s; results in {}",
+        file.display(),
+        summary.completed.len(),
+        summary.skipped,
+        summary.failed.len(),
+        summary.claimed_elsewhere.len(),
+        start.elapsed().as_secs_f64(),
+        dir.join(&exp.file.experiment).display()
+    );
+    for (id, e) in &summary.failed {
+        eprintln!("failed: {id}: {e}");
+    }
+    Ok(if summary.failed.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// Sends the runs without a complete result to Slurm as job arrays.
+pub fn submit(args: SubmitArgs) -> anyhow::Result<ExitCode> {
+    let SubmitArgs { file, profile, results, partition, max_parallel, time_factor, rates, dry_run, max_run_hours } = args;
+    let exp = Experiment::load(&file)?;
+    let runs = exp.expand(profile.as_deref())?;
+    harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
+    let dir = results_dir(&profile, results);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
+    let absolute = |p: &std::path::Path| std::path::absolute(p).with_context(|| format!("resolving {}", p.display()));
+    let how = slurm::Invocation {
+        exe: std::env::current_exe().context("locating this binary")?,
+        file: absolute(&file)?,
+        profile: profile.clone(),
+        results: absolute(&dir)?,
+        workdir: absolute(std::path::Path::new("."))?,
+    };
+    let opts = slurm::SubmitOptions { partition, max_parallel, time_factor };
+    let submitted = slurm::submit(&runs, &how, harness::MeasuredRates::load(&rates).as_ref(), &opts, dry_run)?;
+    if submitted.is_empty() {
+        outln!("{}: all {} runs are complete in {}; nothing to submit", file.display(), runs.len(), dir.display());
+    }
+    for (folder, job, submission) in &submitted {
+        if dry_run {
+            out!("{}", job.script);
+        }
+        outln!(
+            "{}: {} of {} runs {} as one array ({} CPUs, {} MiB, {} each); script, logs and record in {}",
+            file.display(),
+            job.runs.len(),
+            runs.len(),
+            match &submission.job_id {
+                Some(id) => format!("submitted as job {id}"),
+                None => "written (dry run, not submitted)".into(),
+            },
+            job.cpus,
+            job.mem_mib,
+            slurm::slurm_time(job.time_seconds),
+            folder.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Says where each run stands.
+pub fn status(args: StatusArgs) -> anyhow::Result<ExitCode> {
+    let StatusArgs { file, profile, results } = args;
+    let exp = Experiment::load(&file)?;
+    let runs = exp.expand(profile.as_deref())?;
+    let dir = results_dir(&profile, results);
+    let states = slurm::status(&runs, &dir);
+    let mut counts = std::collections::BTreeMap::<&str, usize>::new();
+    for (id, state) in &states {
+        *counts.entry(state.name()).or_default() += 1;
+        match state {
+            slurm::RunState::Failed(why) => outln!("{:<9} {id}: {why}", state.name()),
+            _ => outln!("{:<9} {id}", state.name()),
+        }
+    }
+    let counts: Vec<String> = counts.iter().map(|(k, v)| format!("{v} {k}")).collect();
+    outln!("{}: {} runs: {}", file.display(), states.len(), counts.join(", "));
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,34 @@
+//! `report` and `stats`: tables, figures and the document from result files;
+//! rliable's estimates of a score matrix.
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use bench_suite::report;
+
+use super::results_dir;
+use crate::cli::{ReportArgs, StatsArgs};
+
+/// Writes the report from the results.
+pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
+    let ReportArgs { profile, results, out, experiments, paper, references } = args;
+    let out = out.unwrap_or_else(|| match &profile {
+        None => PathBuf::from("reports"),
+        Some(p) => PathBuf::from("reports").join(p),
+    });
+    let results = results.unwrap_or_else(|| if profile.is_none() { PathBuf::from("reports/results") } else { results_dir(&profile, None) });
+    let paths = report::ReportPaths { results, experiments, paper, references, out };
+    let summary = report::make_report(&paths).context("making the report")?;
+    outln!("report: {} runs read; wrote {} files under {}", summary.runs, summary.written.len(), paths.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints the interval estimates of a score matrix (JSON).
+pub fn stats(args: StatsArgs) -> anyhow::Result<ExitCode> {
+    let StatsArgs { file } = args;
+    let text = std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
+    let input: report::stats::StatsInput = serde_json::from_str(&text).with_context(|| format!("{}: not a stats input", file.display()))?;
+    let out = report::stats::estimates(&input).with_context(|| file.display().to_string())?;
+    outln!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(ExitCode::SUCCESS)
+}
