@@ -115,6 +115,15 @@ impl ReplayBuffer {
         Self::with_storage(capacity, obs_dim, act_dim, true)
     }
 
+    /// Bytes a full buffer of `capacity` transitions takes, as [`Self::new`]
+    /// (or, with `pixels`, [`Self::for_pixels`]) lays it out: both observation
+    /// rows, the action, reward and termination as `f32`, and at most 48 bytes
+    /// of bookkeeping (flags, episode and step, neighbouring slots).
+    pub fn bytes_when_full(capacity: usize, obs_dim: usize, act_dim: usize, pixels: bool) -> f64 {
+        let value_bytes = if pixels { 1 } else { 4 };
+        capacity as f64 * (2 * obs_dim * value_bytes + (act_dim + 3) * 4 + 48) as f64
+    }
+
     fn with_storage(capacity: usize, obs_dim: usize, act_dim: usize, bytes: bool) -> Self {
         assert!(capacity > 1, "replay capacity must exceed 1");
         Self {

@@ -14,7 +14,7 @@ use std::process::Command;
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{self, RunSpec};
+use crate::config::RunSpec;
 use crate::harness::{self, MeasuredRates};
 use crate::results;
 
@@ -118,7 +118,7 @@ pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Opti
         no_control_characters(what, &value)?;
     }
     let cpus = pending.iter().map(|s| s.algorithm.threads()).max().unwrap_or(1);
-    let mem = pending.iter().map(config::replay_bytes).fold(0.0, f64::max) + BASE_MEMORY_BYTES;
+    let mem = pending.iter().map(RunSpec::replay_bytes).fold(0.0, f64::max) + BASE_MEMORY_BYTES;
     let mem_mib = (mem / (1u64 << 20) as f64).ceil() as u64;
     let longest = pending.iter().map(|s| harness::estimated_seconds(s, rates)).fold(0.0, f64::max);
     let time_seconds = ((longest * opts.time_factor).max(900.0) / 60.0).ceil() as u64 * 60;

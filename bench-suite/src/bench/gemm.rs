@@ -7,7 +7,7 @@ use tch::{Device, Kind, Tensor};
 
 use bench_suite::nn::run_rng;
 
-use super::learner::{ACT_DIM, OBS_DIM};
+use super::{ACT_DIM, OBS_DIM};
 
 /// One matrix product of a learner's update, by the suite's kernel and by
 /// libtorch's (MKL's `sgemm`).

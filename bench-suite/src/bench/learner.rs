@@ -20,12 +20,7 @@ use bench_suite::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, R
 use bench_suite::replay::{ReplayBuffer, Transition};
 
 use super::gemm::{GemmShape, gemm_rate, gemm_shapes, gemm_table, linear_rate};
-use super::pytorch_reference;
-
-/// Observation size of the benchmark.
-pub const OBS_DIM: usize = 24;
-/// Action size of the benchmark.
-pub const ACT_DIM: usize = 6;
+use super::{ACT_DIM, OBS_DIM, pytorch_reference};
 
 /// One measured learner.
 #[derive(Debug, Clone)]

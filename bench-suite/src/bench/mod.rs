@@ -12,6 +12,11 @@ pub mod learner;
 pub mod sweep;
 pub mod train;
 
+/// Observation size of the benchmarks (a DMControl-sized shape).
+pub const OBS_DIM: usize = 24;
+/// Action size of the benchmarks (a DMControl-sized shape).
+pub const ACT_DIM: usize = 6;
+
 /// Runs the reference script with `python` and `args`; returns its JSON.
 pub fn pytorch_reference(python: &Path, script: &Path, args: &[(&str, String)]) -> anyhow::Result<serde_json::Value> {
     let out = Command::new(python)
