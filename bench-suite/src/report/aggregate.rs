@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 use polars::prelude::*;
 
+use crate::config::Metric;
 use crate::results::RunResult;
 
 /// A cell key: which runs were aggregated.
@@ -175,4 +176,15 @@ pub fn samples(results: &[RunResult]) -> HashMap<Key, Samples> {
         s.final_score.extend(r.curve.last().map(|p| p.return_mean));
     }
     map
+}
+
+/// The per-seed values of metric `m`.
+pub fn values_of(s: &Samples, m: Metric) -> &[f64] {
+    match m {
+        Metric::Score => &s.score,
+        Metric::Fluctuation => &s.fluctuation,
+        Metric::Smoothness => &s.smoothness,
+        Metric::ScoreOnFreshSeeds => &s.score_on_fresh_seeds,
+        Metric::FinalScore => &s.final_score,
+    }
 }

@@ -3,7 +3,7 @@
 //! the bold at its word. A bold cell that another row of its block beats, a
 //! row that ties the bold one without being bold, and a spread larger than
 //! the mean of a quantity that cannot be negative are listed.
-use super::PaperValue;
+use super::paper::PaperValue;
 use super::table::TextTable;
 use crate::config::Metric;
 
@@ -150,7 +150,7 @@ mod tests {
     /// or ties unmarked, and the spreads above their means.
     #[test]
     fn the_papers_four_misbolded_cells_are_found_from_its_numbers() {
-        let files = super::super::load_paper(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/paper")).unwrap();
+        let files = super::super::paper::load_paper(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/paper")).unwrap();
         let values: Vec<&PaperValue> = files.iter().flat_map(|f| &f.values).collect();
         assert_eq!(values.iter().filter(|v| v.bold).count(), 42, "the paper bolds 42 cells");
         let found = check(&values, &ranking);

@@ -14,10 +14,11 @@ use std::path::Path;
 use anyhow::Context;
 use serde::Deserialize;
 
+use super::aggregate::values_of;
 use super::aggregate::{Key, Samples};
+use super::paper::PaperValue;
 use super::table::TextTable;
-use super::{PaperValue, values_of};
-use super::{collapse, stats};
+use super::{collapse, labels, stats};
 use crate::config::{Experiment, Metric, TableSpec};
 
 /// What a claim says about a table.
@@ -192,7 +193,7 @@ pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&
                 let ok = row.iter().all(|p| p.algorithm == me || sign * mine.mean > sign * p.mean);
                 outcomes.push(if ok { "holds" } else { "does not hold" });
                 let cells: Vec<String> = row.iter().map(|p| format!("{} {}", p.algorithm.to_uppercase(), p.mean)).collect();
-                evidence.push(format!("{} {}: {}", super::task_label(task), super::short_label(r), cells.join(", ")));
+                evidence.push(format!("{} {}: {}", labels::task_label(task), labels::short_label(r), cells.join(", ")));
             }
         }
         return combine(claim.quantifier, &outcomes, evidence);
@@ -219,11 +220,11 @@ pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&
             let cells: Vec<String> = column
                 .iter()
                 .map(|p| match (claim.kind, p.std) {
-                    (ClaimKind::Comparable, Some(sd)) => format!("{} {} ± {sd}", super::short_label(&p.regulariser), p.mean),
-                    _ => format!("{} {}", super::short_label(&p.regulariser), p.mean),
+                    (ClaimKind::Comparable, Some(sd)) => format!("{} {} ± {sd}", labels::short_label(&p.regulariser), p.mean),
+                    _ => format!("{} {}", labels::short_label(&p.regulariser), p.mean),
                 })
                 .collect();
-            evidence.push(format!("{}{}: {}", alg_prefix(alg), super::task_label(task), cells.join(", ")));
+            evidence.push(format!("{}{}: {}", alg_prefix(alg), labels::task_label(task), cells.join(", ")));
         }
     }
     combine(claim.quantifier, &outcomes, evidence)
@@ -251,7 +252,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
             .find(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task == task && k.algorithm == alg && k.regulariser == reg)
             .map(|(_, s)| s)?;
         if smoothness && collapse::collapsed_runs(s, best_reward(task)) > 0 {
-            let text = format!("{}{} {}", alg_prefix(alg), super::task_label(task), super::short_label(reg));
+            let text = format!("{}{} {}", alg_prefix(alg), labels::task_label(task), labels::short_label(reg));
             let mut left = left_out.borrow_mut();
             if !left.contains(&text) {
                 left.push(text);
@@ -285,7 +286,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     for alg in &group.algorithms {
         let alg = alg.name();
         // "TD3 Walker: CAPS 31.20": one cell of ours.
-        let cell_text = |task: &str, reg: &str, x: &[f64]| format!("{}{}: {} {}", alg_prefix(alg), super::task_label(task), super::short_label(reg), fmt(x));
+        let cell_text = |task: &str, reg: &str, x: &[f64]| format!("{}{}: {} {}", alg_prefix(alg), labels::task_label(task), labels::short_label(reg), fmt(x));
         for task in tasks {
             let (regulariser, than) = (&claim.regulariser, claim.than.as_deref().unwrap_or(""));
             match claim.kind {
@@ -299,7 +300,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         (_, "does not hold") => "does not hold",
                         _ => "holds",
                     });
-                    evidence.push(format!("{} vs {} {} (P = {:.2})", cell_text(task, regulariser, &x), super::short_label(than), fmt(&y), poi(&x, &y, sign)));
+                    evidence.push(format!("{} vs {} {} (P = {:.2})", cell_text(task, regulariser, &x), labels::short_label(than), fmt(&y), poi(&x, &y, sign)));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser) else { continue };
@@ -310,7 +311,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     for other in group.regularisers.iter().map(|r| r.name()).filter(|r| *r != regulariser.as_str()) {
                         let Some(y) = cell(task, alg, other) else { continue };
                         column.push(if best { compare(&x, &y) } else { compare(&y, &x) });
-                        against.push(format!("{} {}", super::short_label(other), fmt(&y)));
+                        against.push(format!("{} {}", labels::short_label(other), fmt(&y)));
                     }
                     if column.is_empty() {
                         continue;
@@ -338,8 +339,8 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         outcomes.push(combine(Quantifier::Every, &row, vec![String::new(); row.len()]).outcome);
                         evidence.push(format!(
                             "{} {}: {} {} vs {}",
-                            super::task_label(task),
-                            super::short_label(r),
+                            labels::task_label(task),
+                            labels::short_label(r),
                             me.to_uppercase(),
                             fmt(&x),
                             against.join(", ")
@@ -364,8 +365,8 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     evidence.push(format!(
                         "{}{}: {} at λ_T {} {} vs at {} {}",
                         alg_prefix(alg),
-                        super::task_label(task),
-                        super::short_label(regulariser),
+                        labels::task_label(task),
+                        labels::short_label(regulariser),
                         low.0,
                         fmt(&low.1),
                         high.0,
@@ -400,10 +401,10 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     evidence.push(format!(
                         "{}{}: spread over λ_T {} {:.3} vs {} {:.3} (the second minus the first: [{:.3}, {:.3}])",
                         alg_prefix(alg),
-                        super::task_label(task),
-                        super::short_label(regulariser),
+                        labels::task_label(task),
+                        labels::short_label(regulariser),
                         spread(&x) * spec.scale,
-                        super::short_label(than),
+                        labels::short_label(than),
                         spread(&y) * spec.scale,
                         e.low * spec.scale,
                         e.high * spec.scale

@@ -170,7 +170,7 @@ where
         }
         let seeds = if rs.len() == 1 { "1 seed".to_string() } else { format!("{} seeds", rs.len()) };
         let form = rs[0].spec.regulariser.form_label().map_or(String::new(), |f| format!(", {f} form"));
-        let title = format!("{} · {}{form}, λ_T = {lambda} ({seeds})", super::task_label(task.name()), reg.paper_label());
+        let title = format!("{} · {}{form}, λ_T = {lambda} ({seeds})", super::labels::task_label(task.name()), reg.paper_label());
         let (legend, plot) = panel.split_vertically(28);
         for (k, (label, c, _)) in lines.iter().enumerate() {
             let (x, y) = (20 + 150 * k as i32, 14);
@@ -282,7 +282,7 @@ where
             let which = if seeds > 1 { format!("best of {seeds} seeds: seed {}", r.spec.seed) } else { format!("seed {}", r.spec.seed) };
             let title = format!(
                 "{} — {} ({which}, return {:.1}; black: reference)",
-                super::task_label(task.name()),
+                super::labels::task_label(task.name()),
                 reg.paper_label(),
                 r.trajectories[0].rewards.iter().sum::<f64>()
             );
@@ -341,7 +341,7 @@ where
                 traces.iter().flat_map(|(_, t)| t.1.iter().chain(&t.2)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
             let depth = traces.len() as f64;
             let mut chart = ChartBuilder::on(area)
-                .caption(format!("{} — {}", super::task_label(task.name()), reg.paper_label()), ("sans-serif", 16))
+                .caption(format!("{} — {}", super::labels::task_label(task.name()), reg.paper_label()), ("sans-serif", 16))
                 .margin(8)
                 .build_cartesian_3d(0f64..n, lo - 0.1..hi + 0.1, -0.5..depth - 0.5)?;
             chart.with_projection(|mut p| {
@@ -461,11 +461,11 @@ where
             let pad = ((hi - lo) * 0.05).max(1e-3);
             let (lo, hi) = (lo - pad, hi + pad);
             let title = if zoomed {
-                format!("{}: the last half of training", super::task_label(task.name()))
+                format!("{}: the last half of training", super::labels::task_label(task.name()))
             } else if several_seeds {
-                format!("{}: evaluation return (mean, 95 % band over seeds)", super::task_label(task.name()))
+                format!("{}: evaluation return (mean, 95 % band over seeds)", super::labels::task_label(task.name()))
             } else {
-                format!("{}: evaluation return (one seed)", super::task_label(task.name()))
+                format!("{}: evaluation return (one seed)", super::labels::task_label(task.name()))
             };
             let mut chart = ChartBuilder::on(&plot)
                 .caption(title, ("sans-serif", 15))
@@ -568,7 +568,7 @@ where
                 legend.draw(&Text::new(reg.paper_label(), (x + 28, y - 7), ("sans-serif", 13)))?;
             }
             let mut chart = ChartBuilder::on(&plot)
-                .caption(format!("{}: {quantity} against λ_T", super::task_label(task.name())), ("sans-serif", 15))
+                .caption(format!("{}: {quantity} against λ_T", super::labels::task_label(task.name())), ("sans-serif", 15))
                 .margin(8)
                 .margin_right(24)
                 .x_label_area_size(38)

@@ -83,7 +83,7 @@ pub struct Reference<'a> {
 
 /// Reads every `*.yaml` under `dir` (none if `dir` does not exist).
 pub fn load(dir: &Path) -> anyhow::Result<Vec<ReferenceFile>> {
-    super::read_yaml_files::<ReferenceFile>(dir, None)?
+    super::paper::read_yaml_files::<ReferenceFile>(dir, None)?
         .into_iter()
         .map(|(p, f)| {
             for s in &f.sources {
@@ -194,7 +194,7 @@ pub fn table(comparisons: &[Comparison<'_>]) -> Table {
         .iter()
         .map(|c| {
             let p = c.reference.point;
-            let label = format!("{}, {}", super::task_label(p.task.name()), p.algorithm.paper_label());
+            let label = format!("{}, {}", super::labels::task_label(p.task.name()), p.algorithm.paper_label());
             let (ours, group, diff, standing) = if c.ours.is_empty() {
                 ("–".to_string(), "no run at this budget".to_string(), "–".to_string(), "–".to_string())
             } else {
@@ -266,7 +266,7 @@ pub fn markdown(files: &[ReferenceFile], comparisons: &[Comparison<'_>]) -> Stri
     }
     let mut md = String::new();
     for (task, sentences) in &by_task {
-        md += &format!("- **{}**: {}.\n", super::task_label(task.name()), sentences.join("; "));
+        md += &format!("- **{}**: {}.\n", super::labels::task_label(task.name()), sentences.join("; "));
     }
     md += "\nSources:\n\n";
     for s in files.iter().flat_map(|f| &f.sources) {

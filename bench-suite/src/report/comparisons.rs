@@ -1,0 +1,185 @@
+//! The tables that compare regularisers across seeds: the probability of
+//! improvement after each comparison, and rliable's aggregates across tasks.
+use crate::config::{Experiment, Metric, TableSpec};
+use crate::regularisers::RegulariserKind;
+
+use super::aggregate::{Samples, values_of};
+use super::table::{Cell, ColumnGroup, Table};
+use super::tables::{TableData, is_smoothness, table_columns, table_groups, table_rows};
+use super::{collapse, labels, stats};
+
+/// Two cells' per-seed values, signed so that higher is better.
+type SignedPair = (Vec<f64>, Vec<f64>);
+
+/// The regulariser pairs whose probability of improvement a table reports.
+pub(super) const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] = [
+    (RegulariserKind::GradCaps, RegulariserKind::Caps),
+    (RegulariserKind::GradCaps, RegulariserKind::Vanilla),
+    (RegulariserKind::Caps, RegulariserKind::Vanilla),
+];
+
+/// rliable's probability of improvement for the table's metric, per task and
+/// over all the table's tasks, with 95 % stratified-bootstrap intervals.
+/// "Better" follows the metric: higher reward, lower fluctuation. Bold where
+/// the interval excludes ½. `None` when the table has fewer than two
+/// regularisers.
+pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
+    let name = &exp.file.experiment;
+    let groups = table_groups(exp, spec);
+    let task_columns = table_columns(exp, spec);
+    let tasks: Vec<&str> = task_columns.iter().map(|(t, _)| t.name()).collect();
+    let sign = if spec.higher_is_better { 1.0 } else { -1.0 };
+    let samples_in = |group: &str, task: &str, alg: &str, reg: &str| -> Option<&Samples> {
+        data.samples
+            .iter()
+            .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
+            .map(|(_, s)| s)
+    };
+    // A column group's task has values in the first row section only (as in `build_table`).
+    let samples = |group: &str, task: &str, alg: &str, reg: &str| -> Option<&Samples> {
+        match task_columns.iter().find(|(t, _)| t.name() == task).and_then(|c| c.1.as_ref()) {
+            None => samples_in(group, task, alg, reg),
+            Some(sources) if group == spec.group => sources.iter().find_map(|g| samples_in(g, task, alg, reg)),
+            Some(_) => None,
+        }
+    };
+    let best_rewards: Vec<f64> =
+        tasks.iter().map(|t| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| samples(g, t, alg, reg)))).collect();
+    /// Why a comparison is not reported.
+    enum Missing {
+        NoRuns,
+        FewSeeds,
+        Collapsed,
+    }
+    let text = |m: &Missing| match m {
+        Missing::NoRuns => "–",
+        Missing::FewSeeds => "– (< 3 seeds)",
+        Missing::Collapsed => "– (collapsed)",
+    };
+    let cell = |e: stats::Estimate| Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: e.low > 0.5 || e.high < 0.5, tied: false };
+    let mut sections = Vec::new();
+    for (group_name, group) in &groups {
+        for alg in &group.algorithms {
+            let mut rows = Vec::new();
+            for (x, y) in IMPROVEMENT_PAIRS {
+                if !group.regularisers.contains(&x) || !group.regularisers.contains(&y) {
+                    continue;
+                }
+                // Per task: both sides' signed values, or why the comparison is left out.
+                let per_task: Vec<Result<SignedPair, Missing>> = tasks
+                    .iter()
+                    .zip(&best_rewards)
+                    .map(|(t, &best)| {
+                        let (Some(sx), Some(sy)) = (samples(group_name, t, alg.name(), x.name()), samples(group_name, t, alg.name(), y.name())) else {
+                            return Err(Missing::NoRuns);
+                        };
+                        if sx.seeds.len().min(sy.seeds.len()) < stats::MIN_SEEDS_TO_SEPARATE {
+                            return Err(Missing::FewSeeds);
+                        }
+                        if is_smoothness(spec.metric) && collapse::collapsed_runs(sx, best) + collapse::collapsed_runs(sy, best) > 0 {
+                            return Err(Missing::Collapsed);
+                        }
+                        let signed = |s: &Samples| values_of(s, spec.metric).iter().map(|v| sign * v).collect();
+                        Ok((signed(sx), signed(sy)))
+                    })
+                    .collect();
+                let mut cells: Vec<Cell> = per_task
+                    .iter()
+                    .map(|p| match p {
+                        Ok((xs, ys)) => cell(stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement)),
+                        Err(m) => Cell::plain(text(m)),
+                    })
+                    .collect();
+                let all: Vec<(Vec<f64>, Vec<f64>)> = per_task.into_iter().flatten().collect();
+                if all.is_empty() {
+                    continue;
+                }
+                cells.push(if all.len() == tasks.len() && tasks.len() > 1 {
+                    let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = all.into_iter().unzip();
+                    cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement))
+                } else {
+                    Cell::plain("–")
+                });
+                let mut label = format!("P({} better than {})", x.paper_label(), y.paper_label());
+                if group.algorithms.len() > 1 {
+                    label = format!("{}: {label}", alg.paper_label());
+                }
+                if let (true, Some(group_label)) = (groups.len() > 1, &group.label) {
+                    label = format!("{group_label}: {label}");
+                }
+                rows.push((label, cells));
+            }
+            if !rows.is_empty() {
+                sections.push(rows);
+            }
+        }
+    }
+    if sections.is_empty() {
+        return None;
+    }
+    let mut columns: Vec<ColumnGroup> = tasks.iter().map(|t| ColumnGroup { title: labels::task_label(t), columns: vec!["P".into()] }).collect();
+    columns.push(ColumnGroup { title: "all tasks".into(), columns: vec!["P".into()] });
+    let better = if spec.higher_is_better { "higher" } else { "lower" };
+    Some(Table {
+        caption: format!("Probability of improvement, {} ({better} is better), with 95 % stratified-bootstrap intervals", metric_name(spec.metric)),
+        label: format!("tab:{}_improvement", spec.name),
+        row_header: "Comparison".into(),
+        groups: columns,
+        sections,
+    })
+}
+
+/// rliable's aggregates across the table's tasks, per algorithm and
+/// regulariser of its first group: IQM and mean of the normalised values
+/// (`aggregate_normaliser`), with 95 % stratified-bootstrap intervals. Only
+/// rows with runs on every task.
+pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
+    let scale = spec.aggregate_normaliser?;
+    let name = &exp.file.experiment;
+    let (group_name, group) = table_groups(exp, spec)[0];
+    let tasks: Vec<&str> = group.tasks.iter().map(|t| t.value.name()).collect();
+    let mut rows = Vec::new();
+    for alg in &group.algorithms {
+        for reg in &group.regularisers {
+            let scores: Option<Vec<Vec<f64>>> = tasks
+                .iter()
+                .map(|t| {
+                    data.samples
+                        .iter()
+                        .find(|(k, _)| {
+                            k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == alg.name() && k.regulariser == reg.name()
+                        })
+                        .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| v * scale).collect())
+                })
+                .collect();
+            let Some(scores) = scores else { continue };
+            let cell = |e: stats::Estimate| Cell::plain(format!("{:.3} [{:.3}, {:.3}]", e.point, e.low, e.high));
+            let label = if group.algorithms.len() > 1 { format!("{} - {}", alg.paper_label(), reg.paper_label()) } else { reg.paper_label().to_owned() };
+            rows.push((label, vec![cell(stats::estimate(&scores, stats::aggregate_iqm)), cell(stats::estimate(&scores, stats::aggregate_mean))]));
+        }
+    }
+    if rows.is_empty() {
+        return None;
+    }
+    Some(Table {
+        caption: format!(
+            "{}: aggregates over {} tasks of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)",
+            metric_name(spec.metric),
+            tasks.len()
+        ),
+        label: format!("tab:{}_aggregate", spec.name),
+        row_header: "Method".into(),
+        groups: vec![ColumnGroup { title: "IQM".into(), columns: vec!["ours".into()] }, ColumnGroup { title: "mean".into(), columns: vec!["ours".into()] }],
+        sections: vec![rows],
+    })
+}
+
+pub(super) fn metric_name(m: Metric) -> &'static str {
+    match m {
+        Metric::Score => "average reward",
+        Metric::Fluctuation => "action fluctuation",
+        Metric::Smoothness => "smoothness Sm",
+        Metric::ScoreOnFreshSeeds => "the best policy's reward on fresh episodes",
+        Metric::FinalScore => "final reward",
+    }
+}
