@@ -35,4 +35,5 @@ pub mod replay;
 pub mod report;
 pub mod results;
 pub mod runner;
+pub mod setting;
 pub mod slurm;

@@ -33,6 +33,7 @@ use tch::{Kind, Tensor};
 
 // Not libtorch's `tanh`, whose bits depend on the CPU (see `nn::tanh`).
 use crate::nn::tanh;
+use crate::setting::{self, SettingError};
 
 /// Which regulariser a run uses, by the names the YAML uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -101,6 +102,14 @@ impl CapsReduction {
     }
 }
 
+impl CapsConfig {
+    /// The rules of CAPS's settings (keys of `caps:`); `λ_T` is checked where
+    /// the grid sets it.
+    pub fn check(&self) -> Result<(), SettingError> {
+        setting::non_negative("sigma", "σ", self.sigma)
+    }
+}
+
 impl Default for CapsConfig {
     fn default() -> Self {
         Self { lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: CapsReduction::Norm }
@@ -164,6 +173,15 @@ pub struct GradCapsConfig {
     pub detach_weight: bool,
 }
 
+impl GradCapsConfig {
+    /// The rules of Grad-CAPS's settings (keys of `grad_caps:`).
+    pub fn check(&self) -> Result<(), SettingError> {
+        setting::require(self.epsilon.is_finite() && self.epsilon > 0.0, "epsilon", || {
+            format!("ε is {}: it must be positive and finite (it keeps the normalisation away from 0/0)", self.epsilon)
+        })
+    }
+}
+
 impl Default for GradCapsConfig {
     fn default() -> Self {
         Self { lambda_t: 1.0, epsilon: 1e-6, normalisation: Normalisation::Tanh, reduction: Reduction::Norm, detach_weight: false }
@@ -189,6 +207,15 @@ impl RegulariserConfig {
             RegulariserConfig::Vanilla => RegulariserKind::Vanilla,
             RegulariserConfig::Caps(_) => RegulariserKind::Caps,
             RegulariserConfig::GradCaps(_) => RegulariserKind::GradCaps,
+        }
+    }
+
+    /// Its settings' own rules (keys of its section).
+    pub fn check(&self) -> Result<(), SettingError> {
+        match self {
+            RegulariserConfig::Vanilla => Ok(()),
+            RegulariserConfig::Caps(c) => c.check(),
+            RegulariserConfig::GradCaps(c) => c.check(),
         }
     }
 

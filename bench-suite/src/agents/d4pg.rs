@@ -21,6 +21,7 @@ use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, Regul
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::{PriorityConfig, ReplayBuffer};
+use crate::setting::{self, SettingError};
 
 /// D4PG hyperparameters. Defaults: Acme's D4PG (learning rates 1e-4,
 /// n = 5, 51 atoms on ±150, Gaussian exploration σ = 0.3, hard target
@@ -63,6 +64,32 @@ pub struct D4pgConfig {
     /// Acme's default (false) takes both steps from the critic as it was
     /// before the update.
     pub actor_on_updated_critic: bool,
+}
+
+/// D4PG's atoms at most: far above the paper's 51, far below a support that
+/// would exhaust memory.
+pub const MAX_ATOMS: i64 = 10_000;
+/// D4PG's actor threads at most.
+pub const MAX_ACTORS: usize = 64;
+
+impl D4pgConfig {
+    /// The rules of D4PG's settings (keys of `d4pg:`).
+    pub fn check(&self) -> Result<(), SettingError> {
+        setting::learning_rate("actor_lr", self.actor_lr)?;
+        setting::learning_rate("critic_lr", self.critic_lr)?;
+        setting::discount(self.gamma)?;
+        setting::require((1..=1000).contains(&self.n_step), "n_step", || format!("`n_step` is {}: it must be at least 1 and at most 1000", self.n_step))?;
+        setting::require((2..=MAX_ATOMS).contains(&self.atoms), "atoms", || {
+            format!("`atoms` is {}: a categorical distribution needs at least 2 (and at most {MAX_ATOMS})", self.atoms)
+        })?;
+        setting::require(self.actors <= MAX_ACTORS, "actors", || format!("`actors` is {}: at most {MAX_ACTORS} actor threads", self.actors))?;
+        setting::require(self.v_min.is_finite() && self.v_max.is_finite() && self.v_min < self.v_max, "v_max", || {
+            format!("the support [{}, {}] must be finite with v_min < v_max", self.v_min, self.v_max)
+        })?;
+        setting::require(self.target_update_period >= 1, "target_update_period", || {
+            format!("`target_update_period` is {}: it must be at least 1", self.target_update_period)
+        })
+    }
 }
 
 impl Default for D4pgConfig {
@@ -285,6 +312,20 @@ impl Agent for D4pg {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn its_settings_rules_name_the_key_that_breaks_them() {
+        assert_eq!(D4pgConfig::default().check(), Ok(()));
+        for (bad, key) in [
+            (D4pgConfig { atoms: 1, ..D4pgConfig::default() }, "atoms"),
+            (D4pgConfig { v_min: 5.0, v_max: 5.0, ..D4pgConfig::default() }, "v_max"),
+            (D4pgConfig { n_step: 0, ..D4pgConfig::default() }, "n_step"),
+            (D4pgConfig { actors: MAX_ACTORS + 1, ..D4pgConfig::default() }, "actors"),
+            (D4pgConfig { gamma: 0.0, ..D4pgConfig::default() }, "gamma"),
+        ] {
+            assert_eq!(bad.check().unwrap_err().key, key);
+        }
+    }
 
     fn project(probs: &[f32], ret: f32, discount: f32) -> Vec<f32> {
         // Support {−2, −1, 0, 1, 2}: Δz = 1.

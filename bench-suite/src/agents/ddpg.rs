@@ -19,6 +19,7 @@ use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
+use crate::setting::{self, SettingError};
 
 /// DDPG hyperparameters (see the module docs for the two variants).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -43,6 +44,16 @@ pub struct DdpgConfig {
     /// Re-initialise the last layer of actor and critic in `±final_layer_init`
     /// (the original: 3e-3); `None` keeps the default initialisation.
     pub final_layer_init: Option<f64>,
+}
+
+impl DdpgConfig {
+    /// The rules of DDPG's settings (keys of `ddpg:`).
+    pub fn check(&self) -> Result<(), SettingError> {
+        setting::learning_rate("actor_lr", self.actor_lr)?;
+        setting::learning_rate("critic_lr", self.critic_lr)?;
+        setting::discount(self.gamma)?;
+        setting::soft_update(self.tau)
+    }
 }
 
 impl Default for DdpgConfig {

@@ -20,6 +20,7 @@ use tch::{Device, Tensor, nn};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::{Batch, ReplayBuffer, StateTriples};
+use crate::setting::SettingError;
 use exploration::{Exploration, NoisyActor};
 
 pub use d4pg::{D4pg, D4pgConfig};
@@ -104,6 +105,16 @@ impl AlgorithmConfig {
         match self {
             AlgorithmConfig::D4pg(c) if c.actors > 1 => 1 + c.actors,
             _ => 1,
+        }
+    }
+
+    /// Its settings' own rules (keys of its section), each in its algorithm's file.
+    pub fn check(&self) -> Result<(), SettingError> {
+        match self {
+            AlgorithmConfig::Sac(c) => c.check(),
+            AlgorithmConfig::Td3(c) => c.check(),
+            AlgorithmConfig::Ddpg(c) => c.check(),
+            AlgorithmConfig::D4pg(c) => c.check(),
         }
     }
 

@@ -18,6 +18,7 @@ use crate::nn::{
 };
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
+use crate::setting::{self, SettingError};
 
 /// SAC hyperparameters; the defaults are the paper's (Haarnoja et al. 2018, Table 1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -78,6 +79,17 @@ impl EncoderConfig {
     /// Whether every field has its default (the state-based runs' result files leave it out).
     pub fn is_default(&self) -> bool {
         *self == Self::default()
+    }
+}
+
+impl SacConfig {
+    /// The rules of SAC's settings (keys of `sac:`).
+    pub fn check(&self) -> Result<(), SettingError> {
+        setting::learning_rate("actor_lr", self.actor_lr)?;
+        setting::learning_rate("critic_lr", self.critic_lr)?;
+        setting::learning_rate("alpha_lr", self.alpha_lr)?;
+        setting::discount(self.gamma)?;
+        setting::soft_update(self.tau)
     }
 }
 

@@ -13,6 +13,7 @@ use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, standard_normal};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
+use crate::setting::{self, SettingError};
 
 /// TD3 hyperparameters. Defaults: the paper's, except learning rates and
 /// network width, which follow CleanRL's `td3_continuous_action.py`
@@ -40,6 +41,19 @@ pub struct Td3Config {
     pub noise_clip: f64,
     /// Actor and targets are updated every `d` critic updates.
     pub policy_delay: u64,
+}
+
+impl Td3Config {
+    /// The rules of TD3's settings (keys of `td3:`).
+    pub fn check(&self) -> Result<(), SettingError> {
+        setting::learning_rate("actor_lr", self.actor_lr)?;
+        setting::learning_rate("critic_lr", self.critic_lr)?;
+        setting::discount(self.gamma)?;
+        setting::soft_update(self.tau)?;
+        setting::require(self.policy_delay >= 1, "policy_delay", || format!("`policy_delay` is {}: it must be at least 1", self.policy_delay))?;
+        setting::non_negative("policy_noise", "`policy_noise`", self.policy_noise)?;
+        setting::non_negative("noise_clip", "`noise_clip`", self.noise_clip)
+    }
 }
 
 impl Default for Td3Config {

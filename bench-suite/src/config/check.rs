@@ -3,8 +3,8 @@
 use super::schema::{DeviceKind, RunSpec};
 use super::{ConfigError, Experiment};
 use crate::agents::AlgorithmConfig;
+pub use crate::agents::d4pg::{MAX_ACTORS, MAX_ATOMS};
 use crate::names;
-use crate::regularisers::RegulariserConfig;
 use envs::TaskId;
 
 /// The largest replay buffer a run may ask for, in bytes.
@@ -26,10 +26,6 @@ pub const MAX_BATCH: usize = 65_536;
 pub const MAX_WIDTH: i64 = 16_384;
 /// Hidden layers.
 pub const MAX_LAYERS: usize = 16;
-/// D4PG's atoms.
-pub const MAX_ATOMS: i64 = 10_000;
-/// D4PG's actor threads.
-pub const MAX_ACTORS: usize = 64;
 /// The wave task's steps per episode.
 pub const MAX_EPISODE_LENGTH: usize = 1_000_000;
 
@@ -114,26 +110,16 @@ impl Experiment {
         if spec.algorithm.hidden().len() > MAX_LAYERS {
             return fail(&[alg, "hidden"], format!("{alg}.hidden"), format!("{} hidden layers: at most {MAX_LAYERS}", spec.algorithm.hidden().len()));
         }
-        let (lrs, gamma, tau): (Vec<(&str, f64)>, f64, Option<f64>) = match &spec.algorithm {
-            AlgorithmConfig::Sac(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr), ("alpha_lr", c.alpha_lr)], c.gamma, Some(c.tau)),
-            AlgorithmConfig::Td3(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr)], c.gamma, Some(c.tau)),
-            AlgorithmConfig::Ddpg(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr)], c.gamma, Some(c.tau)),
-            AlgorithmConfig::D4pg(c) => (vec![("actor_lr", c.actor_lr), ("critic_lr", c.critic_lr)], c.gamma, None),
-        };
-        for (key, lr) in lrs {
-            if !(lr.is_finite() && lr > 0.0) {
-                return fail(&[alg, key], format!("{alg}.{key}"), format!("`{key}` is {lr}: a learning rate must be positive and finite"));
-            }
+        if let Err(e) = spec.algorithm.check() {
+            return fail(&[alg, e.key], format!("{alg}.{}", e.key), e.message);
         }
-        if !(gamma > 0.0 && gamma <= 1.0) {
-            return fail(&[alg, "gamma"], format!("{alg}.gamma"), format!("`gamma` is {gamma}: it must be in (0, 1]"));
-        }
-        if let Some(t) = tau.filter(|t| !(*t > 0.0 && *t <= 1.0)) {
-            return fail(&[alg, "tau"], format!("{alg}.tau"), format!("`tau` is {t}: it must be in (0, 1]"));
+        let reg = spec.regulariser.kind().name();
+        if let Err(e) = spec.regulariser.check() {
+            return fail(&[reg, e.key], format!("{reg}.{}", e.key), e.message);
         }
         if let Some(l) = spec.regulariser.lambda_t().filter(|l| !(l.is_finite() && *l >= 0.0)) {
             let group_axis = self.file.groups.get(&spec.group).is_some_and(|g| g.lambda_t.is_some());
-            let keys = if group_axis { ["groups", spec.group.as_str(), "lambda_t"].to_vec() } else { [spec.regulariser.kind().name(), "lambda_t"].to_vec() };
+            let keys = if group_axis { ["groups", spec.group.as_str(), "lambda_t"].to_vec() } else { [reg, "lambda_t"].to_vec() };
             return fail(&keys, "lambda_t".into(), format!("λ_T is {l}: it must be finite and at least 0"));
         }
         if spec.record_episodes > spec.eval_episodes {
@@ -142,51 +128,6 @@ impl Experiment {
                 "record_episodes".into(),
                 format!("`record_episodes` is {}: at most the {} evaluation episodes can be recorded", spec.record_episodes, spec.eval_episodes),
             );
-        }
-        // Algorithm-specific counts and ranges: (key, whether it holds, what it must be).
-        let specific: Vec<(&str, bool, String)> = match &spec.algorithm {
-            AlgorithmConfig::Td3(c) => vec![
-                ("policy_delay", c.policy_delay >= 1, format!("`policy_delay` is {}: it must be at least 1", c.policy_delay)),
-                (
-                    "policy_noise",
-                    c.policy_noise.is_finite() && c.policy_noise >= 0.0,
-                    format!("`policy_noise` is {}: it must be finite and at least 0", c.policy_noise),
-                ),
-                ("noise_clip", c.noise_clip.is_finite() && c.noise_clip >= 0.0, format!("`noise_clip` is {}: it must be finite and at least 0", c.noise_clip)),
-            ],
-            AlgorithmConfig::D4pg(c) => vec![
-                ("n_step", (1..=1000).contains(&c.n_step), format!("`n_step` is {}: it must be at least 1 and at most 1000", c.n_step)),
-                (
-                    "atoms",
-                    (2..=MAX_ATOMS).contains(&c.atoms),
-                    format!("`atoms` is {}: a categorical distribution needs at least 2 (and at most {MAX_ATOMS})", c.atoms),
-                ),
-                ("actors", c.actors <= MAX_ACTORS, format!("`actors` is {}: at most {MAX_ACTORS} actor threads", c.actors)),
-                (
-                    "v_max",
-                    c.v_min.is_finite() && c.v_max.is_finite() && c.v_min < c.v_max,
-                    format!("the support [{}, {}] must be finite with v_min < v_max", c.v_min, c.v_max),
-                ),
-                ("target_update_period", c.target_update_period >= 1, format!("`target_update_period` is {}: it must be at least 1", c.target_update_period)),
-            ],
-            _ => Vec::new(),
-        };
-        if let Some((key, _, what)) = specific.into_iter().find(|(_, ok, _)| !ok) {
-            return fail(&[alg, key], format!("{alg}.{key}"), what);
-        }
-        let reg_specific: Vec<(&str, bool, String)> = match &spec.regulariser {
-            RegulariserConfig::Caps(c) => vec![("sigma", c.sigma.is_finite() && c.sigma >= 0.0, format!("σ is {}: it must be finite and at least 0", c.sigma))],
-            RegulariserConfig::GradCaps(c) => {
-                vec![(
-                    "epsilon",
-                    c.epsilon.is_finite() && c.epsilon > 0.0,
-                    format!("ε is {}: it must be positive and finite (it keeps the normalisation away from 0/0)", c.epsilon),
-                )]
-            }
-            RegulariserConfig::Vanilla => Vec::new(),
-        };
-        if let Some((key, _, what)) = reg_specific.into_iter().find(|(_, ok, _)| !ok) {
-            return fail(&[spec.regulariser.kind().name(), key], format!("{}.{key}", spec.regulariser.kind().name()), what);
         }
         if matches!(spec.task, TaskId::WaveSquare | TaskId::WaveCosine) {
             let w = &spec.task_params.wave;
