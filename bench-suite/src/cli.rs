@@ -65,12 +65,8 @@ pub struct PlanArgs {
     /// Parallel runs assumed for the wall-time estimate.
     #[arg(long, default_value_t = default_jobs())]
     pub jobs: usize,
-    /// Learner rates measured by `bench-suite bench learner` (the built-in model without it).
-    #[arg(long, default_value = "reports/bench/learner.json")]
-    pub rates: PathBuf,
-    /// Refuse any run estimated (as `plan`'s) above this many core-hours.
-    #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
-    pub max_run_hours: f64,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 #[derive(Args)]
@@ -93,12 +89,8 @@ pub struct RunArgs {
     /// Run only the run with this id (repeatable); what each Slurm array task does.
     #[arg(long, value_name = "RUN_ID")]
     pub only: Vec<String>,
-    /// Refuse any run estimated (as `plan`'s) above this many core-hours.
-    #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
-    pub max_run_hours: f64,
-    /// Learner rates for that estimate (as `plan`'s).
-    #[arg(long, default_value = "reports/bench/learner.json")]
-    pub rates: PathBuf,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 #[derive(Args)]
@@ -120,13 +112,20 @@ pub struct SubmitArgs {
     /// `--time` is the longest run's estimate (as `plan`'s) times this factor, at least 15 minutes.
     #[arg(long, default_value_t = 2.0)]
     pub time_factor: f64,
-    /// Learner rates for the time estimate (as `plan`'s).
-    #[arg(long, default_value = "reports/bench/learner.json")]
-    pub rates: PathBuf,
     /// Write the script and print it; do not call sbatch.
     #[arg(long)]
     pub dry_run: bool,
-    /// Refuse any run estimated (as `plan`'s) above this many core-hours.
+    #[command(flatten)]
+    pub cost: CostArgs,
+}
+
+/// The cost model and its ceiling, shared by `plan`, `run` and `submit`.
+#[derive(Args)]
+pub struct CostArgs {
+    /// Learner rates measured by `bench-suite bench learner` for the cost estimate (the built-in model without them).
+    #[arg(long, default_value = "reports/bench/learner.json")]
+    pub rates: PathBuf,
+    /// Refuse any run estimated above this many core-hours.
     #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
     pub max_run_hours: f64,
 }

@@ -6,11 +6,11 @@ use anyhow::Context;
 use bench_suite::{config::Experiment, harness, slurm};
 
 use super::results_dir;
-use crate::cli::{PlanArgs, RunArgs, StatusArgs, SubmitArgs};
+use crate::cli::{CostArgs, PlanArgs, RunArgs, StatusArgs, SubmitArgs};
 
 /// Lists the runs with their estimated cost.
 pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
-    let PlanArgs { file, profile, jobs, rates, max_run_hours } = args;
+    let PlanArgs { file, profile, jobs, cost: CostArgs { rates, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let runs = exp.expand(profile.as_deref())?;
     let measured = harness::MeasuredRates::load(&rates);
@@ -45,7 +45,7 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
 
 /// Trains every run without a complete result.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let RunArgs { file, profile, jobs, results, quiet, only, max_run_hours, rates } = args;
+    let RunArgs { file, profile, jobs, results, quiet, only, cost: CostArgs { rates, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let mut runs = exp.expand(profile.as_deref())?;
     if !only.is_empty() {
@@ -77,7 +77,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
 
 /// Sends the runs without a complete result to Slurm as job arrays.
 pub fn submit(args: SubmitArgs) -> anyhow::Result<ExitCode> {
-    let SubmitArgs { file, profile, results, partition, max_parallel, time_factor, rates, dry_run, max_run_hours } = args;
+    let SubmitArgs { file, profile, results, partition, max_parallel, time_factor, dry_run, cost: CostArgs { rates, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let runs = exp.expand(profile.as_deref())?;
     harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
