@@ -242,18 +242,22 @@ fn out_of_range_values_are_refused_with_their_line() {
         ("  buffer_size: 1000000", "  buffer_size: 1000000000000000", "buffer_size", "GiB of memory"),
         ("    hidden: [64, 64]", "    hidden: [64, 0]", "sac.hidden", "at least 1"),
         ("    hidden: [64, 64]", "    hidden: [-3]", "sac.hidden", "at least 1"),
-        ("    actor_lr: 3.0e-4", "    actor_lr: -3.0e-4", "sac.actor_lr", "positive and finite"),
-        ("    critic_lr: 3.0e-4", "    critic_lr: .inf", "sac.critic_lr", "positive and finite"),
-        ("    gamma: 0.99", "    gamma: 1.5", "sac.gamma", "(0, 1]"),
-        ("    tau: 0.005", "    tau: 0", "sac.tau", "(0, 1]"),
+        ("    actor_lr: 3.0e-4", "    actor_lr: -3.0e-4", "defaults.sac.actor_lr", "positive and finite"),
+        ("    critic_lr: 3.0e-4", "    critic_lr: .inf", "defaults.sac.critic_lr", "positive and finite"),
+        ("    gamma: 0.99", "    gamma: 1.5", "defaults.sac.gamma", "(0, 1]"),
+        ("    tau: 0.005", "    tau: 0", "defaults.sac.tau", "(0, 1]"),
         ("    lambda_t: 1.0      # the paper", "    lambda_t: -1.0      # the paper", "lambda_t", "at least 0"),
         ("  device: cpu", "  device: cuda", "device", "no CUDA device"),
     ];
     for (from, to, path, needle) in cases {
         assert!(GOOD.contains(from), "{from}");
         let text = GOOD.replacen(from, to, 1);
-        let exp = Experiment::parse(Path::new("bad.yaml"), &text).unwrap();
-        match exp.expand(None).unwrap_err() {
+        // A value whose type holds its rule is refused as it is read; the others when the runs expand.
+        let err = match Experiment::parse(Path::new("bad.yaml"), &text) {
+            Ok(exp) => exp.expand(None).unwrap_err(),
+            Err(e) => e,
+        };
+        match err {
             ConfigError::Invalid { line, path: got, message, .. } => {
                 assert_eq!(got, path, "{to}: {message}");
                 assert!(message.contains(needle), "{to}: {message}");
@@ -270,14 +274,14 @@ fn duplicate_seeds_and_lambdas_are_refused() {
     let text = GOOD.replacen("    seeds: [0, 1, 2]\n", "    seeds: [0, 1, 1]\n", 1);
     let (_, path, message) = parse_err(&text);
     assert_eq!(path, "groups.lambda_ablation.seeds");
-    assert!(message.contains("seed 1 is listed twice"), "{message}");
+    assert!(message.contains("1 is listed twice"), "{message}");
     let text = GOOD.replacen("lambda_t: [0.05, 0.1,", "lambda_t: [0.05, 0.05,", 1);
     let (_, path, message) = parse_err(&text);
     assert_eq!(path, "groups.lambda_ablation.lambda_t");
     assert!(message.contains("listed twice"), "{message}");
     let text = GOOD.replacen("    seeds: [0]\n    lambda_t: [0.05, 3.0]", "    seeds: [0, 0]\n    lambda_t: [0.05, 3.0]", 1);
-    let err = Experiment::parse(Path::new("bad.yaml"), &text).unwrap().expand(Some("smoke")).unwrap_err().to_string();
-    assert!(err.contains("profiles.smoke.seeds") && err.contains("seed 0 is listed twice"), "{err}");
+    let err = Experiment::parse(Path::new("bad.yaml"), &text).unwrap_err().to_string();
+    assert!(err.contains("profiles.smoke.seeds") && err.contains("0 is listed twice"), "{err}");
 }
 
 /// The bad-input corpus (`tests/bad_inputs/`): every file is refused by

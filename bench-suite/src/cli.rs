@@ -1,7 +1,7 @@
 //! The command line: every subcommand and its arguments (clap); nothing here runs.
 use std::path::PathBuf;
 
-use bench_suite::harness;
+use bench_suite::cost;
 use clap::{Args, Parser, Subcommand};
 
 /// Reproduce the experiments of "Gradient-based Regularization for Action
@@ -125,8 +125,11 @@ pub struct CostArgs {
     /// Learner rates measured by `bench-suite bench learner` for the cost estimate (the built-in model without them).
     #[arg(long, default_value = "reports/bench/learner.json")]
     pub rates: PathBuf,
+    /// Step costs measured by `bench-suite bench env --save` (the built-in ones without them).
+    #[arg(long, default_value = "reports/bench/env.json")]
+    pub step_costs: PathBuf,
     /// Refuse any run estimated above this many core-hours.
-    #[arg(long, default_value_t = harness::DEFAULT_MAX_RUN_HOURS)]
+    #[arg(long, default_value_t = cost::DEFAULT_MAX_RUN_HOURS)]
     pub max_run_hours: f64,
 }
 
@@ -242,6 +245,9 @@ pub enum BenchCommand {
         /// The reference script.
         #[arg(long, default_value = "scripts/env_bench.py")]
         script: PathBuf,
+        /// Save the measured step costs here for `plan` [default: reports/bench/env.json].
+        #[arg(long, default_missing_value = "reports/bench/env.json", num_args = 0..=1)]
+        save: Option<PathBuf>,
     },
     /// Updates per second of every learner, beside PyTorch and the matmul floor.
     Learner {

@@ -2,7 +2,7 @@
 //! metrics and reports.
 //!
 //! Data flow: an experiment file ([`config`]) expands into [`config::RunSpec`]s;
-//! the [`harness`] runs them in parallel, each through the environment loop
+//! [`cost`] estimates what they take; the [`harness`] runs them in parallel, each through the environment loop
 //! ([`runner`]) with an agent ([`agents`]) whose actor loss carries a
 //! smoothness term ([`regularisers`]); every run writes one result file
 //! ([`results`]); [`report`] aggregates seeds into tables and figures.
@@ -26,6 +26,7 @@
 
 pub mod agents;
 pub mod config;
+pub mod cost;
 pub mod harness;
 pub mod metrics;
 pub mod names;

@@ -15,7 +15,7 @@ use anyhow::Context;
 use serde::{Deserialize, Serialize};
 
 use crate::config::RunSpec;
-use crate::harness::{self, MeasuredRates};
+use crate::cost::{self, Rates};
 use crate::results;
 
 /// Memory every run needs beside its replay buffer: libtorch, the networks,
@@ -105,7 +105,7 @@ pub fn slurm_time(seconds: u64) -> String {
 /// The array job for `pending` (non-empty): one task per run, the resources
 /// of the most demanding run for every task (`submit` groups runs by thread
 /// count first).
-pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Option<&MeasuredRates>, opts: &SubmitOptions) -> anyhow::Result<ArrayJob> {
+pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: &Rates, opts: &SubmitOptions) -> anyhow::Result<ArrayJob> {
     for (what, value) in [
         ("the bench-suite binary's path", how.exe.to_string_lossy()),
         ("the experiment file's path", how.file.to_string_lossy()),
@@ -120,7 +120,7 @@ pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: Opti
     let cpus = pending.iter().map(|s| s.algorithm.threads()).max().unwrap_or(1);
     let mem = pending.iter().map(RunSpec::replay_bytes).fold(0.0, f64::max) + BASE_MEMORY_BYTES;
     let mem_mib = (mem / (1u64 << 20) as f64).ceil() as u64;
-    let longest = pending.iter().map(|s| harness::estimated_seconds(s, rates)).fold(0.0, f64::max);
+    let longest = pending.iter().map(|s| cost::estimated_seconds(s, rates)).fold(0.0, f64::max);
     let time_seconds = ((longest * opts.time_factor).max(900.0) / 60.0).ceil() as u64 * 60;
     let runs: Vec<String> = pending.iter().map(|s| s.id.clone()).collect();
     let experiment = pending.first().map_or("runs", |s| s.experiment.as_str());
@@ -164,13 +164,7 @@ pub fn submissions_dir(results: &Path) -> PathBuf {
 /// other run does), each into a new submission folder, and unless `dry_run`
 /// submits them with `sbatch`. Returns each folder and what was recorded;
 /// none when every run is complete.
-pub fn submit(
-    specs: &[RunSpec],
-    how: &Invocation,
-    rates: Option<&MeasuredRates>,
-    opts: &SubmitOptions,
-    dry_run: bool,
-) -> anyhow::Result<Vec<(PathBuf, ArrayJob, Submission)>> {
+pub fn submit(specs: &[RunSpec], how: &Invocation, rates: &Rates, opts: &SubmitOptions, dry_run: bool) -> anyhow::Result<Vec<(PathBuf, ArrayJob, Submission)>> {
     results::check_writable(&how.results, specs)?;
     let pending: Vec<RunSpec> = specs.iter().filter(|s| !results::is_complete(&how.results, s)).cloned().collect();
     let mut by_threads: BTreeMap<usize, Vec<RunSpec>> = BTreeMap::new();
@@ -346,7 +340,7 @@ mod tests {
     fn one_array_task_per_run_with_the_runs_own_command() {
         let runs = specs("experiments/wave_tracking.yaml", Some("smoke"));
         let opts = SubmitOptions { time_factor: 2.0, max_parallel: Some(8), partition: Some("cpu".into()) };
-        let job = array_job(&runs, &how(), Path::new("/scratch/r/.slurm/x/logs"), None, &opts).unwrap();
+        let job = array_job(&runs, &how(), Path::new("/scratch/r/.slurm/x/logs"), &Rates::default(), &opts).unwrap();
         assert_eq!(job.runs.len(), runs.len());
         assert!(job.script.contains(&format!("#SBATCH --array=0-{}%8\n", runs.len() - 1)), "{}", job.script);
         assert!(job.script.contains("#SBATCH --cpus-per-task=1\n"));
@@ -372,16 +366,16 @@ mod tests {
         let d4pg: Vec<RunSpec> = runs.iter().filter(|r| r.algorithm.kind().name() == "d4pg").cloned().collect();
         let sac: Vec<RunSpec> = runs.iter().filter(|r| r.algorithm.kind().name() == "sac").cloned().collect();
         let opts = SubmitOptions { time_factor: 1.5, ..Default::default() };
-        let job = array_job(&d4pg, &how(), Path::new("/l"), None, &opts).unwrap();
+        let job = array_job(&d4pg, &how(), Path::new("/l"), &Rates::default(), &opts).unwrap();
         assert_eq!(job.cpus, 1 + 4, "the learner and D4PG's four actor threads");
-        let sac_job = array_job(&sac, &how(), Path::new("/l"), None, &opts).unwrap();
+        let sac_job = array_job(&sac, &how(), Path::new("/l"), &Rates::default(), &opts).unwrap();
         assert_eq!(sac_job.cpus, 1);
-        let longest = sac.iter().map(|s| harness::estimated_seconds(s, None)).fold(0.0, f64::max);
+        let longest = sac.iter().map(|s| cost::estimated_seconds(s, &Rates::default())).fold(0.0, f64::max);
         assert!(sac_job.time_seconds as f64 >= 1.5 * longest && (sac_job.time_seconds as f64) < 1.5 * longest + 60.0);
         // A 1M-transition buffer of walker (24 + 24 + 6 + 3 floats, 48 bytes of
         // bookkeeping) plus the 2 GiB base.
         let walker = sac.iter().filter(|s| s.task.name() == "walker_run").cloned().collect::<Vec<_>>();
-        let mem = array_job(&walker, &how(), Path::new("/l"), None, &opts).unwrap().mem_mib;
+        let mem = array_job(&walker, &how(), Path::new("/l"), &Rates::default(), &opts).unwrap().mem_mib;
         assert_eq!(mem, ((1e6 * ((2 * 24 + 6 + 3) * 4 + 48) as f64 + BASE_MEMORY_BYTES) / 1048576.0).ceil() as u64);
     }
 
@@ -432,7 +426,7 @@ mod tests {
         let logs = weird.join("logs");
         let runs = specs("experiments/wave_tracking.yaml", Some("smoke"));
         let opts = SubmitOptions { time_factor: 2.0, max_parallel: None, partition: Some("p q\"#r".into()) };
-        let job = array_job(&runs[..2], &how, &logs, None, &opts).unwrap();
+        let job = array_job(&runs[..2], &how, &logs, &Rates::default(), &opts).unwrap();
         let directive = |key: &str| -> Vec<String> {
             let line = job.script.lines().find(|l| l.starts_with(&format!("#SBATCH --{key}="))).unwrap();
             sbatch_arguments(&line["#SBATCH ".len()..])
@@ -467,11 +461,11 @@ mod tests {
     fn a_control_character_in_any_value_is_refused() {
         let runs = specs("experiments/wave_tracking.yaml", Some("smoke"));
         let opts = SubmitOptions { time_factor: 2.0, max_parallel: None, partition: Some("cpu\ntouch /tmp/x".into()) };
-        let e = array_job(&runs, &how(), Path::new("/l"), None, &opts).unwrap_err().to_string();
+        let e = array_job(&runs, &how(), Path::new("/l"), &Rates::default(), &opts).unwrap_err().to_string();
         assert!(e.contains("the partition") && e.contains("control character"), "{e}");
         let mut h = how();
         h.results = "/scratch/r\n#SBATCH --x".into();
-        let e = array_job(&runs, &h, Path::new("/l"), None, &SubmitOptions { time_factor: 2.0, ..Default::default() }).unwrap_err().to_string();
+        let e = array_job(&runs, &h, Path::new("/l"), &Rates::default(), &SubmitOptions { time_factor: 2.0, ..Default::default() }).unwrap_err().to_string();
         assert!(e.contains("the results folder"), "{e}");
     }
 

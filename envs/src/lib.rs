@@ -154,8 +154,8 @@ pub enum TaskId {
     CarRacing,
 }
 
-/// Shape and cost of a task, known without building it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Shape of a task, known without building it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TaskShape {
     /// Observation dimensions (dm_control's observation dict flattened; gymnasium's default observation).
     pub obs_dim: usize,
@@ -163,9 +163,6 @@ pub struct TaskShape {
     pub act_dim: usize,
     /// Steps per episode.
     pub episode_length: usize,
-    /// Microseconds per environment step on this project's machine
-    /// (`bench-suite bench env`), for the cost model of `plan`.
-    pub step_micros: f64,
 }
 
 impl TaskId {
@@ -197,20 +194,34 @@ impl TaskId {
         }
     }
 
-    /// Shape and estimated step cost.
-    pub fn shape(self) -> TaskShape {
-        let s = |obs_dim, act_dim, episode_length, step_micros| TaskShape { obs_dim, act_dim, episode_length, step_micros };
+    /// The name the paper's tables and figures print.
+    pub fn paper_label(self) -> &'static str {
         match self {
-            // Measured with `bench-suite bench env` on this project's 2-core machine.
-            TaskId::WaveSquare | TaskId::WaveCosine => s(2, 1, 200, 0.05),
-            TaskId::CartpoleSwingup => s(5, 1, 1000, 4.1),
-            TaskId::ReacherEasy => s(6, 2, 1000, 1.2),
-            TaskId::BallInCupCatch => s(8, 2, 1000, 21.6),
-            TaskId::WalkerRun => s(24, 6, 1000, 67.3),
-            TaskId::HalfCheetah => s(17, 6, 1000, 24.6),
-            TaskId::Humanoid => s(348, 17, 1000, 171.5),
-            // With the default parameters: 3 stacked frames, 2 physics steps and one frame per agent step.
-            TaskId::CarRacing => s(3 * car_racing::task::FRAME_LEN, 3, 500, 360.0),
+            TaskId::WaveSquare => "Square Wave",
+            TaskId::WaveCosine => "Cosine Wave",
+            TaskId::ReacherEasy => "Reacher",
+            TaskId::CartpoleSwingup => "Cartpole",
+            TaskId::WalkerRun => "Walker",
+            TaskId::BallInCupCatch => "Ball-In-Cup",
+            TaskId::HalfCheetah => "Half-Cheetah",
+            TaskId::Humanoid => "Humanoid",
+            TaskId::CarRacing => "Car Racing",
+        }
+    }
+
+    /// Shape.
+    pub fn shape(self) -> TaskShape {
+        let s = |obs_dim, act_dim, episode_length| TaskShape { obs_dim, act_dim, episode_length };
+        match self {
+            TaskId::WaveSquare | TaskId::WaveCosine => s(2, 1, 200),
+            TaskId::CartpoleSwingup => s(5, 1, 1000),
+            TaskId::ReacherEasy => s(6, 2, 1000),
+            TaskId::BallInCupCatch => s(8, 2, 1000),
+            TaskId::WalkerRun => s(24, 6, 1000),
+            TaskId::HalfCheetah => s(17, 6, 1000),
+            TaskId::Humanoid => s(348, 17, 1000),
+            // With the default parameters: 3 stacked frames.
+            TaskId::CarRacing => s(3 * car_racing::task::FRAME_LEN, 3, 500),
         }
     }
 }

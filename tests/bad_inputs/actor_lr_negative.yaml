@@ -1,5 +1,5 @@
 # Bad input: a negative learning rate.
-# expect: sac.actor_lr | positive and finite
+# expect: defaults.sac.actor_lr | positive and finite
 experiment: bad
 defaults:
   steps: 100

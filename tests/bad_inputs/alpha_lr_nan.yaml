@@ -1,5 +1,5 @@
 # Bad input: a NaN learning rate.
-# expect: sac.alpha_lr | positive and finite
+# expect: defaults.sac.alpha_lr | positive and finite
 experiment: bad
 defaults:
   steps: 100

@@ -1,5 +1,5 @@
 # Bad input: an infinite learning rate.
-# expect: sac.critic_lr | positive and finite
+# expect: defaults.sac.critic_lr | positive and finite
 experiment: bad
 defaults:
   steps: 100

@@ -1,5 +1,5 @@
 # Bad input: a seed listed twice.
-# expect: groups.main.seeds | seed 1 is listed twice
+# expect: groups.main.seeds | 1 is listed twice
 experiment: bad
 defaults:
   steps: 100

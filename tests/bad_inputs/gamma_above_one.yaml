@@ -1,5 +1,5 @@
 # Bad input: a discount above 1.
-# expect: sac.gamma | (0, 1]
+# expect: defaults.sac.gamma | (0, 1]
 experiment: bad
 defaults:
   steps: 100

@@ -1,5 +1,5 @@
 # Bad input: a discount of 0.
-# expect: sac.gamma | (0, 1]
+# expect: defaults.sac.gamma | (0, 1]
 experiment: bad
 defaults:
   steps: 100

@@ -1,5 +1,5 @@
 # Bad input: a profile listing a seed twice.
-# expect: profiles.smoke.seeds | seed 0 is listed twice
+# expect: profiles.smoke.seeds | 0 is listed twice
 # profile: smoke
 experiment: bad
 defaults:

@@ -1,5 +1,5 @@
 # Bad input: a profile listing a λ_T twice.
-# expect: profiles.smoke.lambda_t | λ_T 0.5 is listed twice
+# expect: profiles.smoke.lambda_t | 0.5 is listed twice
 experiment: bad
 defaults:
   steps: 100

@@ -1,5 +1,5 @@
 # Bad input: a target-network rate of 0.
-# expect: sac.tau | (0, 1]
+# expect: defaults.sac.tau | (0, 1]
 experiment: bad
 defaults:
   steps: 100

@@ -21,7 +21,7 @@ use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, Regul
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::{PriorityConfig, ReplayBuffer};
-use crate::setting::{self, SettingError};
+use crate::setting::{self, LearningRate, SettingError, UnitInterval};
 
 /// D4PG hyperparameters. Defaults: Acme's D4PG (learning rates 1e-4,
 /// n = 5, 51 atoms on ±150, Gaussian exploration σ = 0.3, hard target
@@ -32,11 +32,11 @@ pub struct D4pgConfig {
     /// Hidden layer widths of actor and critic.
     pub hidden: Vec<i64>,
     /// Adam learning rate of the actor.
-    pub actor_lr: f64,
+    pub actor_lr: LearningRate,
     /// Adam learning rate of the critic.
-    pub critic_lr: f64,
+    pub critic_lr: LearningRate,
     /// Discount `γ`.
-    pub gamma: f64,
+    pub gamma: UnitInterval,
     /// Minibatch size.
     pub batch_size: usize,
     /// Steps `N` of the n-step return.
@@ -75,9 +75,6 @@ pub const MAX_ACTORS: usize = 64;
 impl D4pgConfig {
     /// The rules of D4PG's settings (keys of `d4pg:`).
     pub fn check(&self) -> Result<(), SettingError> {
-        setting::learning_rate("actor_lr", self.actor_lr)?;
-        setting::learning_rate("critic_lr", self.critic_lr)?;
-        setting::discount(self.gamma)?;
         setting::require((1..=1000).contains(&self.n_step), "n_step", || format!("`n_step` is {}: it must be at least 1 and at most 1000", self.n_step))?;
         setting::require((2..=MAX_ATOMS).contains(&self.atoms), "atoms", || {
             format!("`atoms` is {}: a categorical distribution needs at least 2 (and at most {MAX_ATOMS})", self.atoms)
@@ -96,9 +93,9 @@ impl Default for D4pgConfig {
     fn default() -> Self {
         Self {
             hidden: vec![256, 256],
-            actor_lr: 1e-4,
-            critic_lr: 1e-4,
-            gamma: 0.99,
+            actor_lr: LearningRate::new(1e-4),
+            critic_lr: LearningRate::new(1e-4),
+            gamma: UnitInterval::new(0.99),
             batch_size: 256,
             n_step: 5,
             atoms: 51,
@@ -197,8 +194,8 @@ impl D4pg {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
         Ok(Self {
-            actor_step: DeterministicActorStep::new(&actor, config.actor_lr).with_clip_grad_norm(config.clip_grad_norm),
-            critic_opt: Adam::new(&critic.params, config.critic_lr),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr.get()).with_clip_grad_norm(config.clip_grad_norm),
+            critic_opt: Adam::new(&critic.params, config.critic_lr.get()),
             critic_tape: Tape::default(),
             target_tape: Tape::default(),
             support: CategoricalSupport::new(config.v_min, config.v_max, config.atoms, device),
@@ -260,7 +257,7 @@ impl Agent for D4pg {
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
         let c = &self.config;
-        let nb = replay.sample_n_step(c.batch_size, c.n_step, c.gamma, rng, self.device);
+        let nb = replay.sample_n_step(c.batch_size, c.n_step, c.gamma.get(), rng, self.device);
         let b = &nb.batch;
 
         // The projected n-step distributional target Φ(R + γ^m Z'(s_{t+m}, π'(s_{t+m}))).
@@ -321,7 +318,6 @@ mod tests {
             (D4pgConfig { v_min: 5.0, v_max: 5.0, ..D4pgConfig::default() }, "v_max"),
             (D4pgConfig { n_step: 0, ..D4pgConfig::default() }, "n_step"),
             (D4pgConfig { actors: MAX_ACTORS + 1, ..D4pgConfig::default() }, "actors"),
-            (D4pgConfig { gamma: 0.0, ..D4pgConfig::default() }, "gamma"),
         ] {
             assert_eq!(bad.check().unwrap_err().key, key);
         }

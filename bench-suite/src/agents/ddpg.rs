@@ -19,7 +19,7 @@ use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
-use crate::setting::{self, SettingError};
+use crate::setting::{LearningRate, SettingError, UnitInterval};
 
 /// DDPG hyperparameters (see the module docs for the two variants).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,15 +28,15 @@ pub struct DdpgConfig {
     /// Hidden layer widths of actor and critic.
     pub hidden: Vec<i64>,
     /// Adam learning rate of the actor.
-    pub actor_lr: f64,
+    pub actor_lr: LearningRate,
     /// Adam learning rate of the critic.
-    pub critic_lr: f64,
+    pub critic_lr: LearningRate,
     /// L2 weight decay of the critic (the original: 1e-2).
     pub critic_weight_decay: f64,
     /// Discount `γ`.
-    pub gamma: f64,
+    pub gamma: UnitInterval,
     /// Target tracking rate `τ`.
-    pub tau: f64,
+    pub tau: UnitInterval,
     /// Minibatch size.
     pub batch_size: usize,
     /// Exploration noise.
@@ -48,11 +48,10 @@ pub struct DdpgConfig {
 
 impl DdpgConfig {
     /// The rules of DDPG's settings (keys of `ddpg:`).
+    /// Its learning rates and coefficients check themselves as they are read
+    /// ([`LearningRate`], [`UnitInterval`]); no rule relates them.
     pub fn check(&self) -> Result<(), SettingError> {
-        setting::learning_rate("actor_lr", self.actor_lr)?;
-        setting::learning_rate("critic_lr", self.critic_lr)?;
-        setting::discount(self.gamma)?;
-        setting::soft_update(self.tau)
+        Ok(())
     }
 }
 
@@ -60,11 +59,11 @@ impl Default for DdpgConfig {
     fn default() -> Self {
         Self {
             hidden: vec![256, 256],
-            actor_lr: 3e-4,
-            critic_lr: 3e-4,
+            actor_lr: LearningRate::new(3e-4),
+            critic_lr: LearningRate::new(3e-4),
             critic_weight_decay: 0.0,
-            gamma: 0.99,
-            tau: 0.005,
+            gamma: UnitInterval::new(0.99),
+            tau: UnitInterval::new(0.005),
             batch_size: 256,
             exploration: Exploration::Gaussian { sigma: 0.1 },
             final_layer_init: None,
@@ -77,11 +76,11 @@ impl DdpgConfig {
     pub fn original() -> Self {
         Self {
             hidden: vec![400, 300],
-            actor_lr: 1e-4,
-            critic_lr: 1e-3,
+            actor_lr: LearningRate::new(1e-4),
+            critic_lr: LearningRate::new(1e-3),
             critic_weight_decay: 1e-2,
-            gamma: 0.99,
-            tau: 0.001,
+            gamma: UnitInterval::new(0.99),
+            tau: UnitInterval::new(0.001),
             batch_size: 64,
             exploration: Exploration::OrnsteinUhlenbeck { theta: 0.15, sigma: 0.2, dt: 1.0 },
             final_layer_init: Some(3e-3),
@@ -129,8 +128,8 @@ impl Ddpg {
         )?;
         let critic = WithTarget::new_adjusted(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, 1, rng), final_layer)?;
         Ok(Self {
-            actor_step: DeterministicActorStep::new(&actor, config.actor_lr),
-            critic_opt: Adam::new(&critic.params, config.critic_lr).with_weight_decay(config.critic_weight_decay),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr.get()),
+            critic_opt: Adam::new(&critic.params, config.critic_lr.get()).with_weight_decay(config.critic_weight_decay),
             critic_tape: Tape::default(),
             target_tape: Tape::default(),
             exploring: NoisyActor::new(config.exploration.clone(), low, high),
@@ -169,7 +168,7 @@ impl Agent for Ddpg {
         let y = tch::no_grad(|| {
             let next_action = actor.target.head(&actor.target.net.forward_taped(&b.next_obs, &mut self.target_tape));
             let next_q = critic.target.forward_taped(&b.next_obs, &next_action, &mut self.critic_tape);
-            &b.rewards + (1.0 - &b.terminated) * c.gamma * &*next_q
+            &b.rewards + (1.0 - &b.terminated) * c.gamma.get() * &*next_q
         });
         let critic_loss = critic.online.mse_backward(&mut self.critic_tape, &b.obs, &b.actions, &y, &critic.params);
         self.critic_opt.step(&mut self.critic.params);
@@ -180,8 +179,8 @@ impl Agent for Ddpg {
         let objective = |q: &Tensor| -q.mean(Kind::Float);
         let (actor_loss, regulariser_loss) = self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &b.obs, &self.regulariser, &window, rng);
 
-        self.actor.soft_update(c.tau);
-        self.critic.soft_update(c.tau);
+        self.actor.soft_update(c.tau.get());
+        self.critic.soft_update(c.tau.get());
         UpdateStats {
             critic_loss: f64::try_from(&critic_loss).unwrap_or(f64::NAN),
             actor_loss,

@@ -5,9 +5,11 @@
 //! [`Agent`] for actions and feeds the replay buffer; [`Agent::update`]
 //! samples the replay and takes gradient steps. Agents never touch an
 //! environment.
+pub mod actor_copy;
 pub mod d4pg;
 pub mod ddpg;
 pub mod exploration;
+pub mod phases;
 pub mod pixel_sac;
 pub mod sac;
 pub mod td3;
@@ -15,16 +17,17 @@ pub mod td3;
 use std::cell::RefCell;
 
 use serde::{Deserialize, Serialize};
-use tch::{Device, Tensor, nn};
+use tch::{Device, Tensor};
 
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf, vjp};
+use crate::nn::{Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::{Batch, ReplayBuffer, StateTriples};
 use crate::setting::SettingError;
-use exploration::{Exploration, NoisyActor};
 
+pub use actor_copy::{ActorCopy, ActorParams, DistributedActing};
 pub use d4pg::{D4pg, D4pgConfig};
 pub use ddpg::{Ddpg, DdpgConfig};
+pub use phases::{Phase, PhaseTimer};
 pub use pixel_sac::PixelSac;
 pub use sac::{EncoderConfig, Sac, SacConfig};
 pub use td3::{Td3, Td3Config};
@@ -357,155 +360,12 @@ impl DeterministicActorStep {
     }
 }
 
-/// Wall time per named phase of an update, for the learner benchmark's
-/// breakdown. Off unless enabled; libtorch's CPU ops are synchronous, so a
-/// lap measures the phase's own work.
-#[derive(Debug, Default)]
-pub struct PhaseTimer {
-    enabled: bool,
-    last: Option<std::time::Instant>,
-    totals: Vec<(Phase, f64)>,
-}
-
-/// The phases of an update the learner benchmark times.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Phase {
-    /// Sampling the replay.
-    SampleBatch,
-    /// The Bellman target, without gradient.
-    BellmanTarget,
-    /// The critic step, its target update included.
-    CriticStep,
-    /// The actor step, the regulariser included.
-    ActorStep,
-    /// SAC's temperature step.
-    TemperatureStep,
-    /// Reading the losses back.
-    LossReadBack,
-}
-
-impl Phase {
-    /// As the benchmark prints it.
-    pub fn label(self) -> &'static str {
-        match self {
-            Phase::SampleBatch => "sample batch",
-            Phase::BellmanTarget => "Bellman target (no grad)",
-            Phase::CriticStep => "critic step (target update included)",
-            Phase::ActorStep => "actor step (regulariser included)",
-            Phase::TemperatureStep => "temperature step",
-            Phase::LossReadBack => "loss read-back",
-        }
-    }
-}
-
-impl PhaseTimer {
-    /// Starts recording.
-    pub fn enable(&mut self) {
-        self.enabled = true;
-    }
-
-    /// Marks the start of an update.
-    pub fn start(&mut self) {
-        if self.enabled {
-            self.last = Some(std::time::Instant::now());
-        }
-    }
-
-    /// Adds the time since the last mark to `phase`.
-    pub fn lap(&mut self, phase: Phase) {
-        let Some(last) = self.last else { return };
-        let now = std::time::Instant::now();
-        let dt = (now - last).as_secs_f64();
-        match self.totals.iter_mut().find(|(p, _)| *p == phase) {
-            Some((_, t)) => *t += dt,
-            None => self.totals.push((phase, dt)),
-        }
-        self.last = Some(now);
-    }
-
-    /// Seconds per phase, in first-seen order.
-    pub fn totals(&self) -> &[(Phase, f64)] {
-        &self.totals
-    }
-}
-
-/// How many actor threads act, and how often they fetch new parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DistributedActing {
-    /// Actor threads.
-    pub actors: usize,
-    /// Environment steps per actor between synchronisations.
-    pub sync_period: u64,
-}
-
-/// The parameters an actor thread needs to act like the learner's policy:
-/// the architecture, and deep copies of the actor's variables (on the CPU).
-pub struct ActorParams {
-    obs_dim: i64,
-    hidden: Vec<i64>,
-    low: Vec<f64>,
-    high: Vec<f64>,
-    exploration: Exploration,
-    values: Vec<(String, Tensor)>,
-}
-
-impl ActorParams {
-    /// A snapshot of the deterministic actor in `vs`.
-    pub fn of(vs: &nn::VarStore, obs_dim: i64, hidden: &[i64], low: &[f64], high: &[f64], exploration: &Exploration) -> Self {
-        let values = tch::no_grad(|| vs.variables().into_iter().map(|(n, t)| (n, t.detach().to_device(Device::Cpu).copy())).collect());
-        Self { obs_dim, hidden: hidden.to_vec(), low: low.to_vec(), high: high.to_vec(), exploration: exploration.clone(), values }
-    }
-}
-
-/// An actor thread's own copy of a deterministic policy with exploration noise.
-pub struct ActorCopy {
-    vs: nn::VarStore,
-    actor: DeterministicActor,
-    exploring: NoisyActor,
-}
-
-impl ActorCopy {
-    /// A copy with the architecture and values of `p`.
-    pub fn new(p: &ActorParams) -> Self {
-        let mut vs = nn::VarStore::new(Device::Cpu);
-        // The initial values are overwritten by `load` at once.
-        let actor = DeterministicActor::new(&vs.root(), p.obs_dim, &p.hidden, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
-        // Frozen, as the learner's networks are: no gradient is recorded, so
-        // acting takes the suite's own kernels (`Mlp::forward`).
-        vs.freeze();
-        let mut copy = Self { vs, actor, exploring: NoisyActor::new(p.exploration.clone(), &p.low, &p.high) };
-        copy.load(p);
-        copy
-    }
-
-    /// Takes the values of `p`.
-    pub fn load(&mut self, p: &ActorParams) {
-        let vars = self.vs.variables();
-        tch::no_grad(|| {
-            for (name, value) in &p.values {
-                let mut t = vars[name].shallow_clone();
-                t.copy_(value);
-            }
-        });
-    }
-
-    /// An exploration action.
-    pub fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
-        self.exploring.explore(&self.actor, obs, Device::Cpu, rng)
-    }
-
-    /// Restarts the exploration noise.
-    pub fn episode_start(&mut self) {
-        self.exploring.episode_start();
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nn::{run_rng, standard_normal};
+    use crate::nn::{ActionScale, run_rng, standard_normal};
     use crate::regularisers::{CapsConfig, CapsReduction, GradCapsConfig, Reduction};
-    use tch::Kind;
+    use tch::{Kind, nn};
 
     /// The whole gradient of `J + λ·L_reg` on the actor's flat parameters,
     /// as DDPG, TD3 and D4PG take it (hand-written passes, CPU kernels),

@@ -201,8 +201,8 @@ impl PixelSac {
         let target_params = FlatParams::adopt(&mut target_vs);
         let actor_params = flat_trainable(&mut actor_vs);
         let mut agent = Self {
-            actor_opt: Adam::new(&actor_params, config.actor_lr),
-            critic_opt: Adam::new(&critic_params, config.critic_lr),
+            actor_opt: Adam::new(&actor_params, config.actor_lr.get()),
+            critic_opt: Adam::new(&critic_params, config.critic_lr.get()),
             temperature: Temperature::new(&config, act_dim, device),
             bounds: ActionScale::new(low, high, device),
             config,
@@ -317,7 +317,7 @@ impl Agent for PixelSac {
             let next = self.draw(&next_images, rng);
             let (q1, q2) = self.target.q(&self.target.encoder.head(&self.target.encoder.conv(&next_images)), &next.action);
             let v = q1.minimum(&q2) - next.log_prob * alpha;
-            &b.rewards + (b.terminated.ones_like() - &b.terminated) * v * c.gamma
+            &b.rewards + (b.terminated.ones_like() - &b.terminated) * v * c.gamma.get()
         });
 
         // Critic step, encoder included: J_Q = mse(Q₁, y) + mse(Q₂, y).
@@ -362,7 +362,7 @@ impl Agent for PixelSac {
         }
         if self.updates.is_multiple_of(c.encoder.target_update_every.max(1)) {
             tch::no_grad(|| {
-                let _ = self.target_params.values.lerp_(&self.critic_params.values, c.tau);
+                let _ = self.target_params.values.lerp_(&self.critic_params.values, c.tau.get());
             });
         }
         stats

@@ -18,7 +18,7 @@ use crate::nn::{
 };
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
-use crate::setting::{self, SettingError};
+use crate::setting::{LearningRate, SettingError, UnitInterval};
 
 /// SAC hyperparameters; the defaults are the paper's (Haarnoja et al. 2018, Table 1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,15 +27,15 @@ pub struct SacConfig {
     /// Hidden layer widths of actor and critics.
     pub hidden: Vec<i64>,
     /// Adam learning rate of the actor.
-    pub actor_lr: f64,
+    pub actor_lr: LearningRate,
     /// Adam learning rate of the critics.
-    pub critic_lr: f64,
+    pub critic_lr: LearningRate,
     /// Adam learning rate of the entropy temperature.
-    pub alpha_lr: f64,
+    pub alpha_lr: LearningRate,
     /// Discount `γ`.
-    pub gamma: f64,
+    pub gamma: UnitInterval,
     /// Target smoothing coefficient `τ`.
-    pub tau: f64,
+    pub tau: UnitInterval,
     /// Minibatch size.
     pub batch_size: usize,
     /// Tune the temperature `α` toward the target entropy.
@@ -84,12 +84,10 @@ impl EncoderConfig {
 
 impl SacConfig {
     /// The rules of SAC's settings (keys of `sac:`).
+    /// Its learning rates and coefficients check themselves as they are read
+    /// ([`LearningRate`], [`UnitInterval`]); no rule relates them.
     pub fn check(&self) -> Result<(), SettingError> {
-        setting::learning_rate("actor_lr", self.actor_lr)?;
-        setting::learning_rate("critic_lr", self.critic_lr)?;
-        setting::learning_rate("alpha_lr", self.alpha_lr)?;
-        setting::discount(self.gamma)?;
-        setting::soft_update(self.tau)
+        Ok(())
     }
 }
 
@@ -97,11 +95,11 @@ impl Default for SacConfig {
     fn default() -> Self {
         Self {
             hidden: vec![256, 256],
-            actor_lr: 3e-4,
-            critic_lr: 3e-4,
-            alpha_lr: 3e-4,
-            gamma: 0.99,
-            tau: 0.005,
+            actor_lr: LearningRate::new(3e-4),
+            critic_lr: LearningRate::new(3e-4),
+            alpha_lr: LearningRate::new(3e-4),
+            gamma: UnitInterval::new(0.99),
+            tau: UnitInterval::new(0.005),
             batch_size: 256,
             autotune: true,
             alpha: 1.0,
@@ -126,7 +124,7 @@ impl Temperature {
         let mut vs = nn::VarStore::new(device);
         let _ = vs.root().var("log_alpha", &[1], nn::Init::Const(config.alpha.ln()));
         let log_alpha = FlatParams::adopt(&mut vs);
-        let opt = config.autotune.then(|| Adam::new(&log_alpha, config.alpha_lr));
+        let opt = config.autotune.then(|| Adam::new(&log_alpha, config.alpha_lr.get()));
         Self { log_alpha, opt, _vs: vs, target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)) }
     }
 
@@ -190,8 +188,8 @@ impl Sac {
         let actor_params = FlatParams::adopt(&mut actor_vs);
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, obs_dim, act_dim, &config.hidden, rng))?;
         Ok(Self {
-            actor_opt: Adam::new(&actor_params, config.actor_lr),
-            critic_opt: Adam::new(&critic.params, config.critic_lr),
+            actor_opt: Adam::new(&actor_params, config.actor_lr.get()),
+            critic_opt: Adam::new(&critic.params, config.critic_lr.get()),
             temperature: Temperature::new(&config, act_dim, device),
             config,
             regulariser,
@@ -261,7 +259,7 @@ impl Agent for Sac {
         let next_q_value = tch::no_grad(|| {
             let next = actor.sample(&actor.net.forward_taped(&b.next_obs, &mut tapes.actor), rng);
             let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next.action, &mut tapes.critics);
-            soft_bellman_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, &next.log_prob, alpha, c.gamma)
+            soft_bellman_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, &next.log_prob, alpha, c.gamma.get())
         });
         self.timer.lap(Phase::BellmanTarget);
 
@@ -269,7 +267,7 @@ impl Agent for Sac {
         let qf_loss = critic.online.mse_backward(&mut tapes.critics[0], &b.obs, &b.actions, &next_q_value, &critic.params);
         // The targets' Polyak update, θ̄ ← τθ + (1 − τ)θ̄, rides on Adam's pass:
         // the critics do not change again in this update.
-        self.critic.step_and_soft_update(&mut self.critic_opt, c.tau);
+        self.critic.step_and_soft_update(&mut self.critic_opt, c.tau.get());
         self.timer.lap(Phase::CriticStep);
 
         // Policy step: J_π = E[α·log π(a|s) − min_k Q_k(s, a)], a = tanh(μ + σε).
@@ -433,7 +431,7 @@ mod tests {
             first_in_episode: true,
         });
         let mut rng = run_rng(3, 4);
-        a.config.gamma = 0.99;
+        a.config.gamma = UnitInterval::new(0.99);
         for _ in 0..800 {
             a.update(&mut rb, &mut rng);
         }
@@ -444,8 +442,9 @@ mod tests {
 
     #[test]
     fn learning_rates_reach_the_optimisers() {
-        // With a zero critic learning rate the critics must not move at all.
-        let cfg = SacConfig { hidden: vec![8], batch_size: 4, critic_lr: 0.0, ..SacConfig::default() };
+        // Adam's steps are about the learning rate in size: at 1e-30, far below
+        // f32's resolution of the weights, the critics must not move at all.
+        let cfg = SacConfig { hidden: vec![8], batch_size: 4, critic_lr: LearningRate::new(1e-30), ..SacConfig::default() };
         let mut a = Sac::new(cfg, RegulariserConfig::Vanilla, 2, &[-1.0], &[1.0], Device::Cpu, &mut run_rng(0, 1)).unwrap();
         let mut rb = ReplayBuffer::new(10, 2, 1);
         rb.push(&Transition {

@@ -13,7 +13,7 @@ use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
 use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, standard_normal};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
-use crate::setting::{self, SettingError};
+use crate::setting::{self, LearningRate, SettingError, UnitInterval};
 
 /// TD3 hyperparameters. Defaults: the paper's, except learning rates and
 /// network width, which follow CleanRL's `td3_continuous_action.py`
@@ -24,13 +24,13 @@ pub struct Td3Config {
     /// Hidden layer widths of actor and critics.
     pub hidden: Vec<i64>,
     /// Adam learning rate of the actor.
-    pub actor_lr: f64,
+    pub actor_lr: LearningRate,
     /// Adam learning rate of the critics.
-    pub critic_lr: f64,
+    pub critic_lr: LearningRate,
     /// Discount `γ`.
-    pub gamma: f64,
+    pub gamma: UnitInterval,
     /// Target smoothing coefficient `τ`.
-    pub tau: f64,
+    pub tau: UnitInterval,
     /// Minibatch size.
     pub batch_size: usize,
     /// Exploration noise while acting.
@@ -46,10 +46,6 @@ pub struct Td3Config {
 impl Td3Config {
     /// The rules of TD3's settings (keys of `td3:`).
     pub fn check(&self) -> Result<(), SettingError> {
-        setting::learning_rate("actor_lr", self.actor_lr)?;
-        setting::learning_rate("critic_lr", self.critic_lr)?;
-        setting::discount(self.gamma)?;
-        setting::soft_update(self.tau)?;
         setting::require(self.policy_delay >= 1, "policy_delay", || format!("`policy_delay` is {}: it must be at least 1", self.policy_delay))?;
         setting::non_negative("policy_noise", "`policy_noise`", self.policy_noise)?;
         setting::non_negative("noise_clip", "`noise_clip`", self.noise_clip)
@@ -60,10 +56,10 @@ impl Default for Td3Config {
     fn default() -> Self {
         Self {
             hidden: vec![256, 256],
-            actor_lr: 3e-4,
-            critic_lr: 3e-4,
-            gamma: 0.99,
-            tau: 0.005,
+            actor_lr: LearningRate::new(3e-4),
+            critic_lr: LearningRate::new(3e-4),
+            gamma: UnitInterval::new(0.99),
+            tau: UnitInterval::new(0.005),
             batch_size: 256,
             exploration: Exploration::Gaussian { sigma: 0.1 },
             policy_noise: 0.2,
@@ -115,8 +111,8 @@ impl Td3 {
         let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, o, a, &config.hidden, rng))?;
         Ok(Self {
-            actor_step: DeterministicActorStep::new(&actor, config.actor_lr),
-            critic_opt: Adam::new(&critic.params, config.critic_lr),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr.get()),
+            critic_opt: Adam::new(&critic.params, config.critic_lr.get()),
             exploring: NoisyActor::new(config.exploration.clone(), low, high),
             config,
             regulariser,
@@ -157,7 +153,7 @@ impl Agent for Td3 {
             let unit_noise = standard_normal(&target_action.size(), rng, self.device);
             let next_action = smoothed_target_action(&target_action, &unit_noise, c.policy_noise, c.noise_clip, &actor.target.bounds);
             let (q1_next_target, q2_next_target) = critic.target.forward_taped(&b.next_obs, &next_action, &mut self.critic_tapes);
-            clipped_double_q_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, c.gamma)
+            clipped_double_q_target(&b.rewards, &b.terminated, &q1_next_target, &q2_next_target, c.gamma.get())
         });
         let qf_loss = critic.online.mse_backward(&mut self.critic_tapes[0], &b.obs, &b.actions, &next_q_value, &critic.params);
         self.critic_opt.step(&mut self.critic.params);
@@ -174,8 +170,8 @@ impl Agent for Td3 {
             stats.actor_loss = actor_loss;
             stats.regulariser_loss = regulariser_loss;
             stats.forces = self.actor_step.take_forces();
-            self.actor.soft_update(c.tau);
-            self.critic.soft_update(c.tau);
+            self.actor.soft_update(c.tau.get());
+            self.critic.soft_update(c.tau.get());
         }
         stats
     }

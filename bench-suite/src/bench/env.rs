@@ -140,6 +140,13 @@ pub fn env(steps: usize, repeats: usize, python: &Path, script: &Path) -> anyhow
     Ok(EnvReport { rows, python_note })
 }
 
+impl EnvReport {
+    /// The step costs `bench-suite plan` reads.
+    pub fn step_costs(&self) -> bench_suite::cost::StepCosts {
+        bench_suite::cost::StepCosts { step_micros: self.rows.iter().map(|r| (r.task.to_owned(), r.ours_us)).collect() }
+    }
+}
+
 impl std::fmt::Display for EnvReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(f, "environment benchmark: µs per agent step (median of repeats), random actions in the bounds, 1 thread")?;

@@ -4,7 +4,7 @@
 //!
 //! The shape is a DMControl-sized one: observations 24, actions 6,
 //! 256×256 networks, batch 256. Update rates are medians of repeats. The
-//! floor is the update's FLOPs ([`bench_suite::harness::update_flops`]) over the
+//! floor is the update's FLOPs ([`bench_suite::cost::update_flops`]) over the
 //! best GEMM rate measured here on a 256×256×256 product; the shape floor
 //! times each layer's passes at the best rate of that layer's own shape.
 use std::path::Path;
@@ -112,15 +112,15 @@ fn time_updates(agents: &mut [&mut dyn Agent], replay: &mut ReplayBuffer, update
 /// Seconds of one pass through the actor and through one critic, each layer
 /// at its own shape's measured GEMM rate.
 fn pass_seconds(spec: &RunSpec) -> (f64, f64) {
-    let p = bench_suite::harness::update_passes(spec, ACT_DIM);
+    let p = bench_suite::cost::update_passes(spec, ACT_DIM);
     let b = spec.algorithm.batch_size() as i64;
     let time = |shapes: Vec<(usize, usize)>| shapes.iter().map(|&(i, o)| 2.0 * (b as f64) * (i * o) as f64 / linear_rate(b, i as i64, o as i64)).sum::<f64>();
-    (time(bench_suite::harness::layer_shapes(spec, OBS_DIM, p.actor_out)), time(bench_suite::harness::layer_shapes(spec, OBS_DIM + ACT_DIM, p.critic_out)))
+    (time(bench_suite::cost::layer_shapes(spec, OBS_DIM, p.actor_out)), time(bench_suite::cost::layer_shapes(spec, OBS_DIM + ACT_DIM, p.critic_out)))
 }
 
 /// Seconds per update if each pass ran at its layer shape's measured rate.
 fn shape_floor_seconds(spec: &RunSpec) -> f64 {
-    let p = bench_suite::harness::update_passes(spec, ACT_DIM);
+    let p = bench_suite::cost::update_passes(spec, ACT_DIM);
     let (actor, critic) = pass_seconds(spec);
     p.actor * actor + p.critic * critic
 }
@@ -177,7 +177,7 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
     for _ in 0..n_profiled {
         sac.update(&mut replay, &mut prng);
     }
-    // Passes per phase (see harness::update_passes): target A + 2C, critic step 6C, actor step 3A + 3C.
+    // Passes per phase (see cost::update_passes): target A + 2C, critic step 6C, actor step 3A + 3C.
     let (ta, tc) = pass_seconds(&spec_for(AlgorithmConfig::Sac(SacConfig::default())));
     let phase_floor = |p: Phase| match p {
         Phase::BellmanTarget => Some(ta + 2.0 * tc),
@@ -205,7 +205,7 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
             algorithm,
             regulariser: spec.regulariser.kind(),
             updates_per_second,
-            floor_updates_per_second: gemm / bench_suite::harness::update_flops(&spec, OBS_DIM, ACT_DIM),
+            floor_updates_per_second: gemm / bench_suite::cost::update_flops(&spec, OBS_DIM, ACT_DIM),
             shape_floor_updates_per_second: 1.0 / shape_floor_seconds(&spec),
             pytorch,
         }
@@ -225,16 +225,16 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
 
 impl LearnerReport {
     /// The rates `bench-suite plan` reads.
-    pub fn measured_rates(&self) -> bench_suite::harness::MeasuredRates {
+    pub fn measured_rates(&self) -> bench_suite::cost::MeasuredRates {
         let mut algorithms = std::collections::BTreeMap::new();
         // `plan` scales the Vanilla rates by each regulariser's FLOPs.
         for r in self.rows.iter().filter(|r| r.regulariser == RegulariserKind::Vanilla) {
             algorithms.insert(
                 r.algorithm.to_lowercase(),
-                bench_suite::harness::MeasuredRate { updates_per_second: r.updates_per_second, flops_per_update: self.gemm_flops / r.floor_updates_per_second },
+                bench_suite::cost::MeasuredRate { updates_per_second: r.updates_per_second, flops_per_update: self.gemm_flops / r.floor_updates_per_second },
             );
         }
-        bench_suite::harness::MeasuredRates { gemm_flops: self.gemm_flops, algorithms }
+        bench_suite::cost::MeasuredRates { gemm_flops: self.gemm_flops, algorithms }
     }
 }
 

@@ -3,19 +3,19 @@
 use std::process::ExitCode;
 
 use anyhow::Context;
-use bench_suite::{config::Experiment, harness, slurm};
+use bench_suite::{config::Experiment, cost, harness, slurm};
 
 use super::results_dir;
 use crate::cli::{CostArgs, PlanArgs, RunArgs, StatusArgs, SubmitArgs};
 
 /// Lists the runs with their estimated cost.
 pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
-    let PlanArgs { file, profile, jobs, cost: CostArgs { rates, max_run_hours } } = args;
+    let PlanArgs { file, profile, jobs, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let runs = exp.expand(profile.as_deref())?;
-    let measured = harness::MeasuredRates::load(&rates);
-    let planned = harness::plan(&runs, measured.as_ref());
-    harness::check_ceiling(&planned, max_run_hours)?;
+    let measured = cost::Rates::load(&rates, &step_costs);
+    let planned = cost::plan(&runs, &measured);
+    cost::check_ceiling(&planned, max_run_hours)?;
     outln!("{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9}", "id", "task", "algo", "regulariser", "seed", "steps", "est. s");
     for p in &planned {
         let s = &p.spec;
@@ -35,17 +35,22 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
     let longest = planned.iter().map(|p| p.seconds).fold(0.0, f64::max);
     let wall = (total / jobs.max(1) as f64).max(longest);
     let wall_text = if wall < 7200.0 { format!("{:.1} min", wall / 60.0) } else { format!("{:.1} h", wall / 3600.0) };
-    let source = match &measured {
+    let learner = match &measured.learner {
         Some(_) => format!("learner rates measured in {}", rates.display()),
-        None => format!("built-in cost model ({} not found: run `bench-suite bench learner`)", rates.display()),
+        None => format!("built-in learner rates ({} not found: run `bench-suite bench learner --save`)", rates.display()),
     };
+    let steps = match &measured.steps {
+        Some(_) => format!("step costs measured in {}", step_costs.display()),
+        None => format!("built-in step costs ({} not found: run `bench-suite bench env --save`)", step_costs.display()),
+    };
+    let source = format!("{learner}; {steps}");
     outln!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
     Ok(ExitCode::SUCCESS)
 }
 
 /// Trains every run without a complete result.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let RunArgs { file, profile, jobs, results, quiet, only, cost: CostArgs { rates, max_run_hours } } = args;
+    let RunArgs { file, profile, jobs, results, quiet, only, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let mut runs = exp.expand(profile.as_deref())?;
     if !only.is_empty() {
@@ -54,7 +59,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         }
         runs.retain(|r| only.contains(&r.id));
     }
-    harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
+    cost::check_ceiling(&cost::plan(&runs, &cost::Rates::load(&rates, &step_costs)), max_run_hours)?;
     let dir = results_dir(&profile, results);
     bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
     let start = std::time::Instant::now();
@@ -77,10 +82,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
 
 /// Sends the runs without a complete result to Slurm as job arrays.
 pub fn submit(args: SubmitArgs) -> anyhow::Result<ExitCode> {
-    let SubmitArgs { file, profile, results, partition, max_parallel, time_factor, dry_run, cost: CostArgs { rates, max_run_hours } } = args;
+    let SubmitArgs { file, profile, results, partition, max_parallel, time_factor, dry_run, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let runs = exp.expand(profile.as_deref())?;
-    harness::check_ceiling(&harness::plan(&runs, harness::MeasuredRates::load(&rates).as_ref()), max_run_hours)?;
+    cost::check_ceiling(&cost::plan(&runs, &cost::Rates::load(&rates, &step_costs)), max_run_hours)?;
     let dir = results_dir(&profile, results);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
@@ -93,7 +98,7 @@ pub fn submit(args: SubmitArgs) -> anyhow::Result<ExitCode> {
         workdir: absolute(std::path::Path::new("."))?,
     };
     let opts = slurm::SubmitOptions { partition, max_parallel, time_factor };
-    let submitted = slurm::submit(&runs, &how, harness::MeasuredRates::load(&rates).as_ref(), &opts, dry_run)?;
+    let submitted = slurm::submit(&runs, &how, &cost::Rates::load(&rates, &step_costs), &opts, dry_run)?;
     if submitted.is_empty() {
         outln!("{}: all {} runs are complete in {}; nothing to submit", file.display(), runs.len(), dir.display());
     }

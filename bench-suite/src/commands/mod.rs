@@ -29,7 +29,14 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
 
 fn run_bench(what: BenchCommand) -> anyhow::Result<ExitCode> {
     match what {
-        BenchCommand::Env { steps, repeats, python, script } => out!("{}", bench::env::env(steps, repeats, &python, &script)?),
+        BenchCommand::Env { steps, repeats, python, script, save } => {
+            let report = bench::env::env(steps, repeats, &python, &script)?;
+            out!("{report}");
+            if let Some(path) = save {
+                bench_suite::results::write_atomic(&path, &serde_json::to_vec_pretty(&report.step_costs())?)?;
+                outln!("step costs saved to {} (`bench-suite plan` uses them)", path.display());
+            }
+        }
         BenchCommand::Train { steps, learning_starts, repeats, python, script } => {
             out!("{}", bench::train::train(steps, learning_starts, repeats, &python, &script)?)
         }

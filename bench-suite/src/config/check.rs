@@ -182,22 +182,6 @@ impl Experiment {
     }
 
     pub(super) fn validate(&self, text: &str) -> Result<(), ConfigError> {
-        for (name, g) in self.file.groups.iter() {
-            let mut seen = std::collections::BTreeSet::new();
-            if let Some(s) = g.seeds.iter().find(|s| !seen.insert(**s)) {
-                return Err(self.invalid_at_keys(
-                    text,
-                    &["groups", name, "seeds"],
-                    format!("groups.{name}.seeds"),
-                    format!("seed {s} is listed twice: it would be trained twice into one file"),
-                ));
-            }
-            if let Some(ls) = &g.lambda_t
-                && let Some(l) = ls.iter().enumerate().find(|(i, l)| ls[..*i].iter().any(|m| m == *l)).map(|(_, l)| l)
-            {
-                return Err(self.invalid_at_keys(text, &["groups", name, "lambda_t"], format!("groups.{name}.lambda_t"), format!("λ_T {l} is listed twice")));
-            }
-        }
         // Names become folder and file names (`names`): plain names only, so
         // that no file is ever written outside the folder it belongs in.
         if let Err(why) = names::check(&self.file.experiment) {
@@ -266,18 +250,6 @@ impl Experiment {
                 }
             }
         }
-        for (name, p) in &self.file.profiles {
-            if let Some(ls) = &p.lambda_t
-                && let Some(l) = ls.iter().enumerate().find(|(i, l)| ls[..*i].iter().any(|m| m == *l)).map(|(_, l)| l)
-            {
-                return Err(self.invalid_at_keys(
-                    text,
-                    &["profiles", name, "lambda_t"],
-                    format!("profiles.{name}.lambda_t"),
-                    format!("λ_T {l} is listed twice"),
-                ));
-            }
-        }
         let refs =
             self.file.tables.iter().flat_map(|t| std::iter::once(&t.group).chain(&t.more_groups).chain(&t.column_groups).map(move |g| ("tables", &t.name, g)));
         let refs = refs.chain(self.file.figures.iter().flat_map(|f| std::iter::once(&f.group).chain(&f.more_groups).map(move |g| ("figures", &f.name, g))));
@@ -319,6 +291,27 @@ mod tests {
         let (line, path, message) = error(&text, Some("bad"));
         assert_eq!((line, path.as_str()), (12, "eval_episodes"));
         assert!(message.contains("must be at least 1") && message.contains("under profile `bad`"), "{message}");
+    }
+
+    #[test]
+    fn a_typed_value_is_located_at_itself_in_whichever_section_supplies_it() {
+        // The same bad learning rate from the defaults, a group's settings and a profile.
+        let defaults = format!("experiment: x\ndefaults:\n  sac: {{actor_lr: 0.0}}\n{GROUP}");
+        let (line, path, message) = error(&defaults, None);
+        assert_eq!((line, path.as_str()), (3, "defaults.sac.actor_lr"));
+        assert!(message.contains("0 is not a learning rate: it must be positive and finite"), "{message}");
+        let group = format!("experiment: x\n{GROUP}    settings:\n      sac:\n        tau: 1.5\n");
+        let (line, path, _) = error(&group, None);
+        assert_eq!((line, path.as_str()), (10, "groups.g.settings.sac.tau"));
+        let profile = format!("experiment: x\n{GROUP}profiles:\n  bad:\n    sac: {{gamma: -1.0}}\n");
+        // A profile's settings are flattened into it, which hides the path below the profile; the line is the value's.
+        let (line, path, message) = error(&profile, Some("bad"));
+        assert_eq!((line, path.as_str()), (10, "profiles.bad"));
+        assert!(message.contains("-1 is not in (0, 1]"), "{message}");
+        let twice = format!("experiment: x\n{GROUP}profiles:\n  bad:\n    lambda_t: [0.5, 0.5]\n");
+        let (line, path, message) = error(&twice, Some("bad"));
+        assert_eq!((line, path.as_str()), (10, "profiles.bad.lambda_t"));
+        assert!(message.starts_with("0.5 is listed twice: two runs would share one id\n  --> x.yaml:10:15"), "{message}");
     }
 
     #[test]

@@ -55,16 +55,6 @@ impl Experiment {
                 prof.overrides.apply(&mut settings);
             }
             let seeds = prof.seeds.as_ref().unwrap_or(&g.seeds);
-            if let Some(s) = seeds.iter().enumerate().find(|(i, s)| seeds[..*i].contains(s)).map(|(_, s)| s) {
-                // The profile's own list if it has one, else the group's.
-                let keys = if prof.seeds.is_some() { ["profiles", profile.unwrap_or_default(), "seeds"] } else { ["groups", group_name.as_str(), "seeds"] };
-                return Err(self.invalid_at_keys(
-                    &self.text,
-                    &keys,
-                    format!("profiles.{}.seeds", profile.unwrap_or_default()),
-                    format!("seed {s} is listed twice"),
-                ));
-            }
             let lambdas: Vec<Option<f64>> = match &g.lambda_t {
                 None => vec![None],
                 Some(v) => prof.lambda_t.as_ref().unwrap_or(v).iter().map(|&l| Some(l)).collect(),

@@ -9,6 +9,7 @@ use super::report_specs::{FigureSpec, TableSpec};
 use crate::agents::{AlgorithmConfig, AlgorithmKind, D4pgConfig, DdpgConfig, SacConfig, Td3Config};
 use crate::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
 use crate::replay::ReplayBuffer;
+use crate::setting::Distinct;
 use envs::{TaskId, TaskParams};
 
 /// The device a run's networks live on.
@@ -184,10 +185,10 @@ pub struct Group {
     /// Regularisers.
     pub regularisers: Vec<RegulariserKind>,
     /// Seeds.
-    pub seeds: Vec<u64>,
+    pub seeds: Distinct<u64>,
     /// λ_T values to sweep (for CAPS and Grad-CAPS); absent: the defaults'.
     #[serde(default)]
-    pub lambda_t: Option<Vec<f64>>,
+    pub lambda_t: Option<Distinct<f64>>,
     /// Settings of this group that differ from the file's defaults
     /// (e.g. `steps`); the same keys as `defaults`, applied after them, and before
     /// a profile's — after it, for a group with `only_in` (written for those profiles).
@@ -209,9 +210,9 @@ pub struct Profile {
     #[serde(flatten)]
     pub overrides: Overrides,
     /// Seeds for every group.
-    pub seeds: Option<Vec<u64>>,
+    pub seeds: Option<Distinct<u64>>,
     /// λ_T values for the groups that sweep λ_T.
-    pub lambda_t: Option<Vec<f64>>,
+    pub lambda_t: Option<Distinct<f64>>,
     /// The groups this profile runs (absent: every group).
     pub groups: Option<Vec<Spanned<String>>>,
 }

@@ -7,7 +7,11 @@ use std::collections::HashMap;
 
 use polars::prelude::*;
 
-use crate::config::Metric;
+use envs::TaskId;
+
+use crate::agents::AlgorithmKind;
+use crate::config::{Metric, RunSpec};
+use crate::regularisers::RegulariserKind;
 use crate::results::RunResult;
 
 /// A cell key: which runs were aggregated.
@@ -17,14 +21,28 @@ pub struct Key {
     pub experiment: String,
     /// Group.
     pub group: String,
-    /// Task name.
-    pub task: String,
-    /// Algorithm name.
-    pub algorithm: String,
-    /// Regulariser name.
-    pub regulariser: String,
+    /// Task.
+    pub task: TaskId,
+    /// Algorithm.
+    pub algorithm: AlgorithmKind,
+    /// Regulariser.
+    pub regulariser: RegulariserKind,
     /// λ_T.
     pub lambda_t: LambdaT,
+}
+
+impl Key {
+    /// The cell `spec`'s run belongs to.
+    pub fn of(spec: &RunSpec) -> Self {
+        Self {
+            experiment: spec.experiment.clone(),
+            group: spec.group.clone(),
+            task: spec.task,
+            algorithm: spec.algorithm.kind(),
+            regulariser: spec.regulariser.kind(),
+            lambda_t: LambdaT::of(spec.regulariser.lambda_t()),
+        }
+    }
 }
 
 /// A cell's λ_T (`None`: its regulariser has none), hashable and ordered by
@@ -79,17 +97,13 @@ pub struct Aggregate {
     pub final_score: Stat,
 }
 
-/// The per-run metrics as a polars frame.
-pub fn runs_frame(results: &[RunResult]) -> PolarsResult<DataFrame> {
-    let s = |f: &dyn Fn(&RunResult) -> String| results.iter().map(f).collect::<Vec<String>>();
+/// The per-run metrics as a polars frame, each run's cell as its index in `cells`.
+pub fn runs_frame(results: &[RunResult], cells: &[Key]) -> PolarsResult<DataFrame> {
+    let index: HashMap<&Key, u32> = cells.iter().enumerate().map(|(i, k)| (k, i as u32)).collect();
+    let keys: Vec<Key> = results.iter().map(|r| Key::of(&r.spec)).collect();
     let x = |f: &dyn Fn(&RunResult) -> f64| results.iter().map(f).collect::<Vec<f64>>();
     df!(
-        "experiment" => s(&|r| r.spec.experiment.clone()),
-        "group" => s(&|r| r.spec.group.clone()),
-        "task" => s(&|r| r.spec.task.name().to_owned()),
-        "algorithm" => s(&|r| r.spec.algorithm.kind().name().to_owned()),
-        "regulariser" => s(&|r| r.spec.regulariser.kind().name().to_owned()),
-        "lambda_t" => results.iter().map(|r| r.spec.regulariser.lambda_t().map(f64::to_bits)).collect::<Vec<Option<u64>>>(),
+        "cell" => keys.iter().map(|k| index.get(k).copied()).collect::<Vec<Option<u32>>>(),
         "seed" => results.iter().map(|r| r.spec.seed).collect::<Vec<u64>>(),
         "score" => x(&|r| r.best.return_mean),
         "fluctuation" => x(&|r| r.best.fluctuation),
@@ -101,7 +115,9 @@ pub fn runs_frame(results: &[RunResult]) -> PolarsResult<DataFrame> {
 
 /// Mean ± std over seeds of every key.
 pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>> {
-    let keys = ["experiment", "group", "task", "algorithm", "regulariser", "lambda_t"];
+    let mut cells: Vec<Key> = results.iter().map(|r| Key::of(&r.spec)).collect();
+    cells.sort();
+    cells.dedup();
     let metrics = ["score", "fluctuation", "smoothness", "score_on_fresh_seeds", "final_score"];
     let mut aggs = Vec::new();
     for m in metrics {
@@ -110,28 +126,22 @@ pub fn aggregate(results: &[RunResult]) -> PolarsResult<HashMap<Key, Aggregate>>
         aggs.push(col(m).count().alias(format!("{m}_n")));
     }
     aggs.push(col("seed").count().alias("n"));
-    let out = runs_frame(results)?.lazy().group_by(keys.map(col)).agg(aggs).collect()?;
+    let out = runs_frame(results, &cells)?.lazy().group_by([col("cell")]).agg(aggs).collect()?;
 
-    let text = |name: &str| -> PolarsResult<Vec<String>> { Ok(out.column(name)?.str()?.iter().map(|v| v.unwrap_or_default().to_owned()).collect()) };
     let num = |name: &str| -> PolarsResult<Vec<f64>> { Ok(out.column(name)?.cast(&DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(0.0)).collect()) };
-    let cols: Vec<Vec<String>> = keys[..5].iter().map(|k| text(k)).collect::<PolarsResult<_>>()?;
-    let lambdas: Vec<LambdaT> = out.column("lambda_t")?.u64()?.iter().map(LambdaT).collect();
+    let cell_of: Vec<Option<u32>> = out.column("cell")?.u32()?.iter().collect();
     let stat = |m: &str| -> PolarsResult<Vec<Stat>> {
         let (mean, std, n) = (num(&format!("{m}_mean"))?, num(&format!("{m}_std"))?, num(&format!("{m}_n"))?);
         Ok(mean.iter().zip(&std).zip(&n).map(|((&mean, &std), &n)| Stat { mean, std, n: n as u32 }).collect())
     };
     let (score, fluct, smooth, fresh, last) = (stat("score")?, stat("fluctuation")?, stat("smoothness")?, stat("score_on_fresh_seeds")?, stat("final_score")?);
     let mut map = HashMap::new();
-    for i in 0..out.height() {
-        let key = Key {
-            experiment: cols[0][i].clone(),
-            group: cols[1][i].clone(),
-            task: cols[2][i].clone(),
-            algorithm: cols[3][i].clone(),
-            regulariser: cols[4][i].clone(),
-            lambda_t: lambdas[i],
-        };
-        map.insert(key, Aggregate { score: score[i], fluctuation: fluct[i], smoothness: smooth[i], score_on_fresh_seeds: fresh[i], final_score: last[i] });
+    for (i, cell) in cell_of.iter().enumerate() {
+        let Some(key) = cell.and_then(|c| cells.get(c as usize)) else { continue };
+        map.insert(
+            key.clone(),
+            Aggregate { score: score[i], fluctuation: fluct[i], smoothness: smooth[i], score_on_fresh_seeds: fresh[i], final_score: last[i] },
+        );
     }
     Ok(map)
 }
@@ -159,15 +169,7 @@ pub fn samples(results: &[RunResult]) -> HashMap<Key, Samples> {
     sorted.sort_by_key(|r| r.spec.seed);
     let mut map: HashMap<Key, Samples> = HashMap::new();
     for r in sorted {
-        let key = Key {
-            experiment: r.spec.experiment.clone(),
-            group: r.spec.group.clone(),
-            task: r.spec.task.name().to_owned(),
-            algorithm: r.spec.algorithm.kind().name().to_owned(),
-            regulariser: r.spec.regulariser.kind().name().to_owned(),
-            lambda_t: LambdaT::of(r.spec.regulariser.lambda_t()),
-        };
-        let s = map.entry(key).or_default();
+        let s = map.entry(Key::of(&r.spec)).or_default();
         s.seeds.push(r.spec.seed);
         s.score.push(r.best.return_mean);
         s.fluctuation.push(r.best.fluctuation);

@@ -243,13 +243,14 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let in_table = |group: &str| group == spec.group || spec.column_groups.iter().any(|g| g == group);
     // On a smoothness metric a cell with a collapsed run is left out (and named in the evidence).
     let smoothness = matches!(metric, Metric::Fluctuation | Metric::Smoothness);
-    let best_reward =
-        |task: &str| collapse::best_mean_reward(samples.iter().filter(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task == task).map(|(_, s)| s));
+    let best_reward = |task: &str| {
+        collapse::best_mean_reward(samples.iter().filter(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task.name() == task).map(|(_, s)| s))
+    };
     let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
     let cell = |task: &str, alg: &str, reg: &str| -> Option<Vec<f64>> {
         let s = samples
             .iter()
-            .find(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task == task && k.algorithm == alg && k.regulariser == reg)
+            .find(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task.name() == task && k.algorithm.name() == alg && k.regulariser.name() == reg)
             .map(|(_, s)| s)?;
         if smoothness && collapse::collapsed_runs(s, best_reward(task)) > 0 {
             let text = format!("{}{} {}", alg_prefix(alg), labels::task_label(task), labels::short_label(reg));
@@ -351,7 +352,11 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     let mut ls: Vec<(f64, Vec<f64>)> = samples
                         .iter()
                         .filter(|(k, _)| {
-                            k.experiment == *name && k.group == spec.group && k.task == *task && k.algorithm == alg && k.regulariser == *regulariser
+                            k.experiment == *name
+                                && k.group == spec.group
+                                && k.task.name() == task
+                                && k.algorithm.name() == alg
+                                && k.regulariser.name() == regulariser
                         })
                         .filter_map(|(k, s)| Some((k.lambda_t.value()?, values_of(s, metric).to_vec())))
                         .collect();
@@ -377,7 +382,13 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     let spread_cells = |reg: &str| -> Vec<Vec<f64>> {
                         let mut ls: Vec<(f64, Vec<f64>)> = samples
                             .iter()
-                            .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.task == *task && k.algorithm == alg && k.regulariser == reg)
+                            .filter(|(k, _)| {
+                                k.experiment == *name
+                                    && k.group == spec.group
+                                    && k.task.name() == task
+                                    && k.algorithm.name() == alg
+                                    && k.regulariser.name() == reg
+                            })
                             .filter_map(|(k, s)| Some((k.lambda_t.value()?, values_of(s, metric).to_vec())))
                             .collect();
                         ls.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -477,7 +488,15 @@ mod tests {
     use crate::report::aggregate::LambdaT;
 
     fn key(reg: &str, task: &str, lambda: Option<f64>) -> Key {
-        Key { experiment: "e".into(), group: "g".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), lambda_t: LambdaT::of(lambda) }
+        let named = |name: &str| serde_json::Value::String(name.into());
+        Key {
+            experiment: "e".into(),
+            group: "g".into(),
+            task: serde_json::from_value(named(task)).unwrap(),
+            algorithm: crate::agents::AlgorithmKind::Sac,
+            regulariser: serde_json::from_value(named(reg)).unwrap(),
+            lambda_t: LambdaT::of(lambda),
+        }
     }
 
     fn samples(cells: &[(&str, &str, Option<f64>, &[f64])]) -> HashMap<Key, Samples> {

@@ -1,12 +1,15 @@
 //! The tables that compare regularisers across seeds: the probability of
 //! improvement after each comparison, and rliable's aggregates across tasks.
+use envs::TaskId;
+
+use crate::agents::AlgorithmKind;
 use crate::config::{Experiment, Metric, TableSpec};
 use crate::regularisers::RegulariserKind;
 
 use super::aggregate::{Samples, values_of};
 use super::table::{Cell, ColumnGroup, Table};
 use super::tables::{TableData, is_smoothness, table_columns, table_groups, table_rows};
-use super::{collapse, labels, stats};
+use super::{collapse, stats};
 
 /// Two cells' per-seed values, signed so that higher is better.
 type SignedPair = (Vec<f64>, Vec<f64>);
@@ -27,24 +30,24 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
     let name = &exp.file.experiment;
     let groups = table_groups(exp, spec);
     let task_columns = table_columns(exp, spec);
-    let tasks: Vec<&str> = task_columns.iter().map(|(t, _)| t.name()).collect();
+    let tasks: Vec<TaskId> = task_columns.iter().map(|(t, _)| *t).collect();
     let sign = if spec.higher_is_better { 1.0 } else { -1.0 };
-    let samples_in = |group: &str, task: &str, alg: &str, reg: &str| -> Option<&Samples> {
+    let samples_in = |group: &str, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind| -> Option<&Samples> {
         data.samples
             .iter()
             .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
             .map(|(_, s)| s)
     };
     // A column group's task has values in the first row section only (as in `build_table`).
-    let samples = |group: &str, task: &str, alg: &str, reg: &str| -> Option<&Samples> {
-        match task_columns.iter().find(|(t, _)| t.name() == task).and_then(|c| c.1.as_ref()) {
+    let samples = |group: &str, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind| -> Option<&Samples> {
+        match task_columns.iter().find(|(t, _)| *t == task).and_then(|c| c.1.as_ref()) {
             None => samples_in(group, task, alg, reg),
             Some(sources) if group == spec.group => sources.iter().find_map(|g| samples_in(g, task, alg, reg)),
             Some(_) => None,
         }
     };
     let best_rewards: Vec<f64> =
-        tasks.iter().map(|t| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| samples(g, t, alg, reg)))).collect();
+        tasks.iter().map(|t| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| samples(g, *t, alg, reg)))).collect();
     /// Why a comparison is not reported.
     enum Missing {
         NoRuns,
@@ -70,7 +73,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                     .iter()
                     .zip(&best_rewards)
                     .map(|(t, &best)| {
-                        let (Some(sx), Some(sy)) = (samples(group_name, t, alg.name(), x.name()), samples(group_name, t, alg.name(), y.name())) else {
+                        let (Some(sx), Some(sy)) = (samples(group_name, *t, *alg, x), samples(group_name, *t, *alg, y)) else {
                             return Err(Missing::NoRuns);
                         };
                         if sx.seeds.len().min(sy.seeds.len()) < stats::MIN_SEEDS_TO_SEPARATE {
@@ -117,7 +120,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
     if sections.is_empty() {
         return None;
     }
-    let mut columns: Vec<ColumnGroup> = tasks.iter().map(|t| ColumnGroup { title: labels::task_label(t), columns: vec!["P".into()] }).collect();
+    let mut columns: Vec<ColumnGroup> = tasks.iter().map(|t| ColumnGroup { title: t.paper_label().to_owned(), columns: vec!["P".into()] }).collect();
     columns.push(ColumnGroup { title: "all tasks".into(), columns: vec!["P".into()] });
     let better = if spec.higher_is_better { "higher" } else { "lower" };
     Some(Table {
@@ -137,7 +140,7 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
     let scale = spec.aggregate_normaliser?;
     let name = &exp.file.experiment;
     let (group_name, group) = table_groups(exp, spec)[0];
-    let tasks: Vec<&str> = group.tasks.iter().map(|t| t.value.name()).collect();
+    let tasks: Vec<TaskId> = group.tasks.iter().map(|t| t.value).collect();
     let mut rows = Vec::new();
     for alg in &group.algorithms {
         for reg in &group.regularisers {
@@ -146,9 +149,7 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
                 .map(|t| {
                     data.samples
                         .iter()
-                        .find(|(k, _)| {
-                            k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == alg.name() && k.regulariser == reg.name()
-                        })
+                        .find(|(k, _)| k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == *alg && k.regulariser == *reg)
                         .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| v * scale).collect())
                 })
                 .collect();

@@ -34,14 +34,7 @@ pub fn check_cells(located: &[(PathBuf, RunResult)]) -> anyhow::Result<()> {
         if let Some(other) = by_id.insert((s.experiment.as_str(), s.id.as_str()), path) {
             anyhow::bail!("{} and {} both hold run `{}` of experiment `{}`: keep one of them", other.display(), path.display(), s.id, s.experiment);
         }
-        let key = Key {
-            experiment: s.experiment.clone(),
-            group: s.group.clone(),
-            task: s.task.name().to_owned(),
-            algorithm: s.algorithm.kind().name().to_owned(),
-            regulariser: s.regulariser.kind().name().to_owned(),
-            lambda_t: super::aggregate::LambdaT::of(s.regulariser.lambda_t()),
-        };
+        let key = Key::of(s);
         let bare = without_seed(s);
         match cells.get(&key) {
             Some((first, spec)) if *spec != bare => anyhow::bail!(
@@ -51,8 +44,8 @@ pub fn check_cells(located: &[(PathBuf, RunResult)]) -> anyhow::Result<()> {
                 path.display(),
                 s.experiment,
                 s.group,
-                key.algorithm,
-                key.regulariser,
+                key.algorithm.name(),
+                key.regulariser.name(),
                 key.lambda_t,
                 key.task,
                 first_difference(spec, &bare)

@@ -1,27 +1,30 @@
-//! The names the paper prints for the suite's tasks and regularisers.
+//! The paper's names for tasks and regularisers named by text (the paper's
+//! values and the claims file); the enums' `paper_label` methods name them
+//! where the type is known.
+use envs::TaskId;
 
-/// Short names of regularisers (YAML name to the paper's label).
+use crate::regularisers::RegulariserKind;
+
+/// The paper's label of the regulariser named `reg` (the name itself if none is).
 pub fn short_label(reg: &str) -> &str {
-    match reg {
-        "vanilla" => "Vanilla",
-        "caps" => "CAPS",
-        "grad_caps" => "Grad-CAPS",
-        other => other,
-    }
+    [RegulariserKind::Vanilla, RegulariserKind::Caps, RegulariserKind::GradCaps].into_iter().find(|r| r.name() == reg).map_or(reg, |r| r.paper_label())
 }
 
-/// Human names of tasks as the paper's tables print them.
+/// The paper's label of the task named `task` (the name itself if none is).
 pub fn task_label(task: &str) -> String {
-    match task {
-        "wave_square" => "Square Wave".into(),
-        "wave_cosine" => "Cosine Wave".into(),
-        "reacher_easy" => "Reacher".into(),
-        "cartpole_swingup" => "Cartpole".into(),
-        "walker_run" => "Walker".into(),
-        "ball_in_cup_catch" => "Ball-In-Cup".into(),
-        "half_cheetah" => "Half-Cheetah".into(),
-        "humanoid" => "Humanoid".into(),
-        "car_racing" => "Car Racing".into(),
-        other => other.to_owned(),
+    TaskId::ALL.into_iter().find(|t| t.name() == task).map_or(task, |t| t.paper_label()).to_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_become_the_papers_labels_and_unknown_names_stay() {
+        assert_eq!(task_label("walker_run"), "Walker");
+        assert_eq!(task_label("ball_in_cup_catch"), "Ball-In-Cup");
+        assert_eq!(short_label("grad_caps"), "Grad-CAPS");
+        assert_eq!(task_label("some_task"), "some_task");
+        assert_eq!(short_label("l2"), "l2");
     }
 }

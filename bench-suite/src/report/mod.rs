@@ -183,10 +183,13 @@ mod tests {
     use super::aggregate::{Aggregate, Key, Samples, Stat};
     use super::table::Table;
     use super::*;
+    use crate::agents::AlgorithmKind;
+    use crate::regularisers::RegulariserKind;
     use crate::report::aggregate::LambdaT;
+    use envs::TaskId;
 
     /// One cell: regulariser, task, per-seed (score, fluctuation).
-    type CellRuns<'a> = (&'a str, &'a str, &'a [(f64, f64)]);
+    type CellRuns<'a> = (RegulariserKind, TaskId, &'a [(f64, f64)]);
 
     /// Aggregates and samples of `cells` in experiment `e`, group `g`.
     fn table_data(cells: &[CellRuns<'_>]) -> (HashMap<Key, Aggregate>, HashMap<Key, Samples>) {
@@ -196,10 +199,10 @@ mod tests {
             let key = Key {
                 experiment: "e".into(),
                 group: "g".into(),
-                task: (*task).into(),
-                algorithm: "sac".into(),
-                regulariser: (*reg).into(),
-                lambda_t: LambdaT::of((*reg != "vanilla").then_some(1.0)),
+                task: *task,
+                algorithm: AlgorithmKind::Sac,
+                regulariser: *reg,
+                lambda_t: LambdaT::of((*reg != RegulariserKind::Vanilla).then_some(1.0)),
             };
             let stat = |v: &[f64]| {
                 let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -229,13 +232,13 @@ mod tests {
         let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
         let (aggs, samples) = table_data(&[
             // walker-run: Vanilla moves; CAPS holds one action on the floor (all three runs); Grad-CAPS has one seed.
-            ("vanilla", "walker_run", &[(275.4, 0.915), (372.3, 1.082), (421.4, 0.931)]),
-            ("caps", "walker_run", &[(37.8, 1e-5), (37.7, 8.7e-4), (41.2, 1.04e-3)]),
-            ("grad_caps", "walker_run", &[(300.0, 0.5)]),
+            (RegulariserKind::Vanilla, TaskId::WalkerRun, &[(275.4, 0.915), (372.3, 1.082), (421.4, 0.931)]),
+            (RegulariserKind::Caps, TaskId::WalkerRun, &[(37.8, 1e-5), (37.7, 8.7e-4), (41.2, 1.04e-3)]),
+            (RegulariserKind::GradCaps, TaskId::WalkerRun, &[(300.0, 0.5)]),
             // reacher-easy: all three move; CAPS is the smoothest, told apart.
-            ("vanilla", "reacher_easy", &[(788.0, 0.0061), (672.1, 0.0076), (870.9, 0.0056)]),
-            ("caps", "reacher_easy", &[(977.2, 0.0045), (786.8, 0.0040), (877.2, 0.0051)]),
-            ("grad_caps", "reacher_easy", &[(879.4, 0.0055), (886.0, 0.0050), (784.8, 0.0063)]),
+            (RegulariserKind::Vanilla, TaskId::ReacherEasy, &[(788.0, 0.0061), (672.1, 0.0076), (870.9, 0.0056)]),
+            (RegulariserKind::Caps, TaskId::ReacherEasy, &[(977.2, 0.0045), (786.8, 0.0040), (877.2, 0.0051)]),
+            (RegulariserKind::GradCaps, TaskId::ReacherEasy, &[(879.4, 0.0055), (886.0, 0.0050), (784.8, 0.0063)]),
         ]);
         let data = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
         let cells = |t: &Table| -> Vec<Vec<(String, bool, bool)>> {
@@ -273,17 +276,17 @@ mod tests {
         let mut aggs = HashMap::new();
         let mut samples = HashMap::new();
         for (reg, l, v) in [
-            ("caps", 0.5, [-7.0, -7.2, -7.1]),
-            ("caps", 2.0, [-9.0, -9.2, -9.1]),
-            ("grad_caps", 0.5, [-8.0, -7.0, -7.5]),
-            ("grad_caps", 2.0, [-7.5, -7.3, -7.4]),
+            (RegulariserKind::Caps, 0.5, [-7.0, -7.2, -7.1]),
+            (RegulariserKind::Caps, 2.0, [-9.0, -9.2, -9.1]),
+            (RegulariserKind::GradCaps, 0.5, [-8.0, -7.0, -7.5]),
+            (RegulariserKind::GradCaps, 2.0, [-7.5, -7.3, -7.4]),
         ] {
             let key = Key {
                 experiment: "e".into(),
                 group: "abl".into(),
-                task: "wave_cosine".into(),
-                algorithm: "sac".into(),
-                regulariser: reg.into(),
+                task: TaskId::WaveCosine,
+                algorithm: AlgorithmKind::Sac,
+                regulariser: reg,
                 lambda_t: LambdaT::of(Some(l)),
             };
             let mean = v.iter().sum::<f64>() / 3.0;

@@ -194,7 +194,7 @@ pub fn table(comparisons: &[Comparison<'_>]) -> Table {
         .iter()
         .map(|c| {
             let p = c.reference.point;
-            let label = format!("{}, {}", super::labels::task_label(p.task.name()), p.algorithm.paper_label());
+            let label = format!("{}, {}", p.task.paper_label(), p.algorithm.paper_label());
             let (ours, group, diff, standing) = if c.ours.is_empty() {
                 ("–".to_string(), "no run at this budget".to_string(), "–".to_string(), "–".to_string())
             } else {
@@ -266,7 +266,7 @@ pub fn markdown(files: &[ReferenceFile], comparisons: &[Comparison<'_>]) -> Stri
     }
     let mut md = String::new();
     for (task, sentences) in &by_task {
-        md += &format!("- **{}**: {}.\n", super::labels::task_label(task.name()), sentences.join("; "));
+        md += &format!("- **{}**: {}.\n", task.paper_label(), sentences.join("; "));
     }
     md += "\nSources:\n\n";
     for s in files.iter().flat_map(|f| &f.sources) {

@@ -2,13 +2,17 @@
 //! columns of tasks, our cells beside the paper's, and their captions.
 use std::collections::{BTreeMap, HashMap};
 
+use envs::TaskId;
+
+use crate::agents::AlgorithmKind;
 use crate::config::{Experiment, Group, Metric, TableSpec};
+use crate::regularisers::RegulariserKind;
 use crate::results::{self, RunResult};
 
 use super::aggregate::{Aggregate, Key, Samples, Stat, values_of};
 use super::paper::PaperValue;
 use super::table::{Cell, ColumnGroup, Table};
-use super::{collapse, labels, stats};
+use super::{collapse, stats};
 
 pub(super) fn format_stat(mean: f64, std: Option<f64>, scale: f64, decimals: usize) -> String {
     let d = decimals;
@@ -42,16 +46,12 @@ pub struct TableData<'a> {
 
 impl TableData<'_> {
     /// How many runs of one cell failed.
-    fn failed(&self, experiment: &str, group: &str, task: &str, alg: &str, reg: &str) -> usize {
+    fn failed(&self, experiment: &str, group: &str, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind) -> usize {
         self.failures
             .iter()
             .filter(|f| {
                 let s = &f.spec;
-                s.experiment == experiment
-                    && s.group == group
-                    && s.task.name() == task
-                    && s.algorithm.kind().name() == alg
-                    && s.regulariser.kind().name() == reg
+                s.experiment == experiment && s.group == group && s.task == task && s.algorithm.kind() == alg && s.regulariser.kind() == reg
             })
             .count()
     }
@@ -127,23 +127,23 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
     let name = &exp.file.experiment;
     let mut sections = Vec::new();
     for alg in &group.algorithms {
-        for reg in group.regularisers.iter().filter(|r| **r != crate::regularisers::RegulariserKind::Vanilla) {
+        for reg in group.regularisers.iter().filter(|r| **r != RegulariserKind::Vanilla) {
             let mine: Vec<(&Key, &Aggregate)> = data
                 .aggregates
                 .iter()
-                .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.algorithm == alg.name() && k.regulariser == reg.name())
+                .filter(|(k, _)| k.experiment == *name && k.group == spec.group && k.algorithm == *alg && k.regulariser == *reg)
                 .collect();
             let mut lambdas: Vec<f64> = mine.iter().filter_map(|(k, _)| k.lambda_t.value()).collect();
             lambdas.sort_by(f64::total_cmp);
             lambdas.dedup();
-            let cell = |task: &str, l: f64| {
+            let cell = |task: TaskId, l: f64| {
                 mine.iter().find(|(k, _)| k.task == task && k.lambda_t.value() == Some(l)).and_then(|(k, a)| data.samples.get(*k).map(|s| (*a, s)))
             };
             let columns: Vec<Vec<Cell>> = group
                 .tasks
                 .iter()
                 .map(|t| {
-                    let found: Vec<_> = lambdas.iter().map(|&l| cell(t.value.name(), l)).collect();
+                    let found: Vec<_> = lambdas.iter().map(|&l| cell(t.value, l)).collect();
                     let best = collapse::best_mean_reward(found.iter().flatten().map(|(_, s)| *s));
                     ranked_cells(&found.iter().map(|c| c.map(|(a, s)| CellData::new(a, s, spec.metric, best))).collect::<Vec<_>>(), spec)
                 })
@@ -163,11 +163,7 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
         caption: table_caption(exp, spec, data),
         label: format!("tab:{}", spec.name),
         row_header: "Method".into(),
-        groups: group
-            .tasks
-            .iter()
-            .map(|t| ColumnGroup { title: format!("{} {arrow}", labels::task_label(t.value.name())), columns: vec!["ours".into()] })
-            .collect(),
+        groups: group.tasks.iter().map(|t| ColumnGroup { title: format!("{} {arrow}", t.value.paper_label()), columns: vec!["ours".into()] }).collect(),
         sections,
     }
 }
@@ -178,15 +174,15 @@ pub(super) fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<
 }
 
 /// Every row of a table's groups: (group, algorithm, regulariser).
-pub(super) fn table_rows<'a>(groups: &[(&'a str, &'a Group)]) -> Vec<(&'a str, &'a str, &'a str)> {
-    groups.iter().flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, alg.name(), r.name())))).collect()
+pub(super) fn table_rows<'a>(groups: &[(&'a str, &'a Group)]) -> Vec<(&'a str, AlgorithmKind, RegulariserKind)> {
+    groups.iter().flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, *alg, *r)))).collect()
 }
 
 /// A table's task columns: `group`'s tasks, then each task of its
 /// `column_groups` not already there, with the groups its cells may come from
 /// (`None`: the row section's own group).
-pub(super) fn table_columns<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(envs::TaskId, Option<Vec<&'a str>>)> {
-    let mut columns: Vec<(envs::TaskId, Option<Vec<&'a str>>)> = match exp.file.groups.get(&spec.group) {
+pub(super) fn table_columns<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(TaskId, Option<Vec<&'a str>>)> {
+    let mut columns: Vec<(TaskId, Option<Vec<&'a str>>)> = match exp.file.groups.get(&spec.group) {
         Some(g) => g.tasks.iter().map(|t| (t.value, None)).collect(),
         None => Vec::new(),
     };
@@ -207,8 +203,7 @@ pub(super) fn table_columns<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec
 /// return (mean over every phase offset, so exact) and fluctuation, for the
 /// task constants of the group's runs.
 pub(super) fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, data: &TableData<'_>, paper_columns: bool) -> Vec<(String, Vec<Cell>)> {
-    let wave_tasks: Vec<envs::TaskId> =
-        group.tasks.iter().map(|t| t.value).filter(|t| matches!(t, envs::TaskId::WaveSquare | envs::TaskId::WaveCosine)).collect();
+    let wave_tasks: Vec<TaskId> = group.tasks.iter().map(|t| t.value).filter(|t| matches!(t, TaskId::WaveSquare | TaskId::WaveCosine)).collect();
     if wave_tasks.len() != group.tasks.len() || matches!(spec.metric, Metric::Smoothness) {
         return Vec::new();
     }
@@ -218,7 +213,7 @@ pub(super) fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, 
         .map(|&policy| {
             let mut cells = Vec::new();
             for task in &wave_tasks {
-                let shape = if *task == envs::TaskId::WaveSquare { envs::WaveShape::Square } else { envs::WaveShape::Cosine };
+                let shape = if *task == TaskId::WaveSquare { envs::WaveShape::Square } else { envs::WaveShape::Cosine };
                 let episodes = envs::WaveTracking::new(shape, params.clone()).reference_episodes(policy);
                 let value = match spec.metric {
                     Metric::Fluctuation => {
@@ -244,7 +239,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
     let name = &exp.file.experiment;
     let groups = table_groups(exp, spec);
     let first = groups[0].1;
-    let find = |group: &str, task: &str, alg: &str, reg: &str| {
+    let find = |group: &str, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind| {
         data.aggregates
             .iter()
             .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
@@ -258,9 +253,9 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
     let several_groups = groups.len() > 1;
     let task_columns = table_columns(exp, spec);
     // A column group's task has cells in the first row section only.
-    let find_in = |group: &str, column: &(envs::TaskId, Option<Vec<&str>>), alg: &str, reg: &str| match &column.1 {
-        None => find(group, column.0.name(), alg, reg),
-        Some(sources) if group == spec.group => sources.iter().find_map(|g| find(g, column.0.name(), alg, reg)),
+    let find_in = |group: &str, column: &(TaskId, Option<Vec<&str>>), alg: AlgorithmKind, reg: RegulariserKind| match &column.1 {
+        None => find(group, column.0, alg, reg),
+        Some(sources) if group == spec.group => sources.iter().find_map(|g| find(g, column.0, alg, reg)),
         Some(_) => None,
     };
     // The best mean reward of each column, over every row of the table (what a collapse is judged against).
@@ -277,11 +272,8 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
                 .iter()
                 .zip(&best_rewards)
                 .map(|(c, &best)| {
-                    let cells: Vec<_> = group
-                        .regularisers
-                        .iter()
-                        .map(|r| find_in(group_name, c, alg.name(), r.name()).map(|(a, s)| CellData::new(a, s, spec.metric, best)))
-                        .collect();
+                    let cells: Vec<_> =
+                        group.regularisers.iter().map(|r| find_in(group_name, c, *alg, *r).map(|(a, s)| CellData::new(a, s, spec.metric, best))).collect();
                     ranked_cells(&cells, spec)
                 })
                 .collect();
@@ -292,12 +284,12 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
                     label = format!("{group_label}: {label}");
                 }
                 let seeds: std::collections::BTreeSet<usize> =
-                    task_columns.iter().filter_map(|c| find_in(group_name, c, alg.name(), reg.name())).map(|(_, s)| s.seeds.len()).collect();
+                    task_columns.iter().filter_map(|c| find_in(group_name, c, *alg, *reg)).map(|(_, s)| s.seeds.len()).collect();
                 row_seeds.push(seeds.clone());
                 let mut cells = Vec::new();
                 for (j, column) in task_columns.iter().enumerate() {
                     let t = &column.0;
-                    cells.push(with_failures(columns[j][i].clone(), data.failed(name, group_name, t.name(), alg.name(), reg.name())));
+                    cells.push(with_failures(columns[j][i].clone(), data.failed(name, group_name, *t, *alg, *reg)));
                     if paper_columns {
                         let p = find_paper(t.name(), alg.name(), reg.name());
                         cells.push(p.map_or(Cell::plain("–"), |p| Cell::plain(format_stat(p.mean, p.std, 1.0, spec.decimals))));
@@ -337,10 +329,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
         caption: table_caption(exp, spec, data),
         label: format!("tab:{}", spec.name),
         row_header: if single_alg { "Method".into() } else { "Algorithm".into() },
-        groups: task_columns
-            .iter()
-            .map(|(t, _)| ColumnGroup { title: format!("{} {arrow}", labels::task_label(t.name())), columns: sub_columns.clone() })
-            .collect(),
+        groups: task_columns.iter().map(|(t, _)| ColumnGroup { title: format!("{} {arrow}", t.paper_label()), columns: sub_columns.clone() }).collect(),
         sections,
     }
 }
@@ -393,10 +382,9 @@ pub(super) fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData
     }
     let steps = in_words(&distinct(&|r| r.spec.steps).into_iter().map(steps_text).collect::<Vec<_>>());
     let episodes = in_words(&distinct(&|r| r.spec.eval_episodes as u64).into_iter().map(|e| e.to_string()).collect::<Vec<_>>());
-    let mut per_cell: BTreeMap<(&str, envs::TaskId, &str, &str, String), usize> = BTreeMap::new();
+    let mut per_cell: BTreeMap<Key, usize> = BTreeMap::new();
     for r in &runs {
-        let lambda = r.spec.regulariser.lambda_t().map_or(String::new(), |l| l.to_string());
-        *per_cell.entry((r.spec.group.as_str(), r.spec.task, r.spec.algorithm.kind().name(), r.spec.regulariser.kind().name(), lambda)).or_default() += 1;
+        *per_cell.entry(Key::of(&r.spec)).or_default() += 1;
     }
     let (fewest, most) = (per_cell.values().min().copied().unwrap_or(0), per_cell.values().max().copied().unwrap_or(0));
     let seeds = if fewest == most {

@@ -1,0 +1,281 @@
+//! The cost model: how many core-seconds a run takes, from its update's
+//! FLOPs at its learner's measured rate (`reports/bench/learner.json`, which
+//! `bench-suite bench learner --save` writes) and its environment steps at its
+//! task's measured step cost (`reports/bench/env.json`, from
+//! `bench-suite bench env --save`). `plan`, `run`'s ceiling and `submit`'s
+//! Slurm time limits read it; the environments know nothing of it.
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use envs::TaskId;
+
+use crate::agents::AlgorithmConfig;
+use crate::config::RunSpec;
+use crate::regularisers::RegulariserKind;
+
+/// Sustained FLOP rate of a SAC update on one core of this project's 2-core
+/// machine kind: 23 ms for the 0.60 GFLOP update of the learner benchmark
+/// (obs 24, act 6, 256×256, batch 256).
+pub const CPU_FLOPS_PER_SECOND: f64 = 26e9;
+/// Fixed cost per update that does not scale with FLOPs (op dispatch,
+/// autograd bookkeeping, allocation, optimiser loops): a few hundred ops of a
+/// few µs each. Calibrated on the full wave run (64×64 networks, where FLOPs
+/// are small): 52 s median per run of 19k updates, 2 runs in parallel.
+pub const UPDATE_OVERHEAD_SECONDS: f64 = 1.8e-3;
+
+/// How many batch-sized passes (forward, or one gradient GEMM each) one
+/// update makes through the actor and through one critic network, and the
+/// networks' output widths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UpdatePasses {
+    /// Passes through the actor.
+    pub actor: f64,
+    /// Passes through critic networks (summed over the critics).
+    pub critic: f64,
+    /// Actor output width.
+    pub actor_out: usize,
+    /// Critic output width.
+    pub critic_out: usize,
+}
+
+/// The passes of one update of `spec`'s algorithm, as the agents compute it:
+/// the target (actor forward, n critics forward), the critic step (3n:
+/// forward, input and weight gradients), the actor step (actor forward and
+/// two gradient passes; m critics forward, and their input gradients only,
+/// since the step does not train them: one critic's worth for SAC, whose
+/// minimum sends each sample's gradient through one of its two critics), and
+/// the regulariser (k extra actor batches, 3k passes).
+pub fn update_passes(spec: &RunSpec, act_dim: usize) -> UpdatePasses {
+    // (actor outputs, critic outputs, critics trained, critic passes of the
+    // actor step: forward and input gradient, actor steps per update)
+    let (actor_out, critic_out, n, m, rate) = match &spec.algorithm {
+        AlgorithmConfig::Sac(_) => (2 * act_dim, 1, 2.0, 2.0 + 1.0, 1.0),
+        AlgorithmConfig::Td3(c) => (act_dim, 1, 2.0, 2.0, 1.0 / c.policy_delay.max(1) as f64),
+        AlgorithmConfig::Ddpg(_) => (act_dim, 1, 1.0, 2.0, 1.0),
+        AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 2.0, 1.0),
+    };
+    let k = match spec.regulariser.kind() {
+        RegulariserKind::Vanilla => 0.0,
+        RegulariserKind::Caps => 2.0,
+        RegulariserKind::GradCaps => 3.0,
+    };
+    UpdatePasses { actor: 1.0 + rate * (3.0 + 3.0 * k), critic: n + 3.0 * n + rate * m, actor_out, critic_out }
+}
+
+/// The layer shapes `(inputs, outputs)` of an MLP with `spec`'s hidden widths.
+pub fn layer_shapes(spec: &RunSpec, input: usize, output: usize) -> Vec<(usize, usize)> {
+    let mut sizes = vec![input];
+    sizes.extend(spec.algorithm.hidden().iter().map(|&h| h as usize));
+    sizes.push(output);
+    sizes.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
+/// FLOPs of one gradient update of `spec`'s algorithm.
+pub fn update_flops(spec: &RunSpec, obs_dim: usize, act_dim: usize) -> f64 {
+    let p = update_passes(spec, act_dim);
+    let flops = |shapes: Vec<(usize, usize)>| shapes.iter().map(|(i, o)| 2.0 * (*i * *o) as f64).sum::<f64>();
+    let per_sample = p.actor * flops(layer_shapes(spec, obs_dim, p.actor_out)) + p.critic * flops(layer_shapes(spec, obs_dim + act_dim, p.critic_out));
+    spec.algorithm.batch_size() as f64 * per_sample
+}
+
+/// Learner rates measured by `bench-suite bench learner`
+/// (`reports/bench/learner.json`), which `plan` uses when present.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+pub struct MeasuredRates {
+    /// The GEMM rate measured with them, FLOP/s.
+    pub gemm_flops: f64,
+    /// Per algorithm name: updates per second and FLOPs per update at the benchmark's shape.
+    pub algorithms: std::collections::BTreeMap<String, MeasuredRate>,
+}
+
+/// One algorithm's measured learner rate.
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+pub struct MeasuredRate {
+    /// Updates per second.
+    pub updates_per_second: f64,
+    /// FLOPs of one of those updates.
+    pub flops_per_update: f64,
+}
+
+impl MeasuredRates {
+    /// Reads `path`, if it exists and parses.
+    pub fn load(path: &Path) -> Option<Self> {
+        serde_json::from_slice(&std::fs::read(path).ok()?).ok()
+    }
+
+    /// The sustained FLOP rate of `algorithm`'s update, net of the fixed overhead.
+    fn flop_rate(&self, algorithm: &str) -> Option<f64> {
+        let r = self.algorithms.get(algorithm)?;
+        let compute = (1.0 / r.updates_per_second - UPDATE_OVERHEAD_SECONDS).max(1e-6);
+        Some(r.flops_per_update / compute)
+    }
+}
+
+/// µs per agent step of every task on this project's 2-core machine
+/// (`bench-suite bench env`, as `reports/bench/env.json` records them): the
+/// step costs where no file gives one.
+pub fn default_step_micros(task: TaskId) -> f64 {
+    match task {
+        TaskId::WaveSquare | TaskId::WaveCosine => 0.05,
+        TaskId::CartpoleSwingup => 4.1,
+        TaskId::ReacherEasy => 1.2,
+        TaskId::BallInCupCatch => 21.6,
+        TaskId::WalkerRun => 67.3,
+        TaskId::HalfCheetah => 24.6,
+        TaskId::Humanoid => 171.5,
+        // With the default parameters: 3 stacked frames, 2 physics steps and one frame per agent step.
+        TaskId::CarRacing => 360.0,
+    }
+}
+
+/// Step costs measured by `bench-suite bench env --save` (`reports/bench/env.json`).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepCosts {
+    /// µs per agent step, by task name.
+    pub step_micros: BTreeMap<String, f64>,
+}
+
+impl StepCosts {
+    /// Reads `path`, if it exists and parses.
+    pub fn load(path: &Path) -> Option<Self> {
+        serde_json::from_slice(&std::fs::read(path).ok()?).ok()
+    }
+}
+
+/// What the cost model is fed: measured learner rates and step costs, each
+/// where its file was read.
+#[derive(Debug, Clone, Default)]
+pub struct Rates {
+    /// Learner rates (none: [`CPU_FLOPS_PER_SECOND`] for every algorithm).
+    pub learner: Option<MeasuredRates>,
+    /// Step costs (none, or a task missing: [`default_step_micros`]).
+    pub steps: Option<StepCosts>,
+}
+
+impl Rates {
+    /// Reads the learner rates at `learner` and the step costs at `steps`, each if present.
+    pub fn load(learner: &Path, steps: &Path) -> Self {
+        Self { learner: MeasuredRates::load(learner), steps: StepCosts::load(steps) }
+    }
+
+    /// µs per agent step of `task`.
+    pub fn step_micros(&self, task: TaskId) -> f64 {
+        self.steps.as_ref().and_then(|s| s.step_micros.get(task.name()).copied()).unwrap_or_else(|| default_step_micros(task))
+    }
+}
+
+/// FLOPs of pixel SAC's convolutions per sample and update (`agents::pixel_sac`):
+/// the critic's encoder forward and backward on `s` (3 passes), the target's
+/// and the policy's on `s'` (2), and every `actor_update_every` updates the
+/// policy's on `s`, the critic's features on `s` and the regulariser's 2 or 3
+/// batches; heads and linear layers are small beside them.
+pub fn pixel_update_flops(spec: &RunSpec) -> f64 {
+    let AlgorithmConfig::Sac(c) = &spec.algorithm else { return 0.0 };
+    let p = &spec.task_params.car_racing;
+    let e = &c.encoder;
+    let (mut channels, mut h, mut w) = ((3 * p.frame_stack) as f64, 96.0f64, 96.0f64);
+    let mut conv = 0.0;
+    for k in 0..e.layers.max(1) {
+        let stride = if k == 0 { 2.0 } else { 1.0 };
+        (h, w) = (((h - 3.0) / stride).floor() + 1.0, ((w - 3.0) / stride).floor() + 1.0);
+        conv += 2.0 * h * w * e.filters as f64 * channels * 9.0;
+        channels = e.filters as f64;
+    }
+    let k = match spec.regulariser.kind() {
+        RegulariserKind::Vanilla => 0.0,
+        RegulariserKind::Caps => 2.0,
+        RegulariserKind::GradCaps => 3.0,
+    };
+    let passes = 5.0 + (2.0 + k) / e.actor_update_every.max(1) as f64;
+    c.batch_size as f64 * conv * passes
+}
+
+/// The sustained rate of pixel SAC's update on one core of this project's
+/// machine: DrQ's encoder and batch (128) at 1.71 s per Vanilla update, for
+/// the 8.7e10 FLOPs [`pixel_update_flops`] counts.
+pub const PIXEL_FLOPS_PER_SECOND: f64 = 5.1e10;
+
+/// Estimated seconds one run takes on one core: its updates at the
+/// measured rate of its algorithm (scaled by FLOPs), or at
+/// [`CPU_FLOPS_PER_SECOND`] without measurements, plus its environment steps
+/// and its evaluations' ([`evaluation_steps`]) at the task's step cost; a
+/// pixel task's updates at [`PIXEL_FLOPS_PER_SECOND`].
+pub fn estimated_seconds(spec: &RunSpec, rates: &Rates) -> f64 {
+    let shape = spec.task.shape();
+    let env_seconds = (spec.steps as f64 + evaluation_steps(spec)) * rates.step_micros(spec.task) * 1e-6;
+    let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
+    if spec.task == TaskId::CarRacing {
+        return updates * (pixel_update_flops(spec) / PIXEL_FLOPS_PER_SECOND + UPDATE_OVERHEAD_SECONDS) + env_seconds;
+    }
+    let rate = rates.learner.as_ref().and_then(|r| r.flop_rate(spec.algorithm.kind().name())).unwrap_or(CPU_FLOPS_PER_SECOND);
+    updates * (update_flops(spec, shape.obs_dim, shape.act_dim) / rate + UPDATE_OVERHEAD_SECONDS) + env_seconds
+}
+
+/// Environment steps of a run's evaluations at most (episodes may end
+/// early): one evaluation every `eval_every` steps and one at the end, plus
+/// the best policy's on fresh episodes, each `eval_episodes` whole episodes.
+pub fn evaluation_steps(spec: &RunSpec) -> f64 {
+    let episode = match spec.task {
+        TaskId::WaveSquare | TaskId::WaveCosine => spec.task_params.wave.episode_length,
+        task => task.shape().episode_length,
+    };
+    let evaluations = (spec.steps / spec.eval_every.max(1)) as f64 + 2.0;
+    evaluations * spec.eval_episodes as f64 * episode as f64
+}
+
+/// The default of `--max-run-hours`: a run estimated above it is refused
+/// before anything trains (the paper's longest, 1M steps of Humanoid, is
+/// estimated well below it).
+pub const DEFAULT_MAX_RUN_HOURS: f64 = 200.0;
+
+/// Fails, naming the first such run, if a run's estimate exceeds
+/// `max_hours` core-hours: a typo in a budget (a step count, an episode
+/// length) costs an error, not a cluster's week.
+pub fn check_ceiling(planned: &[PlannedRun], max_hours: f64) -> anyhow::Result<()> {
+    if let Some(p) = planned.iter().find(|p| p.seconds > max_hours * 3600.0) {
+        anyhow::bail!(
+            "run `{}` is estimated at {:.0} core-hours, above the ceiling of {max_hours} per run: check its budget, or raise the ceiling with --max-run-hours",
+            p.spec.id,
+            p.seconds / 3600.0
+        );
+    }
+    Ok(())
+}
+
+/// A planned run and its estimated cost.
+pub struct PlannedRun {
+    /// The run.
+    pub spec: RunSpec,
+    /// Estimated core-seconds.
+    pub seconds: f64,
+}
+
+/// Plans `specs`: their estimated cost on one core each.
+pub fn plan(specs: &[RunSpec], rates: &Rates) -> Vec<PlannedRun> {
+    specs.iter().map(|s| PlannedRun { seconds: estimated_seconds(s, rates), spec: s.clone() }).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_committed_step_costs_name_every_task_and_are_read() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/bench/env.json");
+        let costs = StepCosts::load(&path).expect("reports/bench/env.json parses");
+        for task in TaskId::ALL {
+            assert!(costs.step_micros.get(task.name()).is_some_and(|us| *us > 0.0), "{task} has no step cost in {}", path.display());
+        }
+        let rates = Rates { learner: None, steps: Some(costs.clone()) };
+        assert_eq!(rates.step_micros(TaskId::WalkerRun), costs.step_micros["walker_run"]);
+    }
+
+    #[test]
+    fn a_task_without_a_measured_cost_takes_the_default() {
+        let rates = Rates { learner: None, steps: Some(StepCosts { step_micros: BTreeMap::from([("walker_run".to_string(), 1.0)]) }) };
+        assert_eq!(rates.step_micros(TaskId::WalkerRun), 1.0);
+        assert_eq!(rates.step_micros(TaskId::Humanoid), default_step_micros(TaskId::Humanoid));
+        assert_eq!(Rates::default().step_micros(TaskId::ReacherEasy), default_step_micros(TaskId::ReacherEasy));
+    }
+}

@@ -1,0 +1,138 @@
+//! Figures drawn with plotters from result files, each as PNG and SVG: this
+//! module draws a spec's figure to both files; one module per kind of figure.
+//!
+//! Text in PNGs is rasterised with `ab_glyph` from DejaVu Sans, which
+//! `make setup` unpacks into `.deps/fonts/` (no system font libraries).
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, anyhow};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::config::{FigureKind, FigureSpec};
+use crate::regularisers::RegulariserKind;
+use crate::report::references::Reference;
+use crate::results::RunResult;
+
+mod curves;
+mod forces;
+mod profiles;
+mod wave;
+
+use curves::{lambda_sweep, learning_curves};
+use forces::{actor_forces, force_series};
+use profiles::performance_profiles;
+use wave::{lambda_ablation, tracking};
+
+/// The font file: `$GRADCAPS_FONT` at run time, else the path baked in at build time.
+pub fn font_path() -> Option<PathBuf> {
+    std::env::var_os("GRADCAPS_FONT").map(PathBuf::from).or_else(|| option_env!("GRADCAPS_FONT").map(PathBuf::from))
+}
+
+/// Registers the figure font once per process.
+pub fn register_font() -> anyhow::Result<()> {
+    static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    DONE.get_or_init(|| {
+        let path = font_path().ok_or("no font path: set GRADCAPS_FONT or run `make setup`")?;
+        let bytes = std::fs::read(&path).map_err(|e| format!("reading font {}: {e} (run `make setup`)", path.display()))?;
+        let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| format!("{} is not a usable font", path.display()))
+    })
+    .clone()
+    .map_err(|e| anyhow!(e))
+}
+
+pub(super) fn colour(reg: RegulariserKind) -> RGBColor {
+    match reg {
+        RegulariserKind::Vanilla => RGBColor(31, 119, 180),
+        RegulariserKind::Caps => RGBColor(214, 39, 40),
+        RegulariserKind::GradCaps => RGBColor(44, 160, 44),
+    }
+}
+
+pub(super) type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// A tick label for an axis spanning `range`: as many decimals as ten ticks
+/// over it need to differ, and never `-0`.
+pub(super) fn tick(v: f64, range: f64) -> String {
+    let decimals = if range > 0.0 && range.is_finite() { (-(range / 10.0).log10()).ceil().max(0.0) as usize } else { 1 };
+    let text = format!("{v:.decimals$}");
+    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { text.trim_start_matches('-').to_string() } else { text }
+}
+
+/// `x` environment steps as a tick label (`100k` from 10,000 steps up).
+pub(super) fn steps_tick(x: f64, xmax: f64) -> String {
+    if xmax >= 10_000.0 { format!("{:.0}k", x / 1000.0) } else { format!("{x:.0}") }
+}
+
+/// Draws `spec` from `runs` (the runs of its group), learning curves with the
+/// `published` points of their tasks and algorithms; returns the files written.
+pub fn draw(spec: &FigureSpec, runs: &[&RunResult], published: &[Reference<'_>], dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let png = dir.join(format!("{}.png", spec.name));
+    let svg = dir.join(format!("{}.svg", spec.name));
+    let (w, h) = size(spec, runs);
+    {
+        let root = BitMapBackend::new(&png, (w, h)).into_drawing_area();
+        render(spec, runs, published, &root).map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
+        root.present().map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+    }
+    {
+        let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
+        render(spec, runs, published, &root).map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
+        root.present().map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
+    }
+    std::fs::metadata(&png).with_context(|| format!("{} was not written", png.display()))?;
+    Ok(vec![png, svg])
+}
+
+pub(super) fn tasks_of(runs: &[&RunResult]) -> Vec<envs::TaskId> {
+    let mut t: Vec<_> = runs.iter().map(|r| r.spec.task).collect();
+    t.sort();
+    t.dedup();
+    t
+}
+
+pub(super) fn regs_of(runs: &[&RunResult]) -> Vec<RegulariserKind> {
+    let mut v: Vec<_> = runs.iter().map(|r| r.spec.regulariser.kind()).collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
+fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
+    let (t, r) = (tasks_of(runs).len() as u32, regs_of(runs).len() as u32);
+    match spec.kind {
+        FigureKind::Tracking => (560 * t.max(1), 220 * r.max(1)),
+        FigureKind::LambdaAblation => (600 * r.max(1), 480 * t.max(1)),
+        FigureKind::LambdaSweep => (560 * t.max(1), 2 * 340),
+        // Tasks two to a row of blocks, each block the whole curve above its last half.
+        FigureKind::LearningCurves => (600 * t.clamp(1, 2), 2 * 320 * t.div_ceil(2).max(1)),
+        FigureKind::PerformanceProfile => (520 * algorithms_of(runs).len().max(1) as u32, 420),
+        FigureKind::ActorForces => {
+            let n = force_series(runs).len() as u32;
+            (480 * n.clamp(1, 4), 360 * n.div_ceil(4).max(1))
+        }
+    }
+}
+
+fn render<DB: DrawingBackend>(spec: &FigureSpec, runs: &[&RunResult], published: &[Reference<'_>], root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    match spec.kind {
+        FigureKind::Tracking => tracking(runs, root),
+        FigureKind::LambdaAblation => lambda_ablation(runs, root),
+        FigureKind::LambdaSweep => lambda_sweep(runs, root),
+        FigureKind::LearningCurves => learning_curves(runs, published, root),
+        FigureKind::PerformanceProfile => performance_profiles(runs, spec.normaliser, root),
+        FigureKind::ActorForces => actor_forces(runs, root),
+    }
+}
+
+pub(super) fn algorithms_of(runs: &[&RunResult]) -> Vec<crate::agents::AlgorithmKind> {
+    let mut v: Vec<_> = runs.iter().map(|r| r.spec.algorithm.kind()).collect();
+    v.sort();
+    v.dedup();
+    v
+}
