@@ -21,7 +21,7 @@ EXPERIMENTS := $(sort $(wildcard experiments/*.yaml))
 PROFILE_FLAG := $(if $(PROFILE),--profile $(PROFILE),)
 SMOKE_DIR := $(TARGET_DIR)/make-test-smoke
 
-.PHONY: setup build test unit-tests smoke fmt-check clippy reproduce report bench bench-setup parity parity-setup parity-if-present slurm-roundtrip rliable-check report-pdf tex-setup
+.PHONY: setup build test unit-tests smoke fmt-check clippy reproduce report bench bench-setup parity parity-setup parity-if-present slurm-roundtrip rliable-check rliable-setup report-pdf tex-setup
 PARITY_PY := .venv-parity/bin/python
 PARITY_PINS := dm-control==1.0.50 mujoco==3.17.0 gymnasium[mujoco,box2d]==1.4.0
 
@@ -76,6 +76,10 @@ parity-if-present: build
 # Our rliable statistics against rliable 1.2.0 itself (makes .venv-rliable/ from PyPI, ≈ 0.5 GB).
 rliable-check: build
 	python3 scripts/rliable_check.py --bin $(BIN)
+
+# .venv-rliable/ alone (CI makes it beside the build).
+rliable-setup:
+	python3 scripts/rliable_check.py --setup-only
 
 # Installs Debian's slurm-wlm and munge if missing (root or sudo), so CI calls it, not `make test`.
 slurm-roundtrip: build

@@ -112,7 +112,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", default="target/release/bench-suite")
     ap.add_argument("--reference", help=argparse.SUPPRESS)  # internal: run rliable on this input
+    ap.add_argument("--setup-only", action="store_true", help="make .venv-rliable/ and stop")
     args = ap.parse_args()
+    if args.setup_only:
+        ensure_venv()
+        return 0
     if args.reference:
         print(json.dumps(reference(json.load(open(args.reference)))))
         return 0

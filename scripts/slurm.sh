@@ -2,6 +2,7 @@
 # A single-node Slurm on this machine, for CI's round trip (scripts/slurm-roundtrip.sh):
 # Debian's slurm-wlm and munge, one node with this machine's cores and memory, one
 # partition. Everything it writes but the packages lives under $SLURM_STATE.
+#   scripts/slurm.sh install  Debian's packages, if missing (CI runs it beside the build)
 #   scripts/slurm.sh up     install if missing, write slurm.conf, start munged, slurmctld, slurmd
 #   scripts/slurm.sh down   cancel every job, shut Slurm down, stop munged
 # Clients need SLURM_CONF=$SLURM_STATE/slurm.conf (`up` prints it).
@@ -112,7 +113,8 @@ down() {
 }
 
 case "${1:-}" in
+  install) install ;;
   up) up ;;
   down) down ;;
-  *) echo "usage: $0 up|down" >&2; exit 2 ;;
+  *) echo "usage: $0 install|up|down" >&2; exit 2 ;;
 esac
