@@ -32,10 +32,7 @@ fn run_bench(what: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Env { steps, repeats, python, script, save } => {
             let report = bench::env::env(steps, repeats, &python, &script)?;
             out!("{report}");
-            if let Some(path) = save {
-                bench_suite::results::write_atomic(&path, &serde_json::to_vec_pretty(&report.step_costs())?)?;
-                outln!("step costs saved to {} (`bench-suite plan` uses them)", path.display());
-            }
+            save_for_plan(save.as_deref(), &report.step_costs(), "step costs")?;
         }
         BenchCommand::Train { steps, learning_starts, repeats, python, script } => {
             out!("{}", bench::train::train(steps, learning_starts, repeats, &python, &script)?)
@@ -51,13 +48,19 @@ fn run_bench(what: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Learner { updates, repeats, python, script, save } => {
             let report = bench::learner::learner(updates, repeats, &python, &script)?;
             out!("{report}");
-            if let Some(path) = save {
-                bench_suite::results::write_atomic(&path, &serde_json::to_vec_pretty(&report.measured_rates())?)?;
-                outln!("rates saved to {} (`bench-suite plan` uses them)", path.display());
-            }
+            save_for_plan(save.as_deref(), &report.measured_rates(), "rates")?;
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Writes a benchmark's measurements for the cost model to `path`, if given.
+fn save_for_plan(path: Option<&std::path::Path>, measured: &impl serde::Serialize, what: &str) -> anyhow::Result<()> {
+    if let Some(path) = path {
+        bench_suite::results::write_atomic(path, &serde_json::to_vec_pretty(measured)?)?;
+        outln!("{what} saved to {} (`bench-suite plan` uses them)", path.display());
+    }
+    Ok(())
 }
 
 /// The profiles whose results are kept in the repository (`reports/results/<profile>/`);
