@@ -43,6 +43,28 @@ fn same_yaml_and_seed_give_identical_result_files() {
 }
 
 #[test]
+fn a_reused_result_is_the_file_a_fresh_run_of_its_group_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "experiment: reuse\ndefaults: {steps: 400, learning_starts: 200, eval_every: 300, eval_episodes: 2, sac: {hidden: [16, 16], batch_size: 32}}\ngroups:\n";
+    let group =
+        |name: &str, extra: &str| format!("  {name}: {{tasks: [wave_cosine], algorithms: [sac], regularisers: [vanilla, grad_caps], seeds: [0]{extra}}}\n");
+    std::fs::write(dir.path().join("a.yaml"), format!("{head}{}", group("first", ""))).unwrap();
+    // `second` is `first` under another name; `third` evaluates on one more episode.
+    std::fs::write(dir.path().join("b.yaml"), format!("{head}{}{}", group("second", ""), group("third", ", settings: {eval_episodes: 3}"))).unwrap();
+    run_ok(&["run", "a.yaml", "--results", "src", "--quiet"], dir.path());
+    let out = run_ok(&["run", "b.yaml", "--results", "reused", "--reuse-from", "src", "--quiet"], dir.path());
+    assert!(out.contains("2 runs reused from src") && out.contains("2 runs completed, 2 already complete"), "{out}");
+    run_ok(&["run", "b.yaml", "--results", "fresh", "--quiet"], dir.path());
+    let (reused, fresh) = (result_files(&dir.path().join("reused/reuse")), result_files(&dir.path().join("fresh/reuse")));
+    assert_eq!(reused.len(), 4);
+    assert_eq!(reused.keys().collect::<Vec<_>>(), fresh.keys().collect::<Vec<_>>());
+    for (name, bytes) in &reused {
+        assert!(bytes == &fresh[name], "{name}: the reused file differs from a fresh run's");
+    }
+    assert!(dir.path().join("reused/reuse/second-wave_cosine-sac-grad_caps-s0.timing.json").exists());
+}
+
+#[test]
 fn an_interrupted_sweep_resumes_and_a_changed_spec_reruns() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();

@@ -89,6 +89,10 @@ pub struct RunArgs {
     /// Run only the run with this id (repeatable); what each Slurm array task does.
     #[arg(long, value_name = "RUN_ID")]
     pub only: Vec<String>,
+    /// Before training, take a run's result from this results folder where it holds the same
+    /// computation under another group (a spec equal but for group and id), with this run's group and id.
+    #[arg(long, value_name = "DIR")]
+    pub reuse_from: Option<PathBuf>,
     #[command(flatten)]
     pub cost: CostArgs,
 }

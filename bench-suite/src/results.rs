@@ -418,6 +418,39 @@ pub fn is_complete(results: &Path, spec: &RunSpec) -> bool {
     path.exists() && load(&path).is_ok_and(|r| r.format == RESULT_FORMAT && &r.spec == spec)
 }
 
+/// Whether `a` and `b` are one computation: equal specs but for the group and
+/// the id, which nothing a run draws or computes depends on (its random
+/// streams and evaluation seeds come from its seed alone: `nn::run_rng`,
+/// `runner::eval_seed`).
+pub fn same_computation(a: &RunSpec, b: &RunSpec) -> bool {
+    let bare = |s: &RunSpec| RunSpec { group: String::new(), id: String::new(), ..s.clone() };
+    bare(a) == bare(b)
+}
+
+/// Takes into `results` a result for each of `specs` that has none, where
+/// `source` holds one of the same computation ([`same_computation`]) under
+/// another group: a copy with this run's group and id, its timing copied
+/// beside it (timing first, as [`save`] writes them). Returns the ids taken.
+pub fn reuse(results: &Path, source: &Path, specs: &[RunSpec]) -> anyhow::Result<Vec<String>> {
+    let mut by_experiment: BTreeMap<&str, Vec<(PathBuf, RunResult)>> = BTreeMap::new();
+    let mut taken = Vec::new();
+    for spec in specs.iter().filter(|s| !is_complete(results, s)) {
+        let folder = source.join(&spec.experiment);
+        if !by_experiment.contains_key(spec.experiment.as_str()) {
+            let found = if folder.is_dir() { load_all_located(&folder)? } else { Vec::new() };
+            by_experiment.insert(&spec.experiment, found);
+        }
+        let candidates = &by_experiment[spec.experiment.as_str()];
+        let Some((path, found)) = candidates.iter().find(|(_, r)| r.format == RESULT_FORMAT && same_computation(&r.spec, spec)) else { continue };
+        let timing_path = path.with_extension("timing.json");
+        let timing: RunTiming = serde_json::from_slice(&std::fs::read(&timing_path).with_context(|| format!("reading {}", timing_path.display()))?)
+            .with_context(|| format!("parsing {}", timing_path.display()))?;
+        save(results, &RunResult { spec: spec.clone(), ..found.clone() }, &timing)?;
+        taken.push(spec.id.clone());
+    }
+    Ok(taken)
+}
+
 /// Every result file below `dir` (sorted by path), skipping timing files,
 /// failure records and hidden entries.
 pub fn load_all(dir: &Path) -> anyhow::Result<Vec<RunResult>> {

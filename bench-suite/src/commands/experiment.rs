@@ -50,7 +50,7 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
 
 /// Trains every run without a complete result.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let RunArgs { file, profile, jobs, results, quiet, only, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
+    let RunArgs { file, profile, jobs, results, quiet, only, reuse_from, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let mut runs = exp.expand(profile.as_deref())?;
     if !only.is_empty() {
@@ -62,6 +62,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     cost::check_ceiling(&cost::plan(&runs, &cost::Rates::load(&rates, &step_costs)), max_run_hours)?;
     let dir = results_dir(&profile, results);
     bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
+    if let Some(source) = &reuse_from {
+        let taken = bench_suite::results::reuse(&dir, source, &runs)?;
+        outln!("{}: {} runs reused from {} (the same computation under another group)", file.display(), taken.len(), source.display());
+    }
     let start = std::time::Instant::now();
     let summary = harness::run_sweep(&runs, &dir, jobs, !quiet)?;
     outln!(
