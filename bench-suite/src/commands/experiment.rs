@@ -89,7 +89,8 @@ pub fn submit(args: SubmitArgs) -> anyhow::Result<ExitCode> {
     let SubmitArgs { file, profile, results, partition, max_parallel, time_factor, dry_run, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let runs = exp.expand(profile.as_deref())?;
-    cost::check_ceiling(&cost::plan(&runs, &cost::Rates::load(&rates, &step_costs)), max_run_hours)?;
+    let measured = cost::Rates::load(&rates, &step_costs);
+    cost::check_ceiling(&cost::plan(&runs, &measured), max_run_hours)?;
     let dir = results_dir(&profile, results);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
@@ -102,7 +103,7 @@ pub fn submit(args: SubmitArgs) -> anyhow::Result<ExitCode> {
         workdir: absolute(std::path::Path::new("."))?,
     };
     let opts = slurm::SubmitOptions { partition, max_parallel, time_factor };
-    let submitted = slurm::submit(&runs, &how, &cost::Rates::load(&rates, &step_costs), &opts, dry_run)?;
+    let submitted = slurm::submit(&runs, &how, &measured, &opts, dry_run)?;
     if submitted.is_empty() {
         outln!("{}: all {} runs are complete in {}; nothing to submit", file.display(), runs.len(), dir.display());
     }
