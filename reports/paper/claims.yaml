@@ -8,7 +8,9 @@
 # row), less_sensitive_to_lambda (the spread of means over λ_T), and
 # lower_lambda_better / lower_lambda_worse (the smallest λ_T against the
 # largest). `quantifier: most` for the paper's "generally" (more than half
-# of the cells), else every cell. Words in [brackets] are ours: what the
+# of the cells), else every cell. `regularised_group` checks a claim under
+# another form of the loss: CAPS's and Grad-CAPS's cells from that group,
+# Vanilla's from the table's. Words in [brackets] are ours: what the
 # sentence is checked as.
 claims:
   # §IV-B Trajectory tracking (Table II, Fig. "λ_T ablation").
@@ -142,6 +144,41 @@ claims:
     table: dmc_short_reward
     kind: best
     regulariser: grad_caps
+  - section: "§IV-C (short profile)"
+    sentence: "… and smoothness values across different algorithms and tasks [SAC rows at 100k steps]."
+    table: dmc_short_fluctuation
+    kind: best
+    quantifier: most
+    regulariser: grad_caps
+  - section: "§IV-C (short profile)"
+    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, SAC rows at 100k steps]."
+    table: dmc_short_fluctuation
+    kind: comparable
+    regulariser: grad_caps
+    than: caps
+  # The same claims under the squared forms (CAPS's code's `½‖Δ‖²`, the paper's
+  # Grad-CAPS form squared; the loss-form experiment): CAPS's and Grad-CAPS's
+  # cells from the squared group, Vanilla's from the table's.
+  - section: "§IV-C (short profile, squared forms)"
+    sentence: "Grad-CAPS generally outperforms Vanilla and CAPS in average reward [SAC at 100k steps, squared forms]."
+    table: dmc_short_reward
+    regularised_group: forms_squared
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-C (short profile, squared forms)"
+    sentence: "… and smoothness values across different algorithms and tasks [SAC at 100k steps, squared forms]."
+    table: dmc_short_fluctuation
+    regularised_group: forms_squared
+    kind: best
+    quantifier: most
+    regulariser: grad_caps
+  - section: "§IV-C (short profile, squared forms)"
+    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, SAC at 100k steps, squared forms]."
+    table: dmc_short_fluctuation
+    regularised_group: forms_squared
+    kind: comparable
+    regulariser: grad_caps
+    than: caps
   # The wave claims once more at five times the budget (the long profile).
   - section: "§IV-B (long profile)"
     sentence: "Grad-CAPS clearly outperforms the other two in terms of average rewards [at 100k steps]."
@@ -162,6 +199,38 @@ claims:
     sentence: "In the cosine wave … zigzagging trajectory [Vanilla fluctuates more than Grad-CAPS, at 100k steps]."
     table: wave_100k_fluctuation
     tasks: [wave_cosine]
+    kind: better
+    regulariser: grad_caps
+    than: vanilla
+  - section: "§IV-B (long profile)"
+    sentence: "Grad-CAPS performs well by following the reference path while maintaining a reasonably smooth trajectory [fluctuation below Vanilla's, at 100k steps]."
+    table: wave_100k_fluctuation
+    kind: better
+    regulariser: grad_caps
+    than: vanilla
+  # The wave claims at 100k steps under the squared forms (the loss-form experiment).
+  - section: "§IV-B (long profile, squared forms)"
+    sentence: "Grad-CAPS clearly outperforms the other two in terms of average rewards [at 100k steps, squared forms]."
+    table: wave_100k_reward
+    regularised_group: forms_squared_100k
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-B (long profile, squared forms)"
+    sentence: "… CAPS … loss in policy expressiveness in both tests [lowest reward, at 100k steps, squared forms] …"
+    table: wave_100k_reward
+    regularised_group: forms_squared_100k
+    kind: worst
+    regulariser: caps
+  - section: "§IV-B (long profile, squared forms)"
+    sentence: "… though the agent has the least action fluctuation [at 100k steps, squared forms]."
+    table: wave_100k_fluctuation
+    regularised_group: forms_squared_100k
+    kind: best
+    regulariser: caps
+  - section: "§IV-B (long profile, squared forms)"
+    sentence: "Grad-CAPS performs well … reasonably smooth trajectory [fluctuation below Vanilla's, at 100k steps, squared forms]."
+    table: wave_100k_fluctuation
+    regularised_group: forms_squared_100k
     kind: better
     regulariser: grad_caps
     than: vanilla

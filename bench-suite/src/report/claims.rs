@@ -87,6 +87,12 @@ pub struct Claim {
     /// The regulariser it is compared with (`better`, `less_sensitive_to_lambda`).
     #[serde(default)]
     pub than: Option<String>,
+    /// Check the claim under another form of the smoothness loss: the
+    /// regularised cells (CAPS's, Grad-CAPS's) come from this group of the
+    /// table's experiment, Vanilla's from the table's own group (default:
+    /// every cell from the table's groups).
+    #[serde(default)]
+    pub regularised_group: Option<String>,
 }
 
 /// `reports/paper/claims.yaml`.
@@ -241,16 +247,27 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let metric = spec.metric;
     // A task of a column group (the Gym table's Car Racing) has its runs there.
     let in_table = |group: &str| group == spec.group || spec.column_groups.iter().any(|g| g == group);
+    // Under another form of the loss, the regularised cells come from that form's group.
+    let form = claim.regularised_group.as_deref();
+    let in_cell_group = |group: &str, reg: &str| match form {
+        Some(g) if reg != "vanilla" => group == g,
+        _ => in_table(group),
+    };
     // On a smoothness metric a cell with a collapsed run is left out (and named in the evidence).
     let smoothness = matches!(metric, Metric::Fluctuation | Metric::Smoothness);
     let best_reward = |task: &str| {
-        collapse::best_mean_reward(samples.iter().filter(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task.name() == task).map(|(_, s)| s))
+        collapse::best_mean_reward(
+            samples
+                .iter()
+                .filter(|(k, _)| k.experiment == *name && in_cell_group(&k.group, k.regulariser.name()) && k.task.name() == task)
+                .map(|(_, s)| s),
+        )
     };
     let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
     let cell = |task: &str, alg: &str, reg: &str| -> Option<Vec<f64>> {
         let s = samples
             .iter()
-            .find(|(k, _)| k.experiment == *name && in_table(&k.group) && k.task.name() == task && k.algorithm.name() == alg && k.regulariser.name() == reg)
+            .find(|(k, _)| k.experiment == *name && in_cell_group(&k.group, reg) && k.task.name() == task && k.algorithm.name() == alg && k.regulariser.name() == reg)
             .map(|(_, s)| s)?;
         if smoothness && collapse::collapsed_runs(s, best_reward(task)) > 0 {
             let text = format!("{}{} {}", alg_prefix(alg), labels::task_label(task), labels::short_label(reg));
@@ -445,10 +462,14 @@ fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
 }
 
 /// The audit: each claim checked against the paper's printed means and against our runs.
-pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> TextTable {
+/// A claim whose `regularised_group` its table's experiment lacks is an error.
+pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> anyhow::Result<TextTable> {
     let mut rows = Vec::new();
     for c in claims {
         let Some((exp, spec)) = specs.iter().find(|(_, s)| s.name == c.table) else { continue };
+        if let Some(g) = c.regularised_group.as_deref().filter(|g| !exp.file.groups.contains_key(*g)) {
+            anyhow::bail!("the claim \"{}\" ({}): regularised_group `{g}` is not a group of experiment `{}`", c.sentence, c.section, exp.file.experiment);
+        }
         let tasks: Vec<String> = if c.tasks.is_empty() {
             // The table's columns: its group's tasks, then its column groups' (the Gym table's Car Racing).
             let mut tasks: Vec<String> = Vec::new();
@@ -468,7 +489,7 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
         let paper_text = if p.evidence.is_empty() { p.outcome.to_owned() } else { format!("{} ({})", p.outcome, p.evidence) };
         rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), o.evidence]);
     }
-    TextTable {
+    Ok(TextTable {
         title: "Claims audit".into(),
         intro: format!(
             "Each of the paper's claims, checked against the numbers it prints (means) and against ours \
@@ -479,7 +500,7 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
         widths_cm: vec![1.6, 6.0, 6.2, 1.9, 7.4],
         bold_column: Some(3),
         rows,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -630,6 +651,36 @@ mod tests {
         let v = check_ours(&better, &exp, spec, &tasks, &s);
         assert_eq!((v.outcome, v.evidence.as_str()), ("holds", "Square Wave: CAPS at λ_T 0.1 5.10 vs at 1 1.10"), "{v:?}");
         assert_eq!(check_ours(&worse, &exp, spec, &tasks, &s).outcome, "does not hold");
+    }
+
+    #[test]
+    fn a_claim_under_another_form_takes_the_regularised_cells_from_its_group_and_vanilla_from_the_table() {
+        let exp = experiment(false);
+        let spec = &exp.file.tables[0];
+        let tasks = vec!["wave_square".to_owned()];
+        let in_group = |group: &str, cells: &[(&str, &[f64])]| -> Vec<(Key, Samples)> {
+            cells
+                .iter()
+                .map(|(r, v)| {
+                    let k = Key { group: group.into(), ..key(r, "wave_square", if *r == "vanilla" { None } else { Some(1.0) }) };
+                    (k, Samples { seeds: (0..v.len() as u64).collect(), score: v.to_vec(), ..Default::default() })
+                })
+                .collect()
+        };
+        // The table's group: Grad-CAPS best. The squared group: CAPS best, and a Vanilla there that is ignored.
+        let s: HashMap<Key, Samples> = in_group("g", &[("grad_caps", &[5.0, 5.1, 5.2]), ("caps", &[1.0, 1.1, 1.2]), ("vanilla", &[2.0, 2.1, 2.2])])
+            .into_iter()
+            .chain(in_group("sq", &[("grad_caps", &[3.0, 3.1, 3.2]), ("caps", &[4.0, 4.1, 4.2]), ("vanilla", &[9.0, 9.1, 9.2])]))
+            .collect();
+        let norm = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps}");
+        let squared = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps, regularised_group: sq}");
+        assert_eq!(check_ours(&norm, &exp, spec, &tasks, &s).outcome, "holds");
+        let v = check_ours(&squared, &exp, spec, &tasks, &s);
+        assert_eq!((v.outcome, v.evidence.as_str()), ("does not hold", "0 of 1 cells hold; fail: Square Wave: Grad-CAPS 3.10 vs Vanilla 2.10, CAPS 4.10"), "{v:?}");
+        // A group the experiment lacks is an error, not an empty row.
+        let unknown = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps, regularised_group: nowhere}");
+        let e = audit(&[unknown], &[(&exp, spec)], &[], &s).unwrap_err().to_string();
+        assert!(e.contains("regularised_group `nowhere` is not a group of experiment `e`"), "{e}");
     }
 
     #[test]
