@@ -257,17 +257,16 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let smoothness = matches!(metric, Metric::Fluctuation | Metric::Smoothness);
     let best_reward = |task: &str| {
         collapse::best_mean_reward(
-            samples
-                .iter()
-                .filter(|(k, _)| k.experiment == *name && in_cell_group(&k.group, k.regulariser.name()) && k.task.name() == task)
-                .map(|(_, s)| s),
+            samples.iter().filter(|(k, _)| k.experiment == *name && in_cell_group(&k.group, k.regulariser.name()) && k.task.name() == task).map(|(_, s)| s),
         )
     };
     let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
     let cell = |task: &str, alg: &str, reg: &str| -> Option<Vec<f64>> {
         let s = samples
             .iter()
-            .find(|(k, _)| k.experiment == *name && in_cell_group(&k.group, reg) && k.task.name() == task && k.algorithm.name() == alg && k.regulariser.name() == reg)
+            .find(|(k, _)| {
+                k.experiment == *name && in_cell_group(&k.group, reg) && k.task.name() == task && k.algorithm.name() == alg && k.regulariser.name() == reg
+            })
             .map(|(_, s)| s)?;
         if smoothness && collapse::collapsed_runs(s, best_reward(task)) > 0 {
             let text = format!("{}{} {}", alg_prefix(alg), labels::task_label(task), labels::short_label(reg));
@@ -676,7 +675,11 @@ mod tests {
         let squared = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps, regularised_group: sq}");
         assert_eq!(check_ours(&norm, &exp, spec, &tasks, &s).outcome, "holds");
         let v = check_ours(&squared, &exp, spec, &tasks, &s);
-        assert_eq!((v.outcome, v.evidence.as_str()), ("does not hold", "0 of 1 cells hold; fail: Square Wave: Grad-CAPS 3.10 vs Vanilla 2.10, CAPS 4.10"), "{v:?}");
+        assert_eq!(
+            (v.outcome, v.evidence.as_str()),
+            ("does not hold", "0 of 1 cells hold; fail: Square Wave: Grad-CAPS 3.10 vs Vanilla 2.10, CAPS 4.10"),
+            "{v:?}"
+        );
         // A group the experiment lacks is an error, not an empty row.
         let unknown = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps, regularised_group: nowhere}");
         let e = audit(&[unknown], &[(&exp, spec)], &[], &s).unwrap_err().to_string();
