@@ -159,7 +159,7 @@ tables:
     scale: 100.0
     decimals: 2
   - name: dmc_short_reward
-    caption: "The average reward on DMControl at 100k steps (the short profile; higher is better), the paper's Table III beside ours at the paper's own, larger budget"
+    caption: "The average reward on DMControl at 100k steps (the short profile; higher is better), the paper's Table III beside ours"
     paper_table: dmc_reward
     group: short_sac
     more_groups: [short_baselines]
@@ -182,7 +182,7 @@ tables:
     higher_is_better: true
     decimals: 1
   - name: dmc_short_fluctuation
-    caption: "Action fluctuation on DMControl at 100k steps, in units of 10⁻² (the short profile; lower is smoother), the paper's Table IV beside ours at the paper's own, larger budget"
+    caption: "Action fluctuation on DMControl at 100k steps, in units of 10⁻² (the short profile; lower is smoother), the paper's Table IV beside ours"
     paper_table: dmc_fluctuation
     group: short_sac
     more_groups: [short_baselines]
@@ -213,6 +213,11 @@ tables:
 # task whose best evaluation, ÷ 1000, is above τ; one panel per algorithm.
 figures:
   - {name: dmc_profiles, kind: performance_profile, group: main, normaliser: 0.001}
+  # Each algorithm's evaluation return against training steps per task, mean and 95 % band over seeds.
+  - {name: dmc_learning_curves_sac, kind: learning_curves, group: main, algorithms: [sac]}
+  - {name: dmc_learning_curves_td3, kind: learning_curves, group: main, algorithms: [td3]}
+  - {name: dmc_learning_curves_ddpg, kind: learning_curves, group: main, algorithms: [ddpg]}
+  - {name: dmc_learning_curves_d4pg, kind: learning_curves, group: main, algorithms: [d4pg]}
   - {name: dmc_short_profiles, kind: performance_profile, group: short_sac, normaliser: 0.001}
   # SAC's evaluation return against training steps per task, mean and 95 % band over seeds.
   - {name: dmc_short_learning_curves, kind: learning_curves, group: short_sac}

@@ -127,7 +127,7 @@ tables:
     scale: 100.0
     decimals: 2
   - name: gym_short_reward
-    caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better), the paper's Table V beside ours at the paper's own, larger budget"
+    caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better), the paper's Table V beside ours"
     paper_table: gym_reward
     group: short_half_cheetah
     metric: score
@@ -146,7 +146,7 @@ tables:
     higher_is_better: true
     decimals: 0
   - name: gym_short_fluctuation
-    caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10⁻² (the short profile; lower is smoother), the paper's Table V beside ours at the paper's own, larger budget"
+    caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10⁻² (the short profile; lower is smoother), the paper's Table V beside ours"
     paper_table: gym_fluctuation
     group: short_half_cheetah
     metric: fluctuation

@@ -265,6 +265,19 @@ impl Experiment {
                 ));
             }
         }
+        for f in &self.file.figures {
+            let groups = || std::iter::once(&f.group).chain(&f.more_groups).filter_map(|g| self.file.groups.get(g));
+            if let Some(alg) = f.algorithms.iter().flatten().find(|a| !groups().any(|g| g.algorithms.contains(a))) {
+                return Err(self.invalid_at_reference(
+                    text,
+                    "figures",
+                    &f.name,
+                    alg.name(),
+                    format!("figures.{}.algorithms", f.name),
+                    format!("`{}` is not an algorithm of the figure's groups, so it would draw nothing", alg.name()),
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -284,6 +297,21 @@ mod tests {
     }
 
     const GROUP: &str = "groups:\n  g:\n    tasks: [wave_cosine]\n    algorithms: [sac]\n    regularisers: [caps]\n    seeds: [0]\n";
+
+    #[test]
+    fn a_figure_of_an_algorithm_its_groups_lack_is_located_at_the_name() {
+        let text = format!("experiment: x\n{GROUP}figures:\n  - {{name: f, kind: learning_curves, group: g, algorithms: [td3]}}\n");
+        let err = Experiment::parse(Path::new("x.yaml"), &text).unwrap_err();
+        match err {
+            ConfigError::Invalid { line, column, path, message, .. } => {
+                assert_eq!((line, column, path.as_str()), (9, 61, "figures.f.algorithms"), "{message}");
+                assert!(message.contains("`td3` is not an algorithm of the figure's groups"), "{message}");
+            }
+            other => panic!("{other}"),
+        }
+        let fine = format!("experiment: x\n{GROUP}figures:\n  - {{name: f, kind: learning_curves, group: g, algorithms: [sac]}}\n");
+        assert!(Experiment::parse(Path::new("x.yaml"), &fine).is_ok());
+    }
 
     #[test]
     fn a_value_a_profile_supplies_is_located_at_the_profiles_line() {

@@ -24,10 +24,13 @@ impl Experiment {
         let named = (start..lines.len()).find(|&i| lines[i].contains(&format!("name: {name}")));
         let found = named.and_then(|n| {
             (n..lines.len()).find_map(|i| {
-                let at = lines[i]
-                    .find(&format!(" {group}"))
-                    .filter(|&c| lines[i][..c].trim_end().ends_with(':') || lines[i][..c].trim_end().ends_with(['[', ',']))?;
-                Some((i as u64 + 1, at as u64 + 2))
+                // The name as a whole value: after `:`, `[` or `,`, and not the start of a longer name.
+                let line = lines[i];
+                let at = line.match_indices(group).map(|(c, _)| c).find(|&c| {
+                    let whole = !line[c + group.len()..].starts_with(|ch: char| ch.is_alphanumeric() || ch == '_');
+                    whole && line[..c].trim_end().ends_with([':', '[', ','])
+                })?;
+                Some((i as u64 + 1, at as u64 + 1))
             })
         });
         let (line, column) = found.unwrap_or((0, 0));

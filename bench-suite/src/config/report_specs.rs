@@ -3,6 +3,8 @@ use serde::{Deserialize, Serialize};
 
 use envs::TaskId;
 
+use crate::agents::AlgorithmKind;
+
 /// The kinds of figure the report can draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -44,6 +46,10 @@ pub struct FigureSpec {
     /// Only these tasks (absent: every task of the groups).
     #[serde(default)]
     pub tasks: Option<Vec<TaskId>>,
+    /// Only these algorithms (absent: every algorithm of the groups; a
+    /// learning-curve figure per algorithm of a grid names one each).
+    #[serde(default)]
+    pub algorithms: Option<Vec<AlgorithmKind>>,
     /// Scores are multiplied by this before a performance profile (DMControl: 0.001).
     #[serde(default = "one")]
     pub normaliser: f64,

@@ -24,8 +24,9 @@ pub(super) const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] = [
 /// rliable's probability of improvement for the table's metric, per task and
 /// over all the table's tasks, with 95 % stratified-bootstrap intervals.
 /// "Better" follows the metric: higher reward, lower fluctuation. Bold where
-/// the interval excludes ½. `None` when the table has fewer than two
-/// regularisers.
+/// the interval excludes ½. With several algorithms, also over all of them:
+/// per task (each algorithm one of rliable's tasks) and over every algorithm ×
+/// task cell. `None` when the table has fewer than two regularisers.
 pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
     let name = &exp.file.experiment;
     let groups = table_groups(exp, spec);
@@ -54,6 +55,8 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
         FewSeeds,
         Collapsed,
     }
+    /// One algorithm's comparison per task: both sides' values, or why there are none.
+    type PerTask = Vec<Result<SignedPair, Missing>>;
     let text = |m: &Missing| match m {
         Missing::NoRuns => "–",
         Missing::FewSeeds => "– (< 3 seeds)",
@@ -62,6 +65,8 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
     let cell = |e: stats::Estimate| Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: e.low > 0.5 || e.high < 0.5, tied: false };
     let mut sections = Vec::new();
     for (group_name, group) in &groups {
+        // Each pair's per-task values for every algorithm, for the rows over all algorithms.
+        let mut by_pair: Vec<((RegulariserKind, RegulariserKind), Vec<PerTask>)> = Vec::new();
         for alg in &group.algorithms {
             let mut rows = Vec::new();
             for (x, y) in IMPROVEMENT_PAIRS {
@@ -69,7 +74,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                     continue;
                 }
                 // Per task: both sides' signed values, or why the comparison is left out.
-                let per_task: Vec<Result<SignedPair, Missing>> = tasks
+                let per_task: PerTask = tasks
                     .iter()
                     .zip(&best_rewards)
                     .map(|(t, &best)| {
@@ -93,7 +98,11 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                         Err(m) => Cell::plain(text(m)),
                     })
                     .collect();
-                let all: Vec<(Vec<f64>, Vec<f64>)> = per_task.into_iter().flatten().collect();
+                let all: Vec<(Vec<f64>, Vec<f64>)> = per_task.iter().filter_map(|p| p.as_ref().ok().cloned()).collect();
+                match by_pair.iter_mut().find(|(p, _)| *p == (x, y)) {
+                    Some((_, algs)) => algs.push(per_task),
+                    None => by_pair.push(((x, y), vec![per_task])),
+                }
                 if all.is_empty() {
                     continue;
                 }
@@ -107,6 +116,35 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 if group.algorithms.len() > 1 {
                     label = format!("{}: {label}", alg.paper_label());
                 }
+                if let (true, Some(group_label)) = (groups.len() > 1, &group.label) {
+                    label = format!("{group_label}: {label}");
+                }
+                rows.push((label, cells));
+            }
+            if !rows.is_empty() {
+                sections.push(rows);
+            }
+        }
+        // Over all algorithms: per task, each algorithm one of rliable's tasks; then every algorithm × task cell.
+        if group.algorithms.len() > 1 {
+            let mut rows = Vec::new();
+            for ((x, y), algs) in &by_pair {
+                let over = |cells: Vec<&Result<SignedPair, Missing>>| -> Cell {
+                    let pairs: Option<Vec<&SignedPair>> = cells.into_iter().map(|c| c.as_ref().ok()).collect();
+                    match pairs {
+                        Some(pairs) if algs.len() == group.algorithms.len() => {
+                            let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = pairs.into_iter().cloned().unzip();
+                            cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement))
+                        }
+                        _ => Cell::plain("–"),
+                    }
+                };
+                let mut cells: Vec<Cell> = (0..tasks.len()).map(|t| over(algs.iter().map(|a| &a[t]).collect())).collect();
+                cells.push(if tasks.len() > 1 { over(algs.iter().flatten().collect()) } else { Cell::plain("–") });
+                if cells.iter().all(|c| c.text == "–") {
+                    continue;
+                }
+                let mut label = format!("all algorithms: P({} better than {})", x.paper_label(), y.paper_label());
                 if let (true, Some(group_label)) = (groups.len() > 1, &group.label) {
                     label = format!("{group_label}: {label}");
                 }
@@ -134,44 +172,69 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
 
 /// rliable's aggregates across the table's tasks, per algorithm and
 /// regulariser of its first group: IQM and mean of the normalised values
-/// (`aggregate_normaliser`), with 95 % stratified-bootstrap intervals. Only
-/// rows with runs on every task.
+/// (`aggregate_normaliser`), with 95 % stratified-bootstrap intervals; with
+/// several algorithms, also per regulariser over every algorithm × task cell
+/// (each cell one of rliable's tasks). Only rows with runs on every task.
 pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
     let scale = spec.aggregate_normaliser?;
     let name = &exp.file.experiment;
     let (group_name, group) = table_groups(exp, spec)[0];
     let tasks: Vec<TaskId> = group.tasks.iter().map(|t| t.value).collect();
+    // One algorithm's normalised values per task, if it has runs on every task.
+    let scores = |alg: AlgorithmKind, reg: RegulariserKind| -> Option<Vec<Vec<f64>>> {
+        tasks
+            .iter()
+            .map(|t| {
+                data.samples
+                    .iter()
+                    .find(|(k, _)| k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == alg && k.regulariser == reg)
+                    .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| v * scale).collect())
+            })
+            .collect()
+    };
+    let cell = |e: stats::Estimate| Cell::plain(format!("{:.3} [{:.3}, {:.3}]", e.point, e.low, e.high));
+    let estimates = |scores: &[Vec<f64>]| vec![cell(stats::estimate(scores, stats::aggregate_iqm)), cell(stats::estimate(scores, stats::aggregate_mean))];
+    let several = group.algorithms.len() > 1;
     let mut rows = Vec::new();
     for alg in &group.algorithms {
         for reg in &group.regularisers {
-            let scores: Option<Vec<Vec<f64>>> = tasks
-                .iter()
-                .map(|t| {
-                    data.samples
-                        .iter()
-                        .find(|(k, _)| k.experiment == *name && k.group == group_name && k.task == *t && k.algorithm == *alg && k.regulariser == *reg)
-                        .map(|(_, s)| values_of(s, spec.metric).iter().map(|v| v * scale).collect())
-                })
-                .collect();
-            let Some(scores) = scores else { continue };
-            let cell = |e: stats::Estimate| Cell::plain(format!("{:.3} [{:.3}, {:.3}]", e.point, e.low, e.high));
-            let label = if group.algorithms.len() > 1 { format!("{} - {}", alg.paper_label(), reg.paper_label()) } else { reg.paper_label().to_owned() };
-            rows.push((label, vec![cell(stats::estimate(&scores, stats::aggregate_iqm)), cell(stats::estimate(&scores, stats::aggregate_mean))]));
+            let Some(scores) = scores(*alg, *reg) else { continue };
+            let label = if several { format!("{} - {}", alg.paper_label(), reg.paper_label()) } else { reg.paper_label().to_owned() };
+            rows.push((label, estimates(&scores)));
         }
     }
     if rows.is_empty() {
         return None;
     }
+    let mut sections = vec![rows];
+    // Over every algorithm × task cell at once (each cell a task of rliable's), where every algorithm has runs on every task.
+    if several {
+        let all: Vec<(String, Vec<Cell>)> = group
+            .regularisers
+            .iter()
+            .filter_map(|reg| {
+                let cells: Option<Vec<Vec<Vec<f64>>>> = group.algorithms.iter().map(|alg| scores(*alg, *reg)).collect();
+                Some((format!("all algorithms - {}", reg.paper_label()), estimates(&cells?.concat())))
+            })
+            .collect();
+        if !all.is_empty() {
+            sections.push(all);
+        }
+    }
+    let over = if several {
+        format!("{} tasks per algorithm, and over all {} algorithm × task cells", tasks.len(), tasks.len() * group.algorithms.len())
+    } else {
+        format!("{} tasks", tasks.len())
+    };
     Some(Table {
         caption: format!(
-            "{}: aggregates over {} tasks of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)",
+            "{}: aggregates over {over} of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)",
             metric_name(spec.metric),
-            tasks.len()
         ),
         label: format!("tab:{}_aggregate", spec.name),
         row_header: "Method".into(),
         groups: vec![ColumnGroup { title: "IQM".into(), columns: vec!["ours".into()] }, ColumnGroup { title: "mean".into(), columns: vec!["ours".into()] }],
-        sections: vec![rows],
+        sections,
     })
 }
 

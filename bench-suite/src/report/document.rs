@@ -57,6 +57,10 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
     let labels: Vec<String> =
         std::iter::once(&fig.group).chain(&fig.more_groups).filter_map(|g| exp.file.groups.get(g).and_then(|g| g.label.clone())).collect();
     let of = if labels.is_empty() { String::new() } else { format!(" ({})", in_words(&labels)) };
+    let of = match &fig.algorithms {
+        Some(a) => format!("{of}, {}", in_words(&a.iter().map(|a| a.paper_label().to_owned()).collect::<Vec<_>>())),
+        None => of,
+    };
     let steps = in_words(&steps.into_iter().map(steps_text).collect::<Vec<_>>());
     let n = seeds.len();
     format!("{what}{of}. {steps} training steps; {n} seed{}.", if n == 1 { "" } else { "s" })

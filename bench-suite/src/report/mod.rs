@@ -140,6 +140,7 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
                 .copied()
                 .filter(|r| r.spec.group == fig.group || fig.more_groups.contains(&r.spec.group))
                 .filter(|r| fig.tasks.as_ref().is_none_or(|t| t.contains(&r.spec.task)))
+                .filter(|r| fig.algorithms.as_ref().is_none_or(|a| a.contains(&r.spec.algorithm.kind())))
                 .collect();
             if group_runs.is_empty() {
                 continue;
@@ -266,6 +267,60 @@ mod tests {
         assert!(row("P(CAPS better than Vanilla)")[1].starts_with("1.00 ["), "{:?}", row("P(CAPS better than Vanilla)"));
         // "all tasks" needs every task.
         assert_eq!(row("P(CAPS better than Vanilla)")[2], "–");
+    }
+
+    #[test]
+    fn aggregates_and_improvements_cover_every_algorithm_task_cell_at_once() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [walker_run, reacher_easy]\n    algorithms: [sac, td3]\n    regularisers: [vanilla, grad_caps]\n    seeds: [0, 1, 2]\n\
+                    tables:\n  - {name: r, caption: c, group: g, metric: score, higher_is_better: true, aggregate_normaliser: 0.001}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        // Grad-CAPS above Vanilla in every cell; TD3 on reacher has no Grad-CAPS runs at first.
+        let value = |alg: usize, task: usize, reg: usize, seed: usize| (100 * (1 + alg) + 10 * task + 500 * reg + seed) as f64;
+        let mut samples = HashMap::new();
+        for (a, alg) in [AlgorithmKind::Sac, AlgorithmKind::Td3].into_iter().enumerate() {
+            for (t, task) in [TaskId::WalkerRun, TaskId::ReacherEasy].into_iter().enumerate() {
+                for (r, reg) in [RegulariserKind::Vanilla, RegulariserKind::GradCaps].into_iter().enumerate() {
+                    let key = Key {
+                        experiment: "e".into(),
+                        group: "g".into(),
+                        task,
+                        algorithm: alg,
+                        regulariser: reg,
+                        lambda_t: LambdaT::of((r == 1).then_some(1.0)),
+                    };
+                    let score: Vec<f64> = (0..3).map(|s| value(a, t, r, s)).collect();
+                    samples.insert(key, Samples { seeds: vec![0, 1, 2], score, ..Default::default() });
+                }
+            }
+        }
+        let td3_reacher_gc = samples
+            .keys()
+            .find(|k| k.algorithm == AlgorithmKind::Td3 && k.task == TaskId::ReacherEasy && k.regulariser == RegulariserKind::GradCaps)
+            .cloned()
+            .unwrap();
+        let full = samples.clone();
+        samples.remove(&td3_reacher_gc);
+        let aggs = HashMap::new();
+        let spec = &exp.file.tables[0];
+        let rows = |t: &Table| -> Vec<(String, Vec<String>)> {
+            t.sections.iter().flatten().map(|(l, c)| (l.clone(), c.iter().map(|c| c.text.clone()).collect())).collect()
+        };
+        let partial = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
+        // Without TD3's Grad-CAPS reacher cell: no "all algorithms" row for Grad-CAPS, and the pair's all-cell column is empty.
+        let agg = rows(&build_aggregate_table(&exp, spec, &partial).unwrap());
+        assert!(agg.iter().any(|(l, _)| l == "all algorithms - Vanilla") && !agg.iter().any(|(l, _)| l == "all algorithms - Grad-CAPS"), "{agg:?}");
+        let p = rows(&build_improvement_table(&exp, spec, &partial).unwrap());
+        let all = p.iter().find(|(l, _)| l == "all algorithms: P(Grad-CAPS better than Vanilla)").map(|(_, c)| c.clone()).unwrap();
+        assert_eq!((all[0].as_str(), all[1].as_str(), all[2].as_str()), ("1.00 [1.00, 1.00]", "–", "–"), "{all:?}");
+        // With every cell: the mean over the 12 runs of each side, × 0.001, and P = 1 over all four cells.
+        let data = TableData { aggregates: &aggs, samples: &full, runs: &[], failures: &[] };
+        let agg = rows(&build_aggregate_table(&exp, spec, &data).unwrap());
+        let vanilla = agg.iter().find(|(l, _)| l == "all algorithms - Vanilla").map(|(_, c)| c.clone()).unwrap();
+        let mean: f64 = (0..2).flat_map(|a| (0..2).flat_map(move |t| (0..3).map(move |s| value(a, t, 0, s)))).sum::<f64>() / 12.0 * 0.001;
+        assert!(vanilla[1].starts_with(&format!("{mean:.3} [")), "{vanilla:?} against {mean}");
+        let p = rows(&build_improvement_table(&exp, spec, &data).unwrap());
+        let all = p.iter().find(|(l, _)| l == "all algorithms: P(Grad-CAPS better than Vanilla)").map(|(_, c)| c.clone()).unwrap();
+        assert_eq!(all, vec!["1.00 [1.00, 1.00]"; 3]);
     }
 
     #[test]

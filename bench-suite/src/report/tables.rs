@@ -160,7 +160,7 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
     }
     let arrow = if spec.higher_is_better { "↑" } else { "↓" };
     Table {
-        caption: table_caption(exp, spec, data),
+        caption: table_caption(exp, spec, data, false),
         label: format!("tab:{}", spec.name),
         row_header: "Method".into(),
         groups: group.tasks.iter().map(|t| ColumnGroup { title: format!("{} {arrow}", t.value.paper_label()), columns: vec!["ours".into()] }).collect(),
@@ -326,7 +326,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
     let arrow = if spec.higher_is_better { "↑" } else { "↓" };
     let sub_columns: Vec<String> = if paper_columns { vec!["ours".into(), "paper".into()] } else { vec!["ours".into()] };
     Table {
-        caption: table_caption(exp, spec, data),
+        caption: table_caption(exp, spec, data, paper_columns),
         label: format!("tab:{}", spec.name),
         row_header: if single_alg { "Method".into() } else { "Algorithm".into() },
         groups: task_columns.iter().map(|(t, _)| ColumnGroup { title: format!("{} {arrow}", t.paper_label()), columns: sub_columns.clone() }).collect(),
@@ -366,8 +366,10 @@ pub(super) fn in_words(items: &[String]) -> String {
 }
 
 /// A table's caption: the experiment file's, then what the numbers are — the
-/// score, the training budget and the seeds — read from the runs it shows.
-pub(super) fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> String {
+/// score, the training budget and the seeds — read from the runs it shows;
+/// beside the paper's numbers, whether ours are at a smaller budget than the
+/// experiment's full profile (the suite's stand-in for the paper's).
+pub(super) fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, beside_paper: bool) -> String {
     let groups: Vec<&str> = std::iter::once(&spec.group).chain(&spec.more_groups).chain(&spec.column_groups).map(String::as_str).collect();
     let runs: Vec<&&RunResult> = data.runs.iter().filter(|r| r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str())).collect();
     let distinct = |f: &dyn Fn(&RunResult) -> u64| -> Vec<u64> {
@@ -396,5 +398,11 @@ pub(super) fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData
     } else {
         format!("{fewest} to {most} seeds per cell (rows say how many)")
     };
-    format!("{caption}. {}. {steps} training steps; {seeds}.", score_sentence(spec.metric, &episodes))
+    let full = exp.file.defaults.steps;
+    let budget = if beside_paper && distinct(&|r| r.spec.steps).iter().any(|&s| s < full) {
+        format!(" Ours at {steps} steps, the paper's at its own budget (this experiment's full profile: {}): the budgets differ.", steps_text(full))
+    } else {
+        String::new()
+    };
+    format!("{caption}. {}. {steps} training steps; {seeds}.{budget}", score_sentence(spec.metric, &episodes))
 }
