@@ -332,10 +332,16 @@ mod tests {
         let (line, path, _) = error(&group, None);
         assert_eq!((line, path.as_str()), (10, "groups.g.settings.sac.tau"));
         let profile = format!("experiment: x\n{GROUP}profiles:\n  bad:\n    sac: {{gamma: -1.0}}\n");
-        // A profile's settings are flattened into it, which hides the path below the profile; the line is the value's.
+        // A profile names each setting itself, so the reader locates the value and its whole path.
         let (line, path, message) = error(&profile, Some("bad"));
-        assert_eq!((line, path.as_str()), (10, "profiles.bad"));
+        assert_eq!((line, path.as_str()), (10, "profiles.bad.sac.gamma"));
         assert!(message.contains("-1 is not in (0, 1]"), "{message}");
+        let block = format!("experiment: x\n{GROUP}profiles:\n  bad:\n    steps: 10\n    sac:\n      critic_lr: -1.0\n");
+        let (line, path, _) = error(&block, Some("bad"));
+        assert_eq!((line, path.as_str()), (12, "profiles.bad.sac.critic_lr"));
+        let unknown = format!("experiment: x\n{GROUP}profiles:\n  bad:\n    stpes: 10\n");
+        let (line, path, message) = error(&unknown, Some("bad"));
+        assert_eq!((line, path.as_str()), (10, "profiles.bad.stpes"), "{message}");
         let twice = format!("experiment: x\n{GROUP}profiles:\n  bad:\n    lambda_t: [0.5, 0.5]\n");
         let (line, path, message) = error(&twice, Some("bad"));
         assert_eq!((line, path.as_str()), (10, "profiles.bad.lambda_t"));

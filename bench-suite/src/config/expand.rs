@@ -48,11 +48,11 @@ impl Experiment {
                 }
             };
             if g.only_in.is_some() {
-                prof.overrides.apply(&mut settings);
+                prof.overrides().apply(&mut settings);
                 group_settings(&mut settings);
             } else {
                 group_settings(&mut settings);
-                prof.overrides.apply(&mut settings);
+                prof.overrides().apply(&mut settings);
             }
             let seeds = prof.seeds.as_ref().unwrap_or(&g.seeds);
             let lambdas: Vec<Option<f64>> = match &g.lambda_t {

@@ -35,11 +35,16 @@ impl DeviceKind {
 
 /// The plain settings of a run, each written once here: each becomes a field
 /// of [`RunSettings`] (with its default), an optional field of [`Overrides`]
-/// (so groups and profiles can set it), and a field of [`RunSpec`] (in this
-/// order, which is the order of the result file's keys), which
-/// [`RunSpec::new`] copies from the settings.
+/// and of [`Profile`] (so groups and profiles can set it), and a field of
+/// [`RunSpec`] (in this order, which is the order of the result file's keys),
+/// which [`RunSpec::new`] copies from the settings. The settings under
+/// `overrides only` are the ones that [`Overrides::apply`] applies in its own
+/// way (whole sections, `hidden` to every algorithm).
 macro_rules! plain_settings {
-    ($($(#[doc = $doc:literal])+ $name:ident: $ty:ty = $default:expr,)+) => {
+    (
+        $($(#[doc = $doc:literal])+ $name:ident: $ty:ty = $default:expr,)+
+        overrides only { $($(#[doc = $xdoc:literal])+ $xname:ident: $xty:ty,)+ }
+    ) => {
         /// Every setting of a run except the sweep axes; all fields have defaults.
         #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
         #[serde(default, deny_unknown_fields)]
@@ -81,21 +86,30 @@ macro_rules! plain_settings {
         #[serde(deny_unknown_fields)]
         pub struct Overrides {
             $($(#[doc = $doc])+ pub $name: Option<$ty>,)+
-            /// Hidden layer widths of every algorithm's networks (smaller networks
-            /// let a smoke profile run more steps in the same time).
-            pub hidden: Option<Vec<i64>>,
-            /// Task parameters; they replace the file's `tasks` whole (a field not
-            /// given takes its built-in default, not the file's).
-            pub tasks: Option<TaskParams>,
-            /// SAC's hyperparameters; they replace the file's `sac` whole (a field
-            /// not given takes its built-in default). For a group whose task needs
-            /// its own (CarRacing's pixel SAC).
-            pub sac: Option<SacConfig>,
-            /// CAPS's parameters; they replace the file's `caps` whole. For a
-            /// group that runs another form of the loss (`reduction: squared`).
-            pub caps: Option<CapsConfig>,
-            /// Grad-CAPS's parameters; they replace the file's `grad_caps` whole.
-            pub grad_caps: Option<GradCapsConfig>,
+            $($(#[doc = $xdoc])+ pub $xname: Option<$xty>,)+
+        }
+
+        /// A named profile: overrides of settings, seeds and λ_T for every group.
+        /// Its settings are its own fields, not a flattened [`Overrides`], so that
+        /// the YAML reader locates a bad value at itself and names its whole path.
+        #[derive(Debug, Clone, Default, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct Profile {
+            $($(#[doc = $doc])+ pub $name: Option<$ty>,)+
+            $($(#[doc = $xdoc])+ pub $xname: Option<$xty>,)+
+            /// Seeds for every group.
+            pub seeds: Option<Distinct<u64>>,
+            /// λ_T values for the groups that sweep λ_T.
+            pub lambda_t: Option<Distinct<f64>>,
+            /// The groups this profile runs (absent: every group).
+            pub groups: Option<Vec<Spanned<String>>>,
+        }
+
+        impl Profile {
+            /// Its setting overrides.
+            pub fn overrides(&self) -> Overrides {
+                Overrides { $($name: self.$name.clone(),)+ $($xname: self.$xname.clone(),)+ }
+            }
         }
 
         impl Overrides {
@@ -172,6 +186,23 @@ plain_settings! {
     record_episodes: usize = 1,
     /// Device of the networks.
     device: DeviceKind = DeviceKind::Cpu,
+    overrides only {
+        /// Hidden layer widths of every algorithm's networks (smaller networks
+        /// let a smoke profile run more steps in the same time).
+        hidden: Vec<i64>,
+        /// Task parameters; they replace the file's `tasks` whole (a field not
+        /// given takes its built-in default, not the file's).
+        tasks: TaskParams,
+        /// SAC's hyperparameters; they replace the file's `sac` whole (a field
+        /// not given takes its built-in default). For a group whose task needs
+        /// its own (CarRacing's pixel SAC).
+        sac: SacConfig,
+        /// CAPS's parameters; they replace the file's `caps` whole. For a
+        /// group that runs another form of the loss (`reduction: squared`).
+        caps: CapsConfig,
+        /// Grad-CAPS's parameters; they replace the file's `grad_caps` whole.
+        grad_caps: GradCapsConfig,
+    }
 }
 
 /// One sweep: the product of its axes.
@@ -200,21 +231,6 @@ pub struct Group {
     /// The profiles under which this group expands (absent: the full run and every profile).
     #[serde(default)]
     pub only_in: Option<Vec<String>>,
-}
-
-/// A named profile: overrides of settings, seeds and λ_T for every group.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Profile {
-    /// Setting overrides.
-    #[serde(flatten)]
-    pub overrides: Overrides,
-    /// Seeds for every group.
-    pub seeds: Option<Distinct<u64>>,
-    /// λ_T values for the groups that sweep λ_T.
-    pub lambda_t: Option<Distinct<f64>>,
-    /// The groups this profile runs (absent: every group).
-    pub groups: Option<Vec<Spanned<String>>>,
 }
 
 /// A whole experiment file.
