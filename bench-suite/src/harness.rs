@@ -6,14 +6,16 @@
 //! as running them one by one. Every worker runs its tensor and BLAS work on
 //! one thread ([`crate::nn::use_one_compute_thread`], set as the worker
 //! starts), so `--jobs N` uses N cores and results do not depend on the
-//! machine's core count or `OMP_NUM_THREADS`.
+//! machine's core count or `OMP_NUM_THREADS`. Pending runs start in
+//! seed-major order, one after another as threads come free, so that a sweep
+//! stopped early leaves every cell with the same number of seeds, give or take one.
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 
 use crate::config::RunSpec;
 use crate::nn::isa::Fingerprint;
@@ -54,6 +56,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
         tracing::info!("removed {stale} temporary files that killed processes left in {}", results_dir.display());
     }
     let (done, pending): (Vec<_>, Vec<_>) = specs.iter().partition(|s| results::is_complete(results_dir, s));
+    let pending = seed_major(pending);
     let mut summary = SweepSummary { skipped: done.len(), ..Default::default() };
     if !done.is_empty() {
         tracing::info!("{} of {} runs already complete in {}; skipping them", done.len(), specs.len(), results_dir.display());
@@ -66,31 +69,28 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     let sweep_start = Instant::now();
     bar.set_message(format!("0/{n_pending} runs"));
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).start_handler(|_| crate::nn::use_one_compute_thread()).build()?;
-    let outcomes: Vec<(String, Outcome)> = pool.install(|| {
-        pending
-            .par_iter()
-            .map(|spec| {
-                let outcome = run_claimed(spec, results_dir, &bar);
-                let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
-                bar.set_message(format!("{n}/{n_pending} runs"));
-                if !matches!(outcome, Outcome::Completed(..) | Outcome::Failed(_)) {
-                    bar.inc(spec.steps);
+    let outcomes: Vec<(String, Outcome)> = {
+        in_order(&pool, &pending, |spec| {
+            let outcome = run_claimed(spec, results_dir, &bar);
+            let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
+            bar.set_message(format!("{n}/{n_pending} runs"));
+            if !matches!(outcome, Outcome::Completed(..) | Outcome::Failed(_)) {
+                bar.inc(spec.steps);
+            }
+            // One line per run, with the count and an ETA: what a log
+            // without a progress bar (nohup, Slurm) shows.
+            let eta = sweep_start.elapsed().as_secs_f64() / n as f64 * (n_pending as u64 - n) as f64 / 60.0;
+            match &outcome {
+                Outcome::Completed(p, secs) => {
+                    tracing::info!("{}: done in {secs:.1} s ({n}/{n_pending} runs, ETA {eta:.0} min) -> {}", spec.id, p.display())
                 }
-                // One line per run, with the count and an ETA: what a log
-                // without a progress bar (nohup, Slurm) shows.
-                let eta = sweep_start.elapsed().as_secs_f64() / n as f64 * (n_pending as u64 - n) as f64 / 60.0;
-                match &outcome {
-                    Outcome::Completed(p, secs) => {
-                        tracing::info!("{}: done in {secs:.1} s ({n}/{n_pending} runs, ETA {eta:.0} min) -> {}", spec.id, p.display())
-                    }
-                    Outcome::Complete => tracing::info!("{}: completed by another process ({n}/{n_pending} runs)", spec.id),
-                    Outcome::ClaimedElsewhere => tracing::info!("{}: being trained by another process; skipped ({n}/{n_pending} runs)", spec.id),
-                    Outcome::Failed(e) => tracing::error!("{}: failed: {e} ({n}/{n_pending} runs)", spec.id),
-                }
-                (spec.id.clone(), outcome)
-            })
-            .collect()
-    });
+                Outcome::Complete => tracing::info!("{}: completed by another process ({n}/{n_pending} runs)", spec.id),
+                Outcome::ClaimedElsewhere => tracing::info!("{}: being trained by another process; skipped ({n}/{n_pending} runs)", spec.id),
+                Outcome::Failed(e) => tracing::error!("{}: failed: {e} ({n}/{n_pending} runs)", spec.id),
+            }
+            (spec.id.clone(), outcome)
+        })
+    };
     bar.finish_and_clear();
     for (id, o) in outcomes {
         match o {
@@ -101,6 +101,38 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
         }
     }
     Ok(summary)
+}
+
+/// The order pending runs start in: seed-major (every cell's first seed,
+/// then every cell's next), the file's order within a seed, so that a sweep
+/// stopped early has filled its tables evenly.
+fn seed_major(mut pending: Vec<&RunSpec>) -> Vec<&RunSpec> {
+    pending.sort_by_key(|s| s.seed);
+    pending
+}
+
+/// `f` of each item on `pool`'s threads, the items started in their order
+/// (each free thread takes the next; rayon's `par_iter` would split the list
+/// in halves and start the second half's first item at once); the outputs in
+/// the items' order.
+fn in_order<T: Sync, R: Send>(pool: &rayon::ThreadPool, items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let next = AtomicUsize::new(0);
+    let outputs: Mutex<Vec<(usize, R)>> = Mutex::new(Vec::with_capacity(items.len()));
+    pool.scope(|scope| {
+        for _ in 0..pool.current_num_threads() {
+            scope.spawn(|_| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(item) = items.get(i) else { break };
+                    let out = f(item);
+                    outputs.lock().unwrap_or_else(|e| e.into_inner()).push((i, out));
+                }
+            });
+        }
+    });
+    let mut outputs = outputs.into_inner().unwrap_or_else(|e| e.into_inner());
+    outputs.sort_by_key(|(i, _)| *i);
+    outputs.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Claims, trains and saves one run; a failure is recorded beside where its
@@ -150,5 +182,52 @@ fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
         format!("panicked: {s}")
     } else {
         "panicked".into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashSet;
+    use std::sync::{Condvar, Mutex};
+    use std::time::Duration;
+
+    use super::*;
+
+    #[test]
+    fn pending_runs_start_seed_major_in_the_files_order_within_a_seed() {
+        let exp = crate::config::Experiment::parse(
+            std::path::Path::new("e.yaml"),
+            "experiment: e\ngroups:\n  g:\n    tasks: [wave_square, wave_cosine]\n    algorithms: [sac]\n    regularisers: [vanilla, caps]\n    seeds: [0, 1, 2]\n",
+        )
+        .unwrap();
+        let specs = exp.expand(None).unwrap();
+        let order: Vec<(u64, &str)> = seed_major(specs.iter().collect()).iter().map(|s| (s.seed, s.id.as_str())).collect();
+        let first_of_each_seed: Vec<&str> = specs.iter().filter(|s| s.seed == 0).map(|s| s.id.as_str()).collect();
+        assert_eq!(order.iter().take(4).map(|(_, id)| *id).collect::<Vec<_>>(), first_of_each_seed);
+        assert!(order.windows(2).all(|w| w[0].0 <= w[1].0), "{order:?}");
+    }
+
+    #[test]
+    fn the_first_items_start_first_and_every_output_comes_back_in_order() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let items: Vec<usize> = (0..8).collect();
+        let started = (Mutex::new(Vec::new()), Condvar::new());
+        // Items 0 and 1 each wait (up to 10 s) for the other to have started, so that
+        // neither thread can take a later item before both have: the log's first two
+        // are 0 and 1 exactly when the scheduler starts the items in their order.
+        let outputs = in_order(&pool, &items, |&i| {
+            let (log, cv) = &started;
+            let mut l = log.lock().unwrap();
+            l.push(i);
+            cv.notify_all();
+            if i < 2 {
+                drop(cv.wait_timeout_while(l, Duration::from_secs(10), |l| !(l.contains(&0) && l.contains(&1))).unwrap());
+            }
+            i * 10
+        });
+        assert_eq!(outputs, items.iter().map(|i| i * 10).collect::<Vec<_>>());
+        let log = started.0.into_inner().unwrap();
+        let first: HashSet<usize> = log[..2].iter().copied().collect();
+        assert_eq!(first, HashSet::from([0, 1]), "start order {log:?}");
     }
 }
