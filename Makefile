@@ -20,6 +20,8 @@ BIN := $(TARGET_DIR)/release/bench-suite
 EXPERIMENTS := $(sort $(wildcard experiments/*.yaml))
 PROFILE_FLAG := $(if $(PROFILE),--profile $(PROFILE),)
 SMOKE_DIR := $(TARGET_DIR)/make-test-smoke
+# Each step of `make test` says how long it took (CI's log shows where the time goes).
+TIMED := bash scripts/timed.sh
 
 .PHONY: setup build test unit-tests smoke fmt-check clippy reproduce report bench bench-setup parity parity-setup parity-if-present slurm-roundtrip rliable-check rliable-setup report-pdf tex-setup
 PARITY_PY := .venv-parity/bin/python
@@ -32,28 +34,28 @@ build: setup
 	$(CARGO) build --release --workspace --bins
 
 unit-tests: build
-	$(CARGO) test --release --workspace
+	$(TIMED) cargo-test $(CARGO) test --release --workspace
 
 # A fresh results folder every time, so the smoke runs really run.
 smoke: build
 	rm -rf $(SMOKE_DIR)
 	@for f in $(EXPERIMENTS); do \
 	  echo "== smoke: $$f"; \
-	  $(BIN) run $$f --profile smoke --jobs $(JOBS) --results $(SMOKE_DIR)/results --quiet || exit 1; \
+	  $(TIMED) "smoke $$f" $(BIN) run $$f --profile smoke --jobs $(JOBS) --results $(SMOKE_DIR)/results --quiet || exit 1; \
 	done
-	$(BIN) report --results $(SMOKE_DIR)/results --out $(SMOKE_DIR)/reports
+	$(TIMED) smoke-report $(BIN) report --results $(SMOKE_DIR)/results --out $(SMOKE_DIR)/reports
 	@for f in tables/wave_reward.tex figures/wave_tracking.png tables/dmc_reward.tex tables/dmc_fluctuation.tex tables/gym_reward.tex figures/dmc_profiles.png figures/dmc_learning_curves_d4pg.png; do \
 	  test -s $(SMOKE_DIR)/reports/$$f || { echo "smoke: $$f was not written"; exit 1; }; done
 	@echo "smoke: tables and figures written under $(SMOKE_DIR)/reports"
-	@if command -v pdflatex >/dev/null; then bash scripts/report-pdf.sh $(SMOKE_DIR)/reports; else echo "report-pdf: skipped (no pdflatex; 'make tex-setup' installs it)"; fi
+	@if command -v pdflatex >/dev/null; then $(TIMED) smoke-report-pdf bash scripts/report-pdf.sh $(SMOKE_DIR)/reports; else echo "report-pdf: skipped (no pdflatex; 'make tex-setup' installs it)"; fi
 
 # Formatting (rustfmt.toml): checked first, it costs a second.
 fmt-check:
-	$(CARGO) fmt --all -- --check
+	$(TIMED) fmt-check $(CARGO) fmt --all -- --check
 
 # Every lint of clippy's default set is an error, in every target (tests and benches too).
 clippy: setup
-	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
+	$(TIMED) clippy $(CARGO) clippy --release --workspace --all-targets -- -D warnings
 
 test: fmt-check clippy unit-tests smoke parity-if-present
 
@@ -67,7 +69,7 @@ parity-setup:
 # Every MuJoCo task step for step against dm_control / gymnasium (see scripts/parity.py).
 parity: build
 	@test -x $(PARITY_PY) || { echo "parity: run 'make parity-setup' first"; exit 1; }
-	$(PARITY_PY) scripts/parity.py --bin $(BIN)
+	$(TIMED) parity $(PARITY_PY) scripts/parity.py --bin $(BIN)
 
 # `make test` checks parity where the reference venv exists (.ci/run makes it).
 parity-if-present: build
@@ -83,7 +85,7 @@ rliable-setup:
 
 # Installs Debian's slurm-wlm and munge if missing (root or sudo), so CI calls it, not `make test`.
 slurm-roundtrip: build
-	BIN=$(BIN) bash scripts/slurm-roundtrip.sh
+	BIN=$(BIN) LOCAL_RESULTS=$(SMOKE_DIR)/results bash scripts/slurm-roundtrip.sh
 
 reproduce: build
 	@for f in $(EXPERIMENTS); do \

@@ -11,8 +11,8 @@
 #
 # The tasks are Rust ports checked step for step against dm_control 1.0.50
 # (`make parity`). The smoke profile runs all 48 combinations once, briefly:
-# it checks that everything runs, and SAC on cartpole-swingup must already
-# beat the zero action there (tests/learning.rs).
+# it checks that everything runs; at its settings but 10k steps, SAC on
+# cartpole-swingup must beat the zero action (tests/learning.rs).
 #
 # The short profile is what a 2-core machine can run (`plan`: ≈ 2.8 hours): the full
 # profile's networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k
@@ -133,10 +133,11 @@ profiles:
     groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     steps: 100000
     eval_every: 10000
-  # Every combination once, with 64×64 networks so that 10k steps take
-  # seconds: enough for SAC to start swinging the cartpole up.
+  # Every combination once, with 64×64 networks, for 3000 steps (2000
+  # updates, three evaluations): it checks that each runs and reports, not
+  # that it learns (tests/learning.rs does).
   smoke:
-    steps: 10000
+    steps: 3000
     learning_starts: 1000
     eval_every: 1000
     eval_episodes: 2

@@ -103,7 +103,7 @@ profiles:
   # Every combination once, briefly, with 64×64 networks; CarRacing as its smoke group says.
   smoke:
     groups: [main, car_racing_smoke]
-    steps: 10000
+    steps: 3000
     learning_starts: 1000
     eval_every: 1000
     eval_episodes: 2

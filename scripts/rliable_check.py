@@ -6,9 +6,11 @@ probability of improvement and performance profiles with rliable, and asks
 `bench-suite stats` for the same. Point estimates must agree to 1e-9. The
 intervals come from different random streams (rliable draws from numpy's
 global MT19937, we from PCG-64), so their ends must agree within Monte-Carlo
-tolerance: rliable runs 10,000 replicates, we run our 2,000, and each end may
+tolerance: rliable runs 5,000 replicates, we run our 2,000, and each end may
 differ by at most 8 % of the interval's width (the standard error of a 2.5 %
-quantile from 2,000 replicates is about 2 % of it, from 10,000 about 1 %) plus
+quantile from 2,000 replicates is about 2 % of it, from 5,000 about 1.4 %: 8 %
+is over three standard errors of the difference; both streams are seeded, so
+the check gives the same verdict on every machine) plus
 one step of a discrete statistic's resolution (a profile moves in steps of
 1/(runs × tasks); a median or IQM of few values in steps of their spacing).
 
@@ -24,7 +26,7 @@ import venv
 
 PINS = ["rliable==1.2.0", "arch==7.2.0", "numpy==2.4.6", "scipy==1.17.1", "pandas==2.3.3", "seaborn==0.13.2", "matplotlib==3.11.2"]
 VENV = ".venv-rliable"
-RELIABLE_REPS = 10_000
+RELIABLE_REPS = 5_000
 
 
 def ensure_venv():

@@ -4,7 +4,9 @@
 #     files, byte for byte, as a local `run` of the same profile;
 #  2. an array task killed (scancel) while it trains shows in `status` as failed,
 #     and a resubmission submits and runs only that run.
-# Slurm is shut down at the end, whatever happened.
+# The local run is LOCAL_RESULTS (`make test`'s smoke results, which the Makefile
+# passes) where it holds the profile complete and is newer than the binary;
+# otherwise it is made here. Slurm is shut down at the end, whatever happened.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN="${BIN:-${CARGO_TARGET_DIR:-target}/release/bench-suite}"
@@ -42,8 +44,15 @@ same_results() {
   echo "$n"
 }
 
-"$BIN" run "$FILE" --profile "$PROFILE" --results "$work/local" --jobs 2 --quiet
 total=$("$BIN" plan "$FILE" --profile "$PROFILE" | sed -n 's/^\([0-9]*\) runs; estimated.*/\1/p')
+local_results="${LOCAL_RESULTS:-}"
+if [ -n "$local_results" ] && [ "$local_results/wave_tracking" -nt "$BIN" ] &&
+  "$BIN" status "$FILE" --profile "$PROFILE" --results "$local_results" | tail -1 | grep -q "$total runs: $total complete"; then
+  echo "slurm round trip: the local run is $local_results (the smoke profile's results of this binary)"
+else
+  local_results="$work/local"
+  "$BIN" run "$FILE" --profile "$PROFILE" --results "$local_results" --jobs 2 --quiet
+fi
 
 # 1. The whole profile as one array.
 out=$("$BIN" submit "$FILE" --profile "$PROFILE" --results "$work/array")
@@ -53,13 +62,21 @@ job=$(echo "$out" | job_of)
 wait_for "$job"
 "$BIN" status "$FILE" --profile "$PROFILE" --results "$work/array" | tail -1 | grep -q "$total runs: $total complete" ||
   fail "status after the array: $("$BIN" status "$FILE" --profile "$PROFILE" --results "$work/array" | tail -3)"
-n=$(same_results "$work/local" "$work/array")
+n=$(same_results "$local_results" "$work/array")
 echo "slurm round trip: $n result files from the array equal the local run's, byte for byte"
 
-# 2. One array task killed while it trains (2 CPUs run 2 tasks at once; the last starts late).
+# 2. One array task killed while it trains. The folder starts with the array's
+# results but the last three runs', so the array holds three tasks: 2 CPUs run
+# two at once, and the third starts late enough to be caught while it trains.
+mkdir -p "$work/cancel/wave_tracking"
+cp "$work/array/wave_tracking/"*.json "$work/cancel/wave_tracking/"
+for id in $("$BIN" plan "$FILE" --profile "$PROFILE" | sed -n 's/^\([^ ]*-s[0-9]*\) .*/\1/p' | tail -3); do
+  rm "$work/cancel/wave_tracking/$id.json" "$work/cancel/wave_tracking/$id.timing.json"
+done
 out=$("$BIN" submit "$FILE" --profile "$PROFILE" --results "$work/cancel")
+echo "$out" | grep -q ": 3 of $total runs submitted" || fail "the array should hold the three missing runs: $out"
 job=$(echo "$out" | job_of)
-last=$((total - 1))
+last=2
 for _ in $(seq 1 6000); do
   state=$(squeue -h -r -t all -j "$job" -o '%K|%T' | sed -n "s/^${last}|//p")
   [ "$state" = RUNNING ] && break
@@ -76,5 +93,5 @@ out=$("$BIN" submit "$FILE" --profile "$PROFILE" --results "$work/cancel")
 echo "$out" | grep -q ": 1 of $total runs submitted" || fail "the resubmission should hold only the missing run: $out"
 wait_for "$(echo "$out" | job_of)"
 "$BIN" status "$FILE" --profile "$PROFILE" --results "$work/cancel" | tail -1 | grep -q "$total runs: $total complete" || fail "status after the resubmission"
-n=$(same_results "$work/local" "$work/cancel")
+n=$(same_results "$local_results" "$work/cancel")
 echo "slurm round trip: resubmitted 1 of $total runs; all $n result files equal the local run's; passed in $(( $(date +%s) - start )) s"

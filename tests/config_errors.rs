@@ -60,9 +60,9 @@ fn car_racing_takes_its_own_sac_and_its_smoke_group_s_settings_win_over_the_prof
     let smoke = exp.expand(Some("smoke")).unwrap();
     let car: Vec<_> = smoke.iter().filter(|r| r.task == envs::TaskId::CarRacing).collect();
     assert_eq!((smoke.len(), car.len()), (9, 3));
-    // The smoke profile's steps (10000) and hidden widths (64×64) apply to the state tasks; the
+    // The smoke profile's steps (3000) and hidden widths (64×64) apply to the state tasks; the
     // CarRacing smoke group's own settings come after them.
-    assert!(smoke.iter().filter(|r| r.task != envs::TaskId::CarRacing).all(|r| r.steps == 10_000));
+    assert!(smoke.iter().filter(|r| r.task != envs::TaskId::CarRacing).all(|r| r.steps == 3000));
     let AlgorithmConfig::Sac(c) = &car[0].algorithm else { panic!() };
     assert_eq!((car[0].steps, car[0].learning_starts, c.hidden.clone(), c.batch_size, c.encoder.filters), (300, 100, vec![32, 32], 8, 8));
 }
@@ -208,7 +208,7 @@ fn dmcontrol_and_gym_plan_every_run() {
         AlgorithmConfig::Ddpg(c) => c.hidden.clone(),
         AlgorithmConfig::D4pg(c) => c.hidden.clone(),
     };
-    assert!(smoke.iter().all(|r| hidden(&r.algorithm) == vec![64, 64] && r.steps == 10_000));
+    assert!(smoke.iter().all(|r| hidden(&r.algorithm) == vec![64, 64] && r.steps == 3000));
     assert!(runs.iter().all(|r| hidden(&r.algorithm) == vec![256, 256]));
     // The short profile: SAC on the four tasks × 3 regularisers × 2 seeds, one
     // Vanilla seed of TD3, DDPG and D4PG on cartpole and reacher; full networks, 100k steps.

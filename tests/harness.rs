@@ -86,7 +86,9 @@ fn an_interrupted_sweep_resumes_and_a_changed_spec_reruns() {
     assert_eq!(before, std::fs::read(folder.join("main-wave_cosine-sac-vanilla-s0.json")).unwrap());
     assert!(!stale.exists(), "a stale temporary file is cleaned up");
     assert!(live.exists(), "a young one may be another process's write: it stays");
-    // Every result file is whole JSON with its timing beside it; no claim is left.
+    // Every result file is whole JSON with its timing beside it, whose phases
+    // (acting, environment, updates, evaluation) are clocked and lie within
+    // the run's wall time; no claim is left.
     let mut results = 0;
     for e in std::fs::read_dir(&folder).unwrap() {
         let p = e.unwrap().path();
@@ -95,7 +97,10 @@ fn an_interrupted_sweep_resumes_and_a_changed_spec_reruns() {
             serde_json::from_slice::<serde_json::Value>(&std::fs::read(&p).unwrap()).unwrap();
             if !p.to_string_lossy().ends_with(".timing.json") {
                 results += 1;
-                assert!(p.with_extension("timing.json").exists(), "{} has no timing", p.display());
+                let timing: serde_json::Value = serde_json::from_slice(&std::fs::read(p.with_extension("timing.json")).unwrap()).unwrap();
+                let phases: Vec<f64> = ["acting", "environment", "updates", "evaluation"].iter().map(|k| timing["phases"][k].as_f64().unwrap()).collect();
+                let wall = timing["wall_seconds"].as_f64().unwrap();
+                assert!(phases.iter().all(|&t| t > 0.0) && phases.iter().sum::<f64>() <= wall, "{}: phases {phases:?}, wall {wall}", p.display());
             }
         }
     }

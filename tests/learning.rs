@@ -99,18 +99,20 @@ fn assert_learner_curve(spec: &bench_suite::config::RunSpec, result: &bench_suit
     assert!(result.learner.iter().all(|p| p.critic_loss.is_finite() && p.actor_loss.is_finite()), "{}", spec.id);
 }
 
-/// The smoke profile of `experiments/dmcontrol.yaml` is what CI runs; SAC
-/// must already beat the zero action on cartpole-swingup there.
+/// At the settings of `experiments/dmcontrol.yaml`'s smoke profile (64×64
+/// networks, updates from step 1000) but 10k steps, SAC must beat the zero
+/// action on cartpole-swingup: the DMControl path learns, not only runs.
 #[test]
-fn sac_on_cartpole_swingup_in_the_smoke_profile_beats_the_zero_action() {
+fn sac_on_cartpole_swingup_at_the_smoke_settings_beats_the_zero_action_in_10k_steps() {
     bench_suite::nn::use_one_compute_thread();
     let exp = Experiment::load(&common::repo_root().join("experiments/dmcontrol.yaml")).unwrap();
-    let spec = exp
+    let mut spec = exp
         .expand(Some("smoke"))
         .unwrap()
         .into_iter()
         .find(|s| s.task == envs::TaskId::CartpoleSwingup && s.algorithm.kind().name() == "sac" && s.regulariser.kind().name() == "vanilla")
         .expect("the smoke profile has a SAC cartpole-swingup run");
+    spec.steps = 10_000;
     let zero = runner::zero_action_return(&spec).unwrap();
     let score = runner::train(&spec, &|_| {}).unwrap().best.return_mean;
     eprintln!("{}: score {score:.1} vs zero-action {zero:.1}", spec.id);

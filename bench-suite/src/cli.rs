@@ -258,6 +258,9 @@ pub enum BenchCommand {
         /// Updates per timed repeat.
         #[arg(long, default_value_t = 100)]
         updates: usize,
+        /// Updates of each algorithm's timed run on walker-run (the in-run rate `plan` charges).
+        #[arg(long, default_value_t = 2000)]
+        in_run_updates: u64,
         /// Timed repeats (the median is reported).
         #[arg(long, default_value_t = 5)]
         repeats: usize,

@@ -91,8 +91,13 @@ pub struct MeasuredRates {
 /// One algorithm's measured learner rate.
 #[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct MeasuredRate {
-    /// Updates per second.
+    /// Updates per second, back to back on a small replay.
     pub updates_per_second: f64,
+    /// Updates per second inside a run (the environment loop's, between its
+    /// acting and stepping, from a large replay): what a run's updates cost,
+    /// and what the model charges where it was measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub in_run_updates_per_second: Option<f64>,
     /// FLOPs of one of those updates.
     pub flops_per_update: f64,
 }
@@ -103,10 +108,11 @@ impl MeasuredRates {
         serde_json::from_slice(&std::fs::read(path).ok()?).ok()
     }
 
-    /// The sustained FLOP rate of `algorithm`'s update, net of the fixed overhead.
+    /// The sustained FLOP rate of `algorithm`'s update, net of the fixed
+    /// overhead: inside a run where that was measured, else back to back.
     fn flop_rate(&self, algorithm: &str) -> Option<f64> {
         let r = self.algorithms.get(algorithm)?;
-        let compute = (1.0 / r.updates_per_second - UPDATE_OVERHEAD_SECONDS).max(1e-6);
+        let compute = (1.0 / r.in_run_updates_per_second.unwrap_or(r.updates_per_second) - UPDATE_OVERHEAD_SECONDS).max(1e-6);
         Some(r.flops_per_update / compute)
     }
 }
@@ -269,6 +275,33 @@ mod tests {
         }
         let rates = Rates { learner: None, steps: Some(costs.clone()) };
         assert_eq!(rates.step_micros(TaskId::WalkerRun), costs.step_micros["walker_run"]);
+    }
+
+    fn walker_sac() -> RunSpec {
+        let yaml = "experiment: t\ndefaults: {steps: 20000, learning_starts: 5000, eval_every: 10000, eval_episodes: 10}\n\
+                    groups:\n  g: {tasks: [walker_run], algorithms: [sac], regularisers: [vanilla], seeds: [0]}\n";
+        crate::config::Experiment::parse(Path::new("t.yaml"), yaml).unwrap().expand(None).unwrap().remove(0)
+    }
+
+    #[test]
+    fn the_in_run_rate_is_charged_where_it_was_measured_and_older_files_still_read() {
+        let spec = walker_sac();
+        let shape = spec.task.shape();
+        let flops_per_update = update_flops(&spec, shape.obs_dim, shape.act_dim);
+        let rates = |in_run| Rates {
+            learner: Some(MeasuredRates {
+                gemm_flops: 1e11,
+                algorithms: BTreeMap::from([("sac".into(), MeasuredRate { updates_per_second: 150.0, in_run_updates_per_second: in_run, flops_per_update })]),
+            }),
+            steps: None,
+        };
+        // At the benchmark's own shape an update costs 1/rate: 15000 updates at 100/s
+        // instead of 150/s are 50 s more.
+        let (back_to_back, in_run) = (estimated_seconds(&spec, &rates(None)), estimated_seconds(&spec, &rates(Some(100.0))));
+        assert!((in_run - back_to_back - 50.0).abs() < 1e-6, "{back_to_back} {in_run}");
+        let old: MeasuredRates =
+            serde_json::from_str(r#"{"gemm_flops": 1e11, "algorithms": {"sac": {"updates_per_second": 150.0, "flops_per_update": 5e8}}}"#).unwrap();
+        assert_eq!(old.algorithms["sac"].in_run_updates_per_second, None);
     }
 
     #[test]

@@ -153,12 +153,17 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar) -> Outcome
         bar.inc(steps.saturating_sub(before));
     };
     let start = Instant::now();
-    let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| runner::train(spec, &progress)))
+    let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| runner::train_timed(spec, &progress)))
         .map_err(|p| panic_message(&p))
         .and_then(|r| r.map_err(|e| format!("{e:#}")))
-        .and_then(|result| {
+        .and_then(|(result, phases)| {
             let wall = start.elapsed().as_secs_f64();
-            let timing = RunTiming { wall_seconds: wall, steps_per_second: spec.steps as f64 / wall.max(1e-9), machine: Some(Fingerprint::here()) };
+            let timing = RunTiming {
+                wall_seconds: wall,
+                steps_per_second: spec.steps as f64 / wall.max(1e-9),
+                machine: Some(Fingerprint::here()),
+                phases: Some(phases),
+            };
             results::save(results_dir, &result, &timing).map_err(|e| format!("{e:#}"))
         });
     match outcome {

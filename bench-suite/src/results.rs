@@ -126,6 +126,25 @@ pub struct RunTiming {
     /// in sidecars written before they were recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub machine: Option<Fingerprint>,
+    /// Where the wall time went (absent in sidecars written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phases: Option<PhaseSeconds>,
+}
+
+/// Seconds a run spent in each phase of its environment loop: what the cost
+/// model (`cost.rs`) is checked against.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseSeconds {
+    /// Choosing training actions with the policy (`Agent::explore`).
+    pub acting: f64,
+    /// Training's environment steps and resets, and their replay insertions;
+    /// with actor threads (D4PG), the time the learner waited for their steps
+    /// (their acting included).
+    pub environment: f64,
+    /// Gradient updates.
+    pub updates: f64,
+    /// Evaluations, the best policy's on fresh episodes included.
+    pub evaluation: f64,
 }
 
 /// The result file of `spec` under `results`.

@@ -6,6 +6,7 @@
 //! global generator, so a run is a pure function of its [`RunSpec`].
 use std::collections::BTreeMap;
 use std::sync::mpsc;
+use std::time::Instant;
 
 use rand::{Rng, RngCore};
 
@@ -14,7 +15,7 @@ use crate::config::RunSpec;
 use crate::metrics;
 use crate::nn::{RunRng, run_rng};
 use crate::replay::{ReplayBuffer, Transition};
-use crate::results::{EpisodeTrace, EvalPoint, LearnerPoint, RESULT_FORMAT, RunResult};
+use crate::results::{EpisodeTrace, EvalPoint, LearnerPoint, PhaseSeconds, RESULT_FORMAT, RunResult};
 use envs::Env;
 
 // The streams of a run's generator ([`run_rng`]), one per consumer.
@@ -197,6 +198,20 @@ impl EvalLog {
 
 /// Trains the run, calling `progress(steps_done)` now and then.
 pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult> {
+    train_timed(spec, progress).map(|(result, _)| result)
+}
+
+/// Adds the seconds `f` takes to `slot`.
+fn timed<T>(slot: &mut f64, f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let out = f();
+    *slot += start.elapsed().as_secs_f64();
+    out
+}
+
+/// [`train`], and where its wall time went (for the timing sidecar; the
+/// result does not depend on it).
+pub fn train_timed(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<(RunResult, PhaseSeconds)> {
     crate::nn::use_one_compute_thread();
     let mut env = envs::make(spec.task, &spec.task_params)?;
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
@@ -222,10 +237,15 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
     let mut episode_return = 0.0;
     let mut train_returns = Vec::new();
     let mut log = EvalLog::new();
+    let mut phases = PhaseSeconds::default();
 
     for step in 0..spec.steps {
-        let action =
-            if step < spec.learning_starts { uniform_action(&act_spec, &mut explore_rng) } else { act_spec.clip(&agent.explore(&obs, &mut explore_rng)) };
+        let action = if step < spec.learning_starts {
+            uniform_action(&act_spec, &mut explore_rng)
+        } else {
+            timed(&mut phases.acting, || act_spec.clip(&agent.explore(&obs, &mut explore_rng)))
+        };
+        let env_start = Instant::now();
         let s = env.step(&action);
         replay.push(&Transition {
             obs: &obs,
@@ -247,15 +267,18 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
             obs = s.obs;
             first = false;
         }
+        phases.environment += env_start.elapsed().as_secs_f64();
         if step >= spec.learning_starts {
-            log.update(agent.update(&mut replay, &mut learn_rng), step + 1)?;
+            let stats = timed(&mut phases.updates, || agent.update(&mut replay, &mut learn_rng));
+            log.update(stats, step + 1)?;
         }
         if (step + 1) % spec.eval_every.max(1) == 0 || step + 1 == spec.steps {
-            log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1)?;
+            timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1))?;
             progress(step + 1);
         }
     }
-    Ok(log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns))
+    let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));
+    Ok((result, phases))
 }
 
 /// Sums of [`UpdateStats`] over a stretch of updates.
@@ -400,11 +423,12 @@ fn train_distributed(
     mut replay: ReplayBuffer,
     d: DistributedActing,
     progress: &dyn Fn(u64),
-) -> anyhow::Result<RunResult> {
+) -> anyhow::Result<(RunResult, PhaseSeconds)> {
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
     let mut train_returns = Vec::new();
     let mut log = EvalLog::new();
+    let mut phases = PhaseSeconds::default();
     std::thread::scope(|scope| -> anyhow::Result<()> {
         let mut links = Vec::new();
         for a in 0..d.actors {
@@ -427,7 +451,7 @@ fn train_distributed(
                 task_tx.send(ActorTask { params, steps, random }).map_err(|_| anyhow::anyhow!("an actor thread stopped"))?;
             }
             for (a, (_, out_rx)) in links.iter().enumerate() {
-                let out = out_rx.recv().map_err(|_| anyhow::anyhow!("actor thread {a} stopped (it panicked?)"))?;
+                let out = timed(&mut phases.environment, || out_rx.recv()).map_err(|_| anyhow::anyhow!("actor thread {a} stopped (it panicked?)"))?;
                 for t in &out.transitions {
                     replay.push_stream(
                         a,
@@ -443,7 +467,8 @@ fn train_distributed(
                     );
                     env_steps += 1;
                     if env_steps > spec.learning_starts {
-                        log.update(agent.update(&mut replay, &mut learn_rng), env_steps)?;
+                        let stats = timed(&mut phases.updates, || agent.update(&mut replay, &mut learn_rng));
+                        log.update(stats, env_steps)?;
                     }
                 }
                 train_returns.extend(out.episode_returns.iter().map(|r| (env_steps, *r)));
@@ -452,14 +477,15 @@ fn train_distributed(
                 while next_eval <= env_steps {
                     next_eval += spec.eval_every.max(1);
                 }
-                log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps)?;
+                timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps))?;
                 progress(env_steps);
             }
         }
         Ok(())
         // Dropping the task senders ends the actor threads.
     })?;
-    Ok(log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns))
+    let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));
+    Ok((result, phases))
 }
 
 fn uniform_action(spec: &envs::BoxSpec, rng: &mut RunRng) -> Vec<f64> {

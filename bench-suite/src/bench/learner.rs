@@ -31,6 +31,8 @@ pub struct LearnerRow {
     pub regulariser: RegulariserKind,
     /// Median updates per second over the repeats.
     pub updates_per_second: f64,
+    /// Updates per second inside a run (Vanilla rows only; see [`in_run_rates`]).
+    pub in_run_updates_per_second: Option<f64>,
     /// Updates per second at the matmul floor (all FLOPs at the 256³ GEMM rate).
     pub floor_updates_per_second: f64,
     /// Updates per second if every pass ran at the rate measured for its own
@@ -109,6 +111,38 @@ fn time_updates(agents: &mut [&mut dyn Agent], replay: &mut ReplayBuffer, update
         .collect()
 }
 
+/// Updates per second of SAC, TD3, DDPG and D4PG (Vanilla, their defaults)
+/// inside a run: walker-run, whose observation and action sizes are the
+/// benchmark's, `updates` updates after 1000 random steps, timed by the
+/// environment loop's own clock ([`bench_suite::results::PhaseSeconds`]).
+/// Updates there run slower than back to back on a small replay (acting,
+/// stepping and a large replay between them evict the networks from the
+/// caches), and a run is what `plan` estimates.
+fn in_run_rates(updates: u64) -> anyhow::Result<[f64; 4]> {
+    let algorithms = [
+        AlgorithmConfig::Sac(SacConfig::default()),
+        AlgorithmConfig::Td3(Td3Config::default()),
+        AlgorithmConfig::Ddpg(DdpgConfig::default()),
+        AlgorithmConfig::D4pg(D4pgConfig::default()),
+    ];
+    let mut rates = [0.0; 4];
+    for (rate, algorithm) in rates.iter_mut().zip(algorithms) {
+        let learning_starts = 1000;
+        let spec = RunSpec {
+            id: format!("in-run-{}", algorithm.kind().name()),
+            task: envs::TaskId::WalkerRun,
+            steps: learning_starts + updates,
+            learning_starts,
+            buffer_size: 1_000_000,
+            eval_every: learning_starts + updates,
+            ..spec_for(algorithm)
+        };
+        let (_, phases) = bench_suite::runner::train_timed(&spec, &|_| {})?;
+        *rate = updates as f64 / phases.updates.max(1e-9);
+    }
+    Ok(rates)
+}
+
 /// Seconds of one pass through the actor and through one critic, each layer
 /// at its own shape's measured GEMM rate.
 fn pass_seconds(spec: &RunSpec) -> (f64, f64) {
@@ -150,7 +184,7 @@ fn spec_with(algorithm: AlgorithmConfig, regulariser: RegulariserConfig) -> RunS
 }
 
 /// Measures every learner (and the PyTorch reference when `python` exists).
-pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> anyhow::Result<LearnerReport> {
+pub fn learner(updates: usize, repeats: usize, in_run_updates: u64, python: &Path, script: &Path) -> anyhow::Result<LearnerReport> {
     bench_suite::nn::use_one_compute_thread();
     let mut replay = filled_replay();
     let (low, high) = (vec![-1.0; ACT_DIM], vec![1.0; ACT_DIM]);
@@ -186,6 +220,7 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
         _ => None,
     };
     let sac_phases = sac.timer.totals().iter().map(|(p, t)| (p.label(), t / n_profiled as f64, phase_floor(*p))).collect();
+    let [sac_in_run, td3_in_run, ddpg_in_run, d4pg_in_run] = in_run_rates(in_run_updates)?;
     // The floor is the best the machine does: the better of the rates
     // measured before and after the learners.
     let gemm = gemm_before.max(gemm_rate());
@@ -199,26 +234,28 @@ pub fn learner(updates: usize, repeats: usize, python: &Path, script: &Path) -> 
         (None, Some(format!("{} not found: run `make bench-setup` for the PyTorch reference", python.display())))
     };
     let py = |k: &str| reference.as_ref().and_then(|v| v.get(k)).and_then(|x| x.as_f64());
-    let regularised_row = |algorithm, updates_per_second, a: AlgorithmConfig, r: RegulariserConfig, pytorch| {
+    let regularised_row = |algorithm, updates_per_second, in_run_updates_per_second, a: AlgorithmConfig, r: RegulariserConfig, pytorch| {
         let spec = spec_with(a, r);
         LearnerRow {
             algorithm,
             regulariser: spec.regulariser.kind(),
             updates_per_second,
+            in_run_updates_per_second,
             floor_updates_per_second: gemm / bench_suite::cost::update_flops(&spec, OBS_DIM, ACT_DIM),
             shape_floor_updates_per_second: 1.0 / shape_floor_seconds(&spec),
             pytorch,
         }
     };
-    let row =
-        |algorithm, updates_per_second, a: AlgorithmConfig, pytorch| regularised_row(algorithm, updates_per_second, a, RegulariserConfig::Vanilla, pytorch);
+    let row = |algorithm, updates_per_second, in_run, a: AlgorithmConfig, pytorch| {
+        regularised_row(algorithm, updates_per_second, Some(in_run), a, RegulariserConfig::Vanilla, pytorch)
+    };
     let rows = vec![
-        row("SAC", sac_rate, AlgorithmConfig::Sac(SacConfig::default()), py("sac")),
-        row("TD3", td3_rate, AlgorithmConfig::Td3(Td3Config::default()), py("td3")),
-        row("DDPG", ddpg_rate, AlgorithmConfig::Ddpg(DdpgConfig::default()), None),
-        row("D4PG", d4pg_rate, AlgorithmConfig::D4pg(d4pg_cfg), None),
-        regularised_row("SAC+CAPS", sac_caps_rate, AlgorithmConfig::Sac(SacConfig::default()), caps, None),
-        regularised_row("SAC+Grad-CAPS", sac_grad_caps_rate, AlgorithmConfig::Sac(SacConfig::default()), grad_caps, None),
+        row("SAC", sac_rate, sac_in_run, AlgorithmConfig::Sac(SacConfig::default()), py("sac")),
+        row("TD3", td3_rate, td3_in_run, AlgorithmConfig::Td3(Td3Config::default()), py("td3")),
+        row("DDPG", ddpg_rate, ddpg_in_run, AlgorithmConfig::Ddpg(DdpgConfig::default()), None),
+        row("D4PG", d4pg_rate, d4pg_in_run, AlgorithmConfig::D4pg(d4pg_cfg), None),
+        regularised_row("SAC+CAPS", sac_caps_rate, None, AlgorithmConfig::Sac(SacConfig::default()), caps, None),
+        regularised_row("SAC+Grad-CAPS", sac_grad_caps_rate, None, AlgorithmConfig::Sac(SacConfig::default()), grad_caps, None),
     ];
     Ok(LearnerReport { gemm_flops: gemm, gemm_shapes: gemm_shapes(), rows, sac_phases, pytorch_sac_frozen: py("sac_frozen_critics"), pytorch_note: note })
 }
@@ -231,7 +268,11 @@ impl LearnerReport {
         for r in self.rows.iter().filter(|r| r.regulariser == RegulariserKind::Vanilla) {
             algorithms.insert(
                 r.algorithm.to_lowercase(),
-                bench_suite::cost::MeasuredRate { updates_per_second: r.updates_per_second, flops_per_update: self.gemm_flops / r.floor_updates_per_second },
+                bench_suite::cost::MeasuredRate {
+                    updates_per_second: r.updates_per_second,
+                    in_run_updates_per_second: r.in_run_updates_per_second,
+                    flops_per_update: self.gemm_flops / r.floor_updates_per_second,
+                },
             );
         }
         bench_suite::cost::MeasuredRates { gemm_flops: self.gemm_flops, algorithms }
@@ -273,6 +314,14 @@ impl std::fmt::Display for LearnerReport {
                 .collect();
             writeln!(f, "SAC update time with a regulariser / without: {}", ratios.join(", "))?;
         }
+        let in_run: Vec<String> = self
+            .rows
+            .iter()
+            .filter_map(|r| {
+                r.in_run_updates_per_second.map(|u| format!("{} {u:.1} upd/s ({:.2}x the benchmark's time)", r.algorithm, r.updates_per_second / u))
+            })
+            .collect();
+        writeln!(f, "inside a run (walker-run, the rates plan charges): {}", in_run.join(", "))?;
         if let Some(p) = self.pytorch_sac_frozen {
             writeln!(f, "PyTorch SAC with critics frozen in the actor step: {p:.1} upd/s")?;
         }

@@ -45,8 +45,8 @@ fn run_bench(what: BenchCommand) -> anyhow::Result<ExitCode> {
             let runs = bench_suite::config::Experiment::load(&file)?.expand(Some(&profile))?;
             out!("{}", bench::sweep::sweep(&runs, jobs, repeats)?);
         }
-        BenchCommand::Learner { updates, repeats, python, script, save } => {
-            let report = bench::learner::learner(updates, repeats, &python, &script)?;
+        BenchCommand::Learner { updates, in_run_updates, repeats, python, script, save } => {
+            let report = bench::learner::learner(updates, repeats, in_run_updates, &python, &script)?;
             out!("{report}");
             save_for_plan(save.as_deref(), &report.measured_rates(), "rates")?;
         }
