@@ -131,15 +131,13 @@ pub struct RunTiming {
     pub phases: Option<PhaseSeconds>,
 }
 
-/// Seconds a run spent in each phase of its environment loop: what the cost
-/// model (`cost.rs`) is checked against.
+/// Seconds a run spent in each phase of its environment loop (for `cost.rs`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseSeconds {
     /// Choosing training actions with the policy (`Agent::explore`).
     pub acting: f64,
-    /// Training's environment steps and resets, and their replay insertions;
-    /// with actor threads (D4PG), the time the learner waited for their steps
-    /// (their acting included).
+    /// Training's environment steps, resets and replay insertions; with actor
+    /// threads (D4PG), the learner's wait for their steps, acting included.
     pub environment: f64,
     /// Gradient updates.
     pub updates: f64,
