@@ -31,10 +31,10 @@ setup:
 	@bash scripts/setup.sh
 
 build: setup
-	$(CARGO) build --release --workspace --bins
+	$(CARGO) build --release --bins
 
 unit-tests: build
-	$(TIMED) cargo-test $(CARGO) test --release --workspace
+	$(TIMED) cargo-test $(CARGO) test --release
 
 # A fresh results folder every time, so the smoke runs really run.
 smoke: build
@@ -55,7 +55,7 @@ fmt-check:
 
 # Every lint of clippy's default set is an error, in every target (tests and benches too).
 clippy: setup
-	$(TIMED) clippy $(CARGO) clippy --release --workspace --all-targets -- -D warnings
+	$(TIMED) clippy $(CARGO) clippy --release --all-targets -- -D warnings
 
 test: fmt-check clippy unit-tests smoke parity-if-present
 

@@ -50,6 +50,7 @@ Run it from the venv `make parity-setup` creates; `make parity` runs it.
 Exit status 1 when any bound is exceeded.
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import subprocess
@@ -383,6 +384,56 @@ def compare_car_physics(binary, seeds, steps, tmp):
     return before, after, d_rew, flags, compared, limited
 
 
+def check_task(args, task, tmp):
+    """One MuJoCo task: step-for-step rollouts and the initial-state distribution."""
+    d_obs = d_rew = 0.0
+    flags = steps = seed = 0
+    # A task that terminates early (Humanoid falls within ~20 random
+    # actions) gets more seeds, until as many steps are compared.
+    while seed < args.seeds or (steps < args.seeds * args.steps and seed < 50 * args.seeds):
+        o, r, fl, n = compare_rollout(args.bin, task, seed, args.steps, tmp)
+        d_obs, d_rew, flags, steps = max(d_obs, o), max(d_rew, r), flags + fl, steps + n
+        seed += 1
+    if task in DMC:
+        # Divergence: the episode must end where the reference raises.
+        o, r, fl, n = compare_rollout(args.bin, task, 0, 20, tmp, diverge_at=5)
+        d_obs, d_rew, flags = max(d_obs, o), max(d_rew, r), flags + fl + int(n != 6)
+    worst_mean, worst_sd, bad, dims = compare_init_distribution(args.bin, task, args.resets, tmp)
+    ok = d_obs <= args.tol and d_rew <= args.tol and flags == 0 and not bad
+    init_text = f"{dims} coords, worst mean {worst_mean:.2f} / sd {worst_sd:.2f} of bound" + (f", outside: {bad}" if bad else "")
+    return f"{task:<18} {seed:>5} {steps:>6} {d_obs:>10.2e} {d_rew:>10.2e} {flags:>10}   {init_text}  {'ok' if ok else 'FAIL'}", ok
+
+
+def check_car_track(args, name, tmp):
+    worst, bad, tiles = compare_car_racing(args.bin, args.car_racing_seeds, tmp)
+    ok = worst <= args.tol and not bad
+    detail = f"tiles {min(tiles)}..{max(tiles)}" if tiles else "no track compared"
+    return f"{name:<18} {args.car_racing_seeds:>5} seeds, max|Δ| of checkpoints, points and polygons {worst:.2e}, {detail}" + (f", structure differs for seeds {bad}" if bad else "") + f"  {'ok' if ok else 'FAIL'}", ok
+
+
+def check_car_physics(args, name, tmp):
+    before, after, d_rew, flags, compared, limited = compare_car_physics(args.bin, args.car_racing_episodes, args.steps, tmp)
+    ok = before <= args.tol and after <= args.tol and d_rew <= args.tol and flags == 0
+    return (
+        f"{name:<18} {args.car_racing_episodes:>5} {compared:>6} max|Δstate| {before:.2e} before a steering limit, {after:.2e} after ({limited} steps); "
+        f"max|Δrew| {d_rew:.2e}; flag/tile-count diffs {flags} ({len(CAR_SCRIPTS)} scripts per seed)  {'ok' if ok else 'FAIL'}"
+    ), ok
+
+
+def check_car_frames(args, name, tmp):
+    worst_all, worst_view, means, frames = compare_car_frames(args.bin, args.car_racing_frame_episodes, min(args.steps, 300), tmp)
+    ok = worst_all <= args.frame_tol
+    return (
+        f"{name:<18} {args.car_racing_frame_episodes:>5} {frames:>6} mean|Δpixel| per channel: whole frame worst {worst_all:.2f}, mean {means[0]:.2f}; "
+        f"above the indicator band worst {worst_view:.2f}, mean {means[1]:.2f} (bound {args.frame_tol:g} of 255)  {'ok' if ok else 'FAIL'}"
+    ), ok
+
+
+def run_check(check, args, name, tmp):
+    """`check` in a folder of its own (the checks run in parallel)."""
+    return check(args, name, tempfile.mkdtemp(dir=tmp))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--bin", default="target/release/bench-suite")
@@ -395,57 +446,26 @@ def main():
     parser.add_argument("--car-racing-frame-episodes", type=int, default=1, help="CarRacing tracks whose frames are compared with each script (0: none)")
     parser.add_argument("--frame-tol", type=float, default=10.0, help="bound on a frame's mean |Δpixel| per channel")
     parser.add_argument("--car-racing-episodes", type=int, default=5, help="CarRacing tracks on which the car is driven with each script (0: none)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="checks run in parallel, each in a process of its own")
     args = parser.parse_args()
 
+    checks = [(check_task, task) for task in args.tasks]
+    if args.car_racing_seeds > 0:
+        checks.append((check_car_track, "car_racing track"))
+    if args.car_racing_episodes > 0:
+        checks.append((check_car_physics, "car_racing car"))
+    if args.car_racing_frame_episodes > 0:
+        checks.append((check_car_frames, "car_racing frames"))
     failed = []
-    print(f"{'task':<18} {'seeds':>5} {'steps':>6} {'max|Δobs|':>10} {'max|Δrew|':>10} {'flag diffs':>10}   initial states ({args.resets} resets)")
-    with tempfile.TemporaryDirectory() as tmp:
-        for task in args.tasks:
-            d_obs = d_rew = 0.0
-            flags = steps = seed = 0
-            # A task that terminates early (Humanoid falls within ~20 random
-            # actions) gets more seeds, until as many steps are compared.
-            while seed < args.seeds or (steps < args.seeds * args.steps and seed < 50 * args.seeds):
-                o, r, fl, n = compare_rollout(args.bin, task, seed, args.steps, tmp)
-                d_obs, d_rew, flags, steps = max(d_obs, o), max(d_rew, r), flags + fl, steps + n
-                seed += 1
-            if task in DMC:
-                # Divergence: the episode must end where the reference raises.
-                o, r, fl, n = compare_rollout(args.bin, task, 0, 20, tmp, diverge_at=5)
-                d_obs, d_rew, flags = max(d_obs, o), max(d_rew, r), flags + fl + int(n != 6)
-            worst_mean, worst_sd, bad, dims = compare_init_distribution(args.bin, task, args.resets, tmp)
-            ok = d_obs <= args.tol and d_rew <= args.tol and flags == 0 and not bad
-            init_text = f"{dims} coords, worst mean {worst_mean:.2f} / sd {worst_sd:.2f} of bound" + (f", outside: {bad}" if bad else "")
-            print(f"{task:<18} {seed:>5} {steps:>6} {d_obs:>10.2e} {d_rew:>10.2e} {flags:>10}   {init_text}  {'ok' if ok else 'FAIL'}", flush=True)
+    print(f"{'task':<18} {'seeds':>5} {'steps':>6} {'max|Δobs|':>10} {'max|Δrew|':>10} {'flag diffs':>10}   initial states ({args.resets} resets)", flush=True)
+    with tempfile.TemporaryDirectory() as tmp, concurrent.futures.ProcessPoolExecutor(max_workers=max(args.jobs, 1)) as pool:
+        futures = [(name, pool.submit(run_check, check, args, name, tmp)) for check, name in checks]
+        # In the order of the table, whichever finishes first.
+        for name, future in futures:
+            line, ok = future.result()
+            print(line, flush=True)
             if not ok:
-                failed.append(task)
-        if args.car_racing_seeds > 0:
-            worst, bad, tiles = compare_car_racing(args.bin, args.car_racing_seeds, tmp)
-            ok = worst <= args.tol and not bad
-            detail = f"tiles {min(tiles)}..{max(tiles)}" if tiles else "no track compared"
-            print(f"{'car_racing track':<18} {args.car_racing_seeds:>5} seeds, max|Δ| of checkpoints, points and polygons {worst:.2e}, {detail}" + (f", structure differs for seeds {bad}" if bad else "") + f"  {'ok' if ok else 'FAIL'}", flush=True)
-            if not ok:
-                failed.append("car_racing track")
-        if args.car_racing_episodes > 0:
-            before, after, d_rew, flags, compared, limited = compare_car_physics(args.bin, args.car_racing_episodes, args.steps, tmp)
-            ok = before <= args.tol and after <= args.tol and d_rew <= args.tol and flags == 0
-            print(
-                f"{'car_racing car':<18} {args.car_racing_episodes:>5} {compared:>6} max|Δstate| {before:.2e} before a steering limit, {after:.2e} after ({limited} steps); "
-                f"max|Δrew| {d_rew:.2e}; flag/tile-count diffs {flags} ({len(CAR_SCRIPTS)} scripts per seed)  {'ok' if ok else 'FAIL'}",
-                flush=True,
-            )
-            if not ok:
-                failed.append("car_racing car")
-        if args.car_racing_frame_episodes > 0:
-            worst_all, worst_view, means, frames = compare_car_frames(args.bin, args.car_racing_frame_episodes, min(args.steps, 300), tmp)
-            ok = worst_all <= args.frame_tol
-            print(
-                f"{'car_racing frames':<18} {args.car_racing_frame_episodes:>5} {frames:>6} mean|Δpixel| per channel: whole frame worst {worst_all:.2f}, mean {means[0]:.2f}; "
-                f"above the indicator band worst {worst_view:.2f}, mean {means[1]:.2f} (bound {args.frame_tol:g} of 255)  {'ok' if ok else 'FAIL'}",
-                flush=True,
-            )
-            if not ok:
-                failed.append("car_racing frames")
+                failed.append(name)
     if failed:
         print(f"parity: FAILED for {', '.join(failed)} (bound {args.tol:g})")
         return 1
