@@ -96,7 +96,7 @@ profiles:
   # HalfCheetah and Humanoid × SAC × the three regularisers at 100k steps with 3 seeds
   # (Table V's MuJoCo columns; CarRacing needs a GPU or a cluster), into its own folder:
   #   bench-suite run experiments/gym.yaml --profile grid100k --results reports/results/grid100k --reuse-from reports/results/short --jobs 2
-# (the HalfCheetah seed-0 runs are short_half_cheetah's computations, taken from there).
+  #   (the HalfCheetah seed-0 runs are short_half_cheetah's computations, taken from there).
   grid100k:
     groups: [main]
     steps: 100000
