@@ -292,6 +292,22 @@ pub enum BenchCommand {
         #[arg(long, default_value = "scripts/train_bench.py")]
         script: PathBuf,
     },
+    /// `plan`'s estimate of every finished run beside the wall time it took, and the in-run
+    /// learner rates refitted to the runs' measured update seconds (the median per algorithm).
+    Calibrate {
+        /// Results folder whose runs to read (those whose timing sidecar records its phases).
+        #[arg(long, default_value = "reports/results")]
+        results: PathBuf,
+        /// The learner rates to refit.
+        #[arg(long, default_value = "reports/bench/learner.json")]
+        rates: PathBuf,
+        /// Step costs of the estimates.
+        #[arg(long, default_value = "reports/bench/env.json")]
+        step_costs: PathBuf,
+        /// Save the refitted rates here for `plan` [default: reports/bench/learner.json].
+        #[arg(long, default_missing_value = "reports/bench/learner.json", num_args = 0..=1)]
+        save: Option<PathBuf>,
+    },
     /// The matrix products of a learner's update: the suite's fixed-order kernel against MKL's sgemm.
     Gemm,
     /// Wall time of one sweep with `--jobs 1` and with `--jobs N`, and their ratio.

@@ -218,6 +218,57 @@ pub fn estimated_seconds(spec: &RunSpec, rates: &Rates) -> f64 {
     updates * (update_flops(spec, shape.obs_dim, shape.act_dim) / rate + UPDATE_OVERHEAD_SECONDS) + env_seconds
 }
 
+/// A finished run's measured update seconds (its sidecar's
+/// [`crate::results::PhaseSeconds::updates`]), what calibration is fitted to.
+#[derive(Debug, Clone)]
+pub struct MeasuredRun {
+    /// The run.
+    pub spec: RunSpec,
+    /// Seconds its updates took inside the run.
+    pub update_seconds: f64,
+}
+
+/// The FLOP rate at which the model would charge `run`'s updates exactly
+/// what they took: `U·F / (t − U·o)` for `U` updates of `F` FLOPs and the
+/// fixed overhead `o` each. None for a pixel task (its own model) or a run
+/// without updates.
+pub fn implied_flop_rate(run: &MeasuredRun) -> Option<f64> {
+    let spec = &run.spec;
+    let updates = spec.steps.saturating_sub(spec.learning_starts) as f64;
+    if spec.task == TaskId::CarRacing || updates == 0.0 {
+        return None;
+    }
+    let shape = spec.task.shape();
+    let compute = (run.update_seconds - updates * UPDATE_OVERHEAD_SECONDS).max(1e-9);
+    Some(updates * update_flops(spec, shape.obs_dim, shape.act_dim) / compute)
+}
+
+/// `measured` with each algorithm's in-run rate refitted to `runs`: the
+/// median over its runs of [`implied_flop_rate`], expressed as updates per
+/// second of the benchmark's own update (`flops_per_update`), which is how
+/// [`MeasuredRates::flop_rate`] reads it back. Finished runs are what `plan`
+/// estimates (two at once, a regulariser's extra batches, the replay of a
+/// whole run), where the learner benchmark times one short run alone. An
+/// algorithm without runs, or absent from `measured`, is left as it is.
+pub fn calibrated(measured: &MeasuredRates, runs: &[MeasuredRun]) -> MeasuredRates {
+    let mut out = measured.clone();
+    for (name, rate) in out.algorithms.iter_mut() {
+        let mut implied: Vec<f64> = runs.iter().filter(|r| r.spec.algorithm.kind().name() == name).filter_map(implied_flop_rate).collect();
+        if implied.is_empty() {
+            continue;
+        }
+        rate.in_run_updates_per_second = Some(1.0 / (rate.flops_per_update / median(&mut implied) + UPDATE_OVERHEAD_SECONDS));
+    }
+    out
+}
+
+/// The median of `xs` (sorted in place; of an even count, the mean of the middle two).
+pub fn median(xs: &mut [f64]) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 { xs[n / 2] } else { 0.5 * (xs[n / 2 - 1] + xs[n / 2]) }
+}
+
 /// Environment steps of a run's evaluations at most (episodes may end
 /// early): one evaluation every `eval_every` steps and one at the end, plus
 /// the best policy's on fresh episodes, each `eval_episodes` whole episodes.
@@ -302,6 +353,39 @@ mod tests {
         let old: MeasuredRates =
             serde_json::from_str(r#"{"gemm_flops": 1e11, "algorithms": {"sac": {"updates_per_second": 150.0, "flops_per_update": 5e8}}}"#).unwrap();
         assert_eq!(old.algorithms["sac"].in_run_updates_per_second, None);
+    }
+
+    #[test]
+    fn calibration_recovers_the_rate_that_made_the_runs_and_takes_the_median() {
+        let spec = walker_sac();
+        let shape = spec.task.shape();
+        let (f, updates) = (update_flops(&spec, shape.obs_dim, shape.act_dim), 15000.0);
+        // The benchmark's update is half this run's: at 5e9 FLOP/s it takes F/2/5e9 + o.
+        let bench_flops = 0.5 * f;
+        let measured = MeasuredRates {
+            gemm_flops: 1e11,
+            algorithms: BTreeMap::from([
+                ("sac".into(), MeasuredRate { updates_per_second: 150.0, in_run_updates_per_second: Some(100.0), flops_per_update: bench_flops }),
+                ("td3".into(), MeasuredRate { updates_per_second: 180.0, in_run_updates_per_second: Some(170.0), flops_per_update: bench_flops }),
+            ]),
+        };
+        // Three runs whose updates ran at 4, 5 and 9 GFLOP/s: the median, 5, is fitted.
+        let run = |flop_rate: f64| MeasuredRun { spec: spec.clone(), update_seconds: updates * (f / flop_rate + UPDATE_OVERHEAD_SECONDS) };
+        let runs = [run(4e9), run(5e9), run(9e9)];
+        assert!((implied_flop_rate(&runs[1]).unwrap() - 5e9).abs() < 1.0);
+        let fitted = calibrated(&measured, &runs);
+        let sac = fitted.algorithms["sac"].in_run_updates_per_second.unwrap();
+        assert!((sac - 1.0 / (bench_flops / 5e9 + UPDATE_OVERHEAD_SECONDS)).abs() < 1e-9, "{sac}");
+        // The refitted model charges the median run what it took; TD3, without runs, is untouched.
+        let rates = Rates { learner: Some(fitted.clone()), steps: None };
+        let env = (spec.steps as f64 + evaluation_steps(&spec)) * rates.step_micros(spec.task) * 1e-6;
+        assert!((estimated_seconds(&spec, &rates) - env - runs[1].update_seconds).abs() < 1e-6);
+        assert_eq!(fitted.algorithms["td3"].in_run_updates_per_second, Some(170.0));
+        assert_eq!(fitted.algorithms["sac"].updates_per_second, 150.0);
+        // A run without updates says nothing.
+        let idle = MeasuredRun { spec: RunSpec { learning_starts: spec.steps, ..spec.clone() }, update_seconds: 0.0 };
+        assert_eq!(implied_flop_rate(&idle), None);
+        assert_eq!(median(&mut [3.0, 10.0, 1.0, 2.0]), 2.5);
     }
 
     #[test]

@@ -6,6 +6,7 @@ use std::process::Command;
 
 use anyhow::Context;
 
+pub mod calibrate;
 pub mod env;
 pub mod gemm;
 pub mod learner;
@@ -28,8 +29,4 @@ pub fn pytorch_reference(python: &Path, script: &Path, args: &[(&str, String)]) 
     serde_json::from_slice(&out.stdout).context("reading the reference's JSON")
 }
 
-/// The median of `xs` (sorted in place).
-pub fn median(xs: &mut [f64]) -> f64 {
-    xs.sort_by(f64::total_cmp);
-    xs[xs.len() / 2]
-}
+pub use bench_suite::cost::median;

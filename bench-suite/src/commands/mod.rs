@@ -37,6 +37,11 @@ fn run_bench(what: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Train { steps, learning_starts, repeats, python, script } => {
             out!("{}", bench::train::train(steps, learning_starts, repeats, &python, &script)?)
         }
+        BenchCommand::Calibrate { results, rates, step_costs, save } => {
+            let report = bench::calibrate::calibrate(&results, &rates, &step_costs)?;
+            out!("{report}");
+            save_for_plan(save.as_deref(), &report.after, "refitted rates")?;
+        }
         BenchCommand::Gemm => {
             bench_suite::nn::use_one_compute_thread();
             out!("{}", bench::gemm::gemm_table(&bench::gemm::gemm_shapes()));
