@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::wave::wave_references;
-use super::{DrawResult, colour, regs_of, steps_tick, tasks_of, tick};
+use super::{DrawResult, colour, padded, regs_of, steps_tick, tasks_of, tick};
 use crate::regularisers::RegulariserKind;
 use crate::report::references::Reference;
 use crate::results::RunResult;
@@ -80,8 +80,7 @@ where
                 legend.draw(&PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)))?;
                 legend.draw(&Text::new(reg.paper_label(), (x + 28, y - 7), ("sans-serif", 13)))?;
             }
-            let pad = ((hi - lo) * 0.05).max(1e-3);
-            let (lo, hi) = (lo - pad, hi + pad);
+            let (lo, hi) = padded(lo, hi, 0.05);
             let title = if zoomed {
                 format!("{}: the last half of training", task.paper_label())
             } else if several_seeds {
@@ -181,8 +180,7 @@ where
             if !lo.is_finite() {
                 continue;
             }
-            let pad = ((hi - lo) * 0.08).max(1e-4);
-            let (lo, hi) = (lo - pad, hi + pad);
+            let (lo, hi) = padded(lo, hi, 0.08);
             let area = &panels[i * tasks.len() + j];
             let (legend, plot) = area.split_vertically(28);
             for (k, (reg, _)) in lines.iter().enumerate() {

@@ -60,6 +60,18 @@ pub(super) fn tick(v: f64, range: f64) -> String {
     if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { text.trim_start_matches('-').to_string() } else { text }
 }
 
+/// The y range `lo..hi` widened by `share` of its span on each side. A span
+/// below a ten-thousandth of the values' size is float noise around one value
+/// (a policy holding one action scores the same at every evaluation): it is
+/// drawn as flat, 2 % of the value either side, so that noise in the fifth
+/// decimal does not fill the panel and read as a trend.
+pub(super) fn padded(lo: f64, hi: f64, share: f64) -> (f64, f64) {
+    let size = lo.abs().max(hi.abs());
+    let pad = if hi - lo < 1e-4 * size { 0.02 * size } else { (hi - lo) * share };
+    let pad = pad.max(1e-4);
+    (lo - pad, hi + pad)
+}
+
 /// `x` environment steps as a tick label (`100k` from 10,000 steps up).
 pub(super) fn steps_tick(x: f64, xmax: f64) -> String {
     if xmax >= 10_000.0 { format!("{:.0}k", x / 1000.0) } else { format!("{x:.0}") }
@@ -135,4 +147,23 @@ pub(super) fn algorithms_of(runs: &[&RunResult]) -> Vec<crate::agents::Algorithm
     v.sort();
     v.dedup();
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::padded;
+
+    #[test]
+    fn a_flat_curve_keeps_a_visible_range_and_a_moving_one_gets_its_share() {
+        // D4PG's cartpole runs: 74.53162 to 74.53194 over ten evaluations.
+        let (lo, hi) = padded(74.53162, 74.53194, 0.05);
+        assert!((lo - (74.53162 - 0.02 * 74.53194)).abs() < 1e-9 && (hi - 74.53194 * 1.02).abs() < 1e-9, "{lo}..{hi}");
+        // Reacher from 0 to 960: 5 % of the span, 48, either side.
+        assert_eq!(padded(0.0, 960.0, 0.05), (-48.0, 1008.0));
+        // Ball-in-cup's last half, 962 to 972: a real difference, still zoomed.
+        let (lo, hi) = padded(962.0, 972.0, 0.05);
+        assert!((lo - 961.5).abs() < 1e-9 && (hi - 972.5).abs() < 1e-9, "{lo}..{hi}");
+        // One value at zero still gets a range.
+        assert_eq!(padded(0.0, 0.0, 0.05), (-1e-4, 1e-4));
+    }
 }
