@@ -35,8 +35,15 @@ defaults:
   caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05}
   grad_caps: {lambda_t: 1.0}
   # DMControl rewards are in [0, 1] per step: discounted values lie in
-  # [0, 100]; Acme's D4PG support ±150 covers them.
-  d4pg: {v_min: -150.0, v_max: 150.0, actors: 4}
+  # [0, 100]; Acme's D4PG support ±150 covers them. The actor's last layer
+  # starts near zero, as Acme's D4PG policy's does: with the default
+  # initialisation the actor's output tanh saturates within its first few
+  # hundred updates on cartpole-swingup (Adam moves every last-layer weight by
+  # about its learning rate per step in the one direction the young critic's
+  # ∂Q/∂a gives, over 256 non-negative ReLU units), its gradient is then 0 in
+  # float32 and the policy holds one action for good (README, "DMControl and
+  # Gym at the short budget").
+  d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, final_layer_init: 1.0e-4}
 
 groups:
   main:

@@ -64,6 +64,12 @@ pub struct D4pgConfig {
     /// Acme's default (false) takes both steps from the critic as it was
     /// before the update.
     pub actor_on_updated_critic: bool,
+    /// Re-draw the actor's last layer from `U(±final_layer_init)` (Acme's D4PG
+    /// policy ends in a near-zero-initialised linear layer, a truncated
+    /// normal of σ 1e-4): the first actions sit at the centre of the `tanh`,
+    /// where its gradient is whole. Absent: the default initialisation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_layer_init: Option<f64>,
 }
 
 /// D4PG's atoms at most: far above the paper's 51, far below a support that
@@ -82,6 +88,9 @@ impl D4pgConfig {
         setting::require(self.actors <= MAX_ACTORS, "actors", || format!("`actors` is {}: at most {MAX_ACTORS} actor threads", self.actors))?;
         setting::require(self.v_min.is_finite() && self.v_max.is_finite() && self.v_min < self.v_max, "v_max", || {
             format!("the support [{}, {}] must be finite with v_min < v_max", self.v_min, self.v_max)
+        })?;
+        setting::require(self.final_layer_init.is_none_or(|b| b.is_finite() && b > 0.0), "final_layer_init", || {
+            format!("`final_layer_init` is {:?}: a bound must be finite and above 0", self.final_layer_init.unwrap_or_default())
         })?;
         setting::require(self.target_update_period >= 1, "target_update_period", || {
             format!("`target_update_period` is {}: it must be at least 1", self.target_update_period)
@@ -108,6 +117,7 @@ impl Default for D4pgConfig {
             actor_sync_period: 100,
             clip_grad_norm: Some(40.0),
             actor_on_updated_critic: false,
+            final_layer_init: None,
         }
     }
 }
@@ -191,7 +201,17 @@ impl D4pg {
         rng: &mut RunRng,
     ) -> Result<Self, tch::TchError> {
         let (o, a) = (obs_dim as i64, low.len() as i64);
-        let actor = WithTarget::new(device, rng, |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng))?;
+        let last = format!("l{}", config.hidden.len());
+        let actor = WithTarget::new_adjusted(
+            device,
+            rng,
+            |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng),
+            |vs, rng| {
+                if let Some(bound) = config.final_layer_init {
+                    crate::nn::reinit_uniform(vs, &last, bound, rng);
+                }
+            },
+        )?;
         let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
         Ok(Self {
             actor_step: DeterministicActorStep::new(&actor, config.actor_lr.get()).with_clip_grad_norm(config.clip_grad_norm),
@@ -318,9 +338,27 @@ mod tests {
             (D4pgConfig { v_min: 5.0, v_max: 5.0, ..D4pgConfig::default() }, "v_max"),
             (D4pgConfig { n_step: 0, ..D4pgConfig::default() }, "n_step"),
             (D4pgConfig { actors: MAX_ACTORS + 1, ..D4pgConfig::default() }, "actors"),
+            (D4pgConfig { final_layer_init: Some(0.0), ..D4pgConfig::default() }, "final_layer_init"),
+            (D4pgConfig { final_layer_init: Some(f64::NAN), ..D4pgConfig::default() }, "final_layer_init"),
         ] {
             assert_eq!(bad.check().unwrap_err().key, key);
         }
+    }
+
+    #[test]
+    fn a_near_zero_final_layer_starts_every_action_at_the_centre_of_tanh() {
+        // Cartpole-swingup's sizes: 5 observations, 1 action in [−1, 1]. With
+        // the last layer in ±1e-4 an action is at most 1e-4·(256 + 1)·max h;
+        // the default initialisation (±1/√256 on 256 units) puts it far from 0.
+        let obs: Vec<Vec<f64>> = (0..32).map(|i| (0..5).map(|j| ((i * 5 + j) as f64 * 0.7).sin() * 3.0).collect()).collect();
+        let largest = |final_layer_init| {
+            let config = D4pgConfig { final_layer_init, ..D4pgConfig::default() };
+            let agent = D4pg::new(config, RegulariserConfig::Vanilla, 5, &[-1.0], &[1.0], Device::Cpu, &mut crate::nn::run_rng(0, 0)).unwrap();
+            obs.iter().map(|o| agent.exploit(o)[0].abs()).fold(0.0, f64::max)
+        };
+        let (near_zero, default) = (largest(Some(1e-4)), largest(None));
+        assert!(near_zero < 0.02, "near-zero final layer: |a| up to {near_zero}");
+        assert!(default > 0.05, "default final layer: |a| up to {default}");
     }
 
     fn project(probs: &[f32], ret: f32, discount: f32) -> Vec<f32> {
