@@ -111,6 +111,27 @@ groups:
     seeds: [0, 1, 2]
     lambda_t: [0.01]
 
+  # D4PG's actor initialisation on cartpole-swingup, Vanilla seed 0 for 20k steps
+  # (the d4pg_init profile): with the default last layer the output tanh
+  # saturates and the policy holds one action; with the near-zero one of the
+  # defaults (Acme's) it does not. A diagnosis of one seed, not a result.
+  d4pg_default_init:
+    label: "D4PG, default last layer"
+    only_in: [d4pg_init]
+    tasks: [cartpole_swingup]
+    algorithms: [d4pg]
+    regularisers: [vanilla]
+    seeds: [0]
+    settings:
+      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4}
+  d4pg_near_zero_init:
+    label: "D4PG, near-zero last layer"
+    only_in: [d4pg_init]
+    tasks: [cartpole_swingup]
+    algorithms: [d4pg]
+    regularisers: [vanilla]
+    seeds: [0]
+
 profiles:
   # Runs on 2 cores in about 2.5 hours; see the head of this file.
   short:
@@ -135,6 +156,13 @@ profiles:
     steps: 100000
     eval_every: 10000
     seeds: [0, 1, 2]
+  # D4PG's two initialisations (the groups above), into the short folder:
+  #   bench-suite run experiments/dmcontrol.yaml --profile d4pg_init --results reports/results/short --jobs 2
+  d4pg_init:
+    groups: [d4pg_default_init, d4pg_near_zero_init]
+    steps: 20000
+    eval_every: 5000
+    eval_episodes: 5
   # The loss-form experiment's 38 runs (the groups above), into the short folder.
   forms:
     groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]

@@ -126,6 +126,9 @@ macro_rules! plain_settings {
                 if let Some(c) = &self.grad_caps {
                     s.grad_caps = c.clone();
                 }
+                if let Some(c) = &self.d4pg {
+                    s.d4pg = c.clone();
+                }
                 if let Some(h) = &self.hidden {
                     s.sac.hidden = h.clone();
                     s.td3.hidden = h.clone();
@@ -202,6 +205,9 @@ plain_settings! {
         caps: CapsConfig,
         /// Grad-CAPS's parameters; they replace the file's `grad_caps` whole.
         grad_caps: GradCapsConfig,
+        /// D4PG's hyperparameters; they replace the file's `d4pg` whole. For a
+        /// group that runs another D4PG set-up (its actor's initialisation).
+        d4pg: D4pgConfig,
     }
 }
 
