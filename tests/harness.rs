@@ -186,6 +186,10 @@ fn submit_writes_one_array_task_per_missing_run_and_status_lists_them() {
     assert!(out.contains("failed    main-wave_cosine-sac-vanilla-s0: non-finite critic loss at step 250\n"), "{out}");
     assert!(out.contains("missing   main-wave_cosine-sac-grad_caps-s0\n"), "{out}");
     assert!(out.contains("3 runs: 1 complete, 1 failed, 1 missing"), "{out}");
+    // `plan --results` costs what a resumed `run` would still train: the failed run and the missing one.
+    let out = run_ok(&["plan", "tiny.yaml", "--profile", "smoke", "--results", "r"], dir.path());
+    assert!(out.contains("2 of 3 runs without a complete result in r; estimated"), "{out}");
+    assert!(out.contains("main-wave_cosine-sac-vanilla-s0") && !out.contains("main-wave_cosine-sac-caps-s0"), "{out}");
 }
 
 /// A failed run's cell says so, the README lists the failure, and the rest

@@ -65,6 +65,9 @@ pub struct PlanArgs {
     /// Parallel runs assumed for the wall-time estimate.
     #[arg(long, default_value_t = default_jobs())]
     pub jobs: usize,
+    /// Plan only the runs without a complete result in this folder (what `run` with it would still train).
+    #[arg(long)]
+    pub results: Option<PathBuf>,
     #[command(flatten)]
     pub cost: CostArgs,
 }

@@ -10,9 +10,13 @@ use crate::cli::{CostArgs, PlanArgs, RunArgs, StatusArgs, SubmitArgs};
 
 /// Lists the runs with their estimated cost.
 pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
-    let PlanArgs { file, profile, jobs, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
+    let PlanArgs { file, profile, jobs, results, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
-    let runs = exp.expand(profile.as_deref())?;
+    let mut runs = exp.expand(profile.as_deref())?;
+    let expanded = runs.len();
+    if let Some(dir) = &results {
+        runs.retain(|spec| !bench_suite::results::is_complete(dir, spec));
+    }
     let measured = cost::Rates::load(&rates, &step_costs);
     let planned = cost::plan(&runs, &measured);
     cost::check_ceiling(&planned, max_run_hours)?;
@@ -44,7 +48,11 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
         None => format!("built-in step costs ({} not found: run `bench-suite bench env --save`)", step_costs.display()),
     };
     let source = format!("{learner}; {steps}");
-    outln!("{} runs; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", planned.len(), total / 3600.0);
+    let counted = match &results {
+        Some(dir) => format!("{} of {expanded} runs without a complete result in {}", planned.len(), dir.display()),
+        None => format!("{} runs", planned.len()),
+    };
+    outln!("{counted}; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", total / 3600.0);
     Ok(ExitCode::SUCCESS)
 }
 
