@@ -3,7 +3,9 @@
 #  1. the wave smoke profile, submitted as one job array, gives the same result
 #     files, byte for byte, as a local `run` of the same profile;
 #  2. an array task killed (scancel) while it trains shows in `status` as failed,
-#     and a resubmission submits and runs only that run.
+#     and a resubmission submits and runs only that run;
+#  3. an array task requeued while it trains (as preemption does) stops on
+#     SIGTERM with a checkpoint, runs again, resumes, and writes the same file.
 # The local run is LOCAL_RESULTS (`make test`'s smoke results, which the Makefile
 # passes) where it holds the profile complete and is newer than the binary;
 # otherwise it is made here. Slurm is shut down at the end, whatever happened.
@@ -94,4 +96,31 @@ echo "$out" | grep -q ": 1 of $total runs submitted" || fail "the resubmission s
 wait_for "$(echo "$out" | job_of)"
 "$BIN" status "$FILE" --profile "$PROFILE" --results "$work/cancel" | tail -1 | grep -q "$total runs: $total complete" || fail "status after the resubmission"
 n=$(same_results "$local_results" "$work/cancel")
-echo "slurm round trip: resubmitted 1 of $total runs; all $n result files equal the local run's; passed in $(( $(date +%s) - start )) s"
+echo "slurm round trip: resubmitted 1 of $total runs; all $n result files equal the local run's"
+
+# 3. One array task requeued while it trains (what preemption does): Slurm
+# sends it SIGTERM, the run writes its checkpoint and stops, the task runs
+# again and resumes from the checkpoint to the same result file.
+mkdir -p "$work/requeue/wave_tracking"
+cp "$work/array/wave_tracking/"*.json "$work/requeue/wave_tracking/"
+id=$("$BIN" plan "$FILE" --profile "$PROFILE" | sed -n 's/^\([^ ]*-s[0-9]*\) .*/\1/p' | tail -1)
+rm "$work/requeue/wave_tracking/$id.json" "$work/requeue/wave_tracking/$id.timing.json"
+out=$(RUST_LOG=info "$BIN" submit "$FILE" --profile "$PROFILE" --results "$work/requeue")
+echo "$out" | grep -q ": 1 of $total runs submitted" || fail "the array should hold the one missing run: $out"
+job=$(echo "$out" | job_of)
+# The claim is taken after the signal handler is in place.
+for _ in $(seq 1 6000); do
+  [ -e "$work/requeue/wave_tracking/$id.lock" ] && break
+  sleep 0.05
+done
+[ -e "$work/requeue/wave_tracking/$id.lock" ] || fail "task 0 never started training"
+sleep 0.5
+scontrol requeue "${job}_0" || scontrol requeue "$job"
+wait_for "$job"
+log=$(cat "$work/requeue/.slurm/"*/logs/0.log)
+echo "$log" | grep -q "stopped at step" || fail "the requeued task did not stop on SIGTERM with a checkpoint: $log"
+echo "$log" | grep -q "resuming from its checkpoint" || fail "the requeued task did not resume from its checkpoint: $log"
+"$BIN" status "$FILE" --profile "$PROFILE" --results "$work/requeue" | tail -1 | grep -q "$total runs: $total complete" || fail "status after the requeue"
+n=$(same_results "$local_results" "$work/requeue")
+ls "$work/requeue/wave_tracking/" | grep -q '\.checkpoint$' && fail "a checkpoint was left behind"
+echo "slurm round trip: task requeued at $(echo "$log" | grep -o 'stopped at step [0-9]*'), resumed; all $n result files equal the local run's; passed in $(( $(date +%s) - start )) s"

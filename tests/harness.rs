@@ -65,7 +65,7 @@ fn a_reused_result_is_the_file_a_fresh_run_of_its_group_writes() {
 }
 
 #[test]
-fn an_interrupted_sweep_resumes_and_a_changed_spec_reruns() {
+fn an_interrupted_sweep_resumes_and_a_changed_spec_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
     let out = run_ok(&["run", "tiny.yaml", "--profile", "smoke", "--results", "r", "--quiet"], dir.path());
@@ -105,8 +105,15 @@ fn an_interrupted_sweep_resumes_and_a_changed_spec_reruns() {
         }
     }
     assert_eq!(results, 3);
-    // The same ids with another spec (the full profile) are not "complete".
-    let out = run_ok(&["run", "tiny.yaml", "--results", "r", "--quiet"], dir.path());
+    // The same ids with another spec (the full profile) are refused, not
+    // replaced: the message names the field that differs, with both values,
+    // and nothing is trained or overwritten.
+    let out = common::run(&["run", "tiny.yaml", "--results", "r", "--quiet"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("holds a complete result of run") && err.contains("`steps` is 300 there and 400 here"), "{err}");
+    assert_eq!(before, std::fs::read(folder.join("main-wave_cosine-sac-vanilla-s0.json")).unwrap());
+    // In a folder of its own it runs.
+    let out = run_ok(&["run", "tiny.yaml", "--results", "full", "--quiet"], dir.path());
     assert!(out.contains("6 runs completed, 0 already complete"), "{out}");
 }
 
@@ -401,6 +408,14 @@ groups:
     let out = common::run(&["report", "--results", "r", "--out", "out"], dir.path());
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("nothing to report"));
     assert!(!dir.path().join("out/README.md").exists());
+    // A result file it cannot parse is named with its error, and nothing says "run first".
+    std::fs::write(folder.join("broken.json"), b"{\"format\": 1,").unwrap();
+    let out = common::run(&["report", "--results", "r", "--out", "out"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("parsing result file") && err.contains("broken.json") && !err.contains("run `bench-suite run` first"),
+        "{err}"
+    );
 }
 
 #[test]

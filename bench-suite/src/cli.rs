@@ -96,6 +96,14 @@ pub struct RunArgs {
     /// computation under another group (a spec equal but for group and id), with this run's group and id.
     #[arg(long, value_name = "DIR")]
     pub reuse_from: Option<PathBuf>,
+    /// Write each run's checkpoint (`<id>.checkpoint` beside its result) after this many minutes of
+    /// wall time since the last, and on SIGTERM or SIGINT; a run resumes from its checkpoint to the
+    /// result it would have had uninterrupted. 0 turns checkpoints off.
+    #[arg(long, value_name = "MINUTES", default_value_t = 5.0)]
+    pub checkpoint_minutes: f64,
+    /// Write the checkpoint every this many environment steps instead of by wall time.
+    #[arg(long, value_name = "STEPS")]
+    pub checkpoint_steps: Option<u64>,
     #[command(flatten)]
     pub cost: CostArgs,
 }

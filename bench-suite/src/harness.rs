@@ -12,15 +12,19 @@
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::checkpoint::checkpoint_path;
 use crate::config::RunSpec;
 use crate::nn::isa::Fingerprint;
 use crate::results::{self, RunTiming};
-use crate::runner;
+use crate::runner::{self, Every};
+
+/// The stop flag of a sweep without checkpoints: never set, no signal is caught.
+static NEVER: AtomicBool = AtomicBool::new(false);
 
 /// What a sweep did.
 #[derive(Debug, Default)]
@@ -35,7 +39,27 @@ pub struct SweepSummary {
     pub claimed_elsewhere: Vec<String>,
     /// Runs that failed, with the error.
     pub failed: Vec<(String, String)>,
+    /// Runs stopped by a signal after writing their checkpoint, and those
+    /// not started after it: the next sweep resumes or starts them.
+    pub interrupted: Vec<String>,
 }
+
+/// Set by SIGTERM or SIGINT once a sweep with checkpoints has begun: each
+/// run in progress writes its checkpoint and stops, and no new run starts.
+/// A second SIGINT ends the process at once.
+static STOP: std::sync::LazyLock<std::sync::Arc<std::sync::atomic::AtomicBool>> = std::sync::LazyLock::new(|| {
+    let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for signal in [SIGTERM, SIGINT] {
+        // Exit on a signal that comes while the flag is already set, then set it.
+        let registered = signal_hook::flag::register_conditional_shutdown(signal, 130, std::sync::Arc::clone(&flag))
+            .and_then(|_| signal_hook::flag::register(signal, std::sync::Arc::clone(&flag)));
+        if let Err(e) = registered {
+            tracing::warn!("signal {signal} cannot be caught ({e}); a stop will lose the runs in progress");
+        }
+    }
+    flag
+});
 
 /// What became of one pending run.
 enum Outcome {
@@ -43,19 +67,31 @@ enum Outcome {
     Complete,
     ClaimedElsewhere,
     Failed(String),
+    Interrupted,
 }
 
 /// Runs every spec without a complete result, `jobs` at a time. Each run is
 /// claimed ([`results::try_claim`]) before it trains, so concurrent sweeps on
-/// one results folder share the work instead of repeating it.
-pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progress: bool) -> anyhow::Result<SweepSummary> {
+/// one results folder share the work instead of repeating it. With
+/// `checkpoints`, each run writes its checkpoint that often and on SIGTERM or
+/// SIGINT, and resumes from it ([`runner::train_checkpointed`]).
+pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progress: bool, checkpoints: Option<Every>) -> anyhow::Result<SweepSummary> {
     crate::nn::use_one_compute_thread();
+    let stop: &AtomicBool = match checkpoints {
+        Some(_) => &STOP,
+        None => &NEVER,
+    };
     results::check_writable(results_dir, specs)?;
     let stale = results::remove_stale_temporaries(results_dir, specs);
     if stale > 0 {
         tracing::info!("removed {stale} temporary files that killed processes left in {}", results_dir.display());
     }
     let (done, pending): (Vec<_>, Vec<_>) = specs.iter().partition(|s| results::is_complete(results_dir, s));
+    let conflicts: Vec<String> = pending.iter().filter_map(|s| results::conflicting_result(results_dir, s)).collect();
+    if let Some(first) = conflicts.first() {
+        let more = if conflicts.len() > 1 { format!(" (and {} more runs of this sweep likewise)", conflicts.len() - 1) } else { String::new() };
+        anyhow::bail!("{first}{more}");
+    }
     let pending = seed_major(pending);
     let mut summary = SweepSummary { skipped: done.len(), ..Default::default() };
     if !done.is_empty() {
@@ -71,7 +107,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).start_handler(|_| crate::nn::use_one_compute_thread()).build()?;
     let outcomes: Vec<(String, Outcome)> = {
         in_order(&pool, &pending, |spec| {
-            let outcome = run_claimed(spec, results_dir, &bar);
+            let outcome = if stop.load(Ordering::Relaxed) { Outcome::Interrupted } else { run_claimed(spec, results_dir, &bar, checkpoints, stop) };
             let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
             bar.set_message(format!("{n}/{n_pending} runs"));
             if !matches!(outcome, Outcome::Completed(..) | Outcome::Failed(_)) {
@@ -87,6 +123,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
                 Outcome::Complete => tracing::info!("{}: completed by another process ({n}/{n_pending} runs)", spec.id),
                 Outcome::ClaimedElsewhere => tracing::info!("{}: being trained by another process; skipped ({n}/{n_pending} runs)", spec.id),
                 Outcome::Failed(e) => tracing::error!("{}: failed: {e} ({n}/{n_pending} runs)", spec.id),
+                Outcome::Interrupted => tracing::info!("{}: stopped by a signal; the next sweep resumes it ({n}/{n_pending} runs)", spec.id),
             }
             (spec.id.clone(), outcome)
         })
@@ -98,6 +135,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
             Outcome::Complete => summary.skipped += 1,
             Outcome::ClaimedElsewhere => summary.claimed_elsewhere.push(id),
             Outcome::Failed(e) => summary.failed.push((id, e)),
+            Outcome::Interrupted => summary.interrupted.push(id),
         }
     }
     Ok(summary)
@@ -137,7 +175,7 @@ fn in_order<T: Sync, R: Send>(pool: &rayon::ThreadPool, items: &[T], f: impl Fn(
 
 /// Claims, trains and saves one run; a failure is recorded beside where its
 /// result would be.
-fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar) -> Outcome {
+fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar, every: Option<Every>, stop: &AtomicBool) -> Outcome {
     let _claim = match results::try_claim(results_dir, spec) {
         Ok(results::ClaimOutcome::Claimed(c)) => c,
         Ok(results::ClaimOutcome::HeldElsewhere) => return Outcome::ClaimedElsewhere,
@@ -153,11 +191,16 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar) -> Outcome
         bar.inc(steps.saturating_sub(before));
     };
     let start = Instant::now();
-    let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| runner::train_timed(spec, &progress)))
-        .map_err(|p| panic_message(&p))
-        .and_then(|r| r.map_err(|e| format!("{e:#}")))
-        .and_then(|(result, phases)| {
-            let wall = start.elapsed().as_secs_f64();
+    let checkpointing = every.map(|every| runner::Checkpointing { path: checkpoint_path(results_dir, spec), every, stop });
+    let trained = std::panic::catch_unwind(AssertUnwindSafe(|| runner::train_checkpointed(spec, &progress, checkpointing.as_ref())));
+    if let Ok(Err(e)) = &trained
+        && e.is::<runner::Interrupted>()
+    {
+        tracing::info!("{}: {e}", spec.id);
+        return Outcome::Interrupted;
+    }
+    let outcome = trained.map_err(|p| panic_message(&p)).and_then(|r| r.map_err(|e| format!("{e:#}"))).and_then(
+        |runner::Trained { result, phases, wall_seconds: wall }| {
             let timing = RunTiming {
                 wall_seconds: wall,
                 steps_per_second: spec.steps as f64 / wall.max(1e-9),
@@ -165,7 +208,10 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar) -> Outcome
                 phases: Some(phases),
             };
             results::save(results_dir, &result, &timing).map_err(|e| format!("{e:#}"))
-        });
+        },
+    );
+    // Complete or failed, the run has no future to resume.
+    let _ = std::fs::remove_file(checkpoint_path(results_dir, spec));
     match outcome {
         Ok(p) => {
             results::clear_failure(results_dir, spec);

@@ -25,6 +25,7 @@
 #![deny(missing_docs)]
 
 pub mod agents;
+pub mod checkpoint;
 pub mod config;
 pub mod cost;
 pub mod harness;

@@ -9,7 +9,10 @@
 //! episodes are interleaved in the buffer (each actor pushes on its own
 //! stream).
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor};
+
+use crate::checkpoint::{Bytes, CheckpointError, F32s, F64s, U64s};
 
 /// One environment transition, as the environment loop records it.
 pub struct Transition<'a> {
@@ -80,6 +83,60 @@ impl ObsRows {
     }
 }
 
+/// The filled slots of a [`ReplayBuffer`] and its bookkeeping, for a
+/// checkpoint: restored into a buffer of the same shape, it samples and
+/// overwrites exactly as the buffer it was taken from.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ReplaySnapshot {
+    capacity: usize,
+    obs_dim: usize,
+    act_dim: usize,
+    len: usize,
+    head: usize,
+    episodes_started: u64,
+    streams: Vec<(u64, u64, Option<usize>)>,
+    obs: RowsSnapshot,
+    /// `s_{t+1}` of the slots whose successor slot does not hold it (an
+    /// episode's last step, a successor overwritten); the others are that
+    /// successor's `s_t` and are not stored twice (`1` in `next_is_successor`).
+    next_obs: RowsSnapshot,
+    next_is_successor: Bytes,
+    actions: F32s,
+    rewards: F32s,
+    terminated: F32s,
+    ended: Bytes,
+    episode: U64s,
+    step: U64s,
+    /// `u64::MAX` for none.
+    prev_slot: U64s,
+    next_slot: U64s,
+    /// The sum tree's leaves of the filled slots and the largest priority
+    /// seen (the inner sums are rebuilt: each is its two children's sum).
+    priorities: Option<(F64s, f64)>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+enum RowsSnapshot {
+    F32(F32s),
+    U8(Bytes),
+}
+
+impl ReplaySnapshot {
+    /// Bytes its arrays take.
+    pub fn bytes(&self) -> usize {
+        let rows = |r: &RowsSnapshot| match r {
+            RowsSnapshot::F32(v) => 4 * v.0.len(),
+            RowsSnapshot::U8(v) => v.0.len(),
+        };
+        rows(&self.obs)
+            + rows(&self.next_obs)
+            + 4 * (self.actions.0.len() + self.rewards.0.len() + self.terminated.0.len())
+            + self.ended.0.len()
+            + 32 * self.len
+            + self.priorities.as_ref().map_or(0, |(p, _)| 8 * p.0.len())
+    }
+}
+
 /// A ring buffer of transitions.
 pub struct ReplayBuffer {
     capacity: usize,
@@ -146,6 +203,150 @@ impl ReplayBuffer {
             streams: Vec::new(),
             priorities: None,
         }
+    }
+
+    /// Its filled slots and bookkeeping, for a checkpoint.
+    pub fn snapshot(&self) -> ReplaySnapshot {
+        let n = self.len;
+        let rows = |r: &ObsRows| match r {
+            ObsRows::F32(v) => RowsSnapshot::F32(F32s(v[..n * self.obs_dim].to_vec())),
+            ObsRows::U8(v) => RowsSnapshot::U8(Bytes(v[..n * self.obs_dim].to_vec())),
+        };
+        let slots = |v: &[Option<usize>]| U64s(v[..n].iter().map(|s| s.map_or(u64::MAX, |i| i as u64)).collect());
+        let w = self.obs_dim;
+        let next_is_successor: Vec<u8> = (0..n)
+            .map(|i| {
+                let same = |a: &ObsRows, b: &ObsRows, j: usize| match (a, b) {
+                    (ObsRows::F32(a), ObsRows::F32(b)) => a[i * w..(i + 1) * w].iter().zip(&b[j * w..(j + 1) * w]).all(|(x, y)| x.to_bits() == y.to_bits()),
+                    (ObsRows::U8(a), ObsRows::U8(b)) => a[i * w..(i + 1) * w] == b[j * w..(j + 1) * w],
+                    _ => false,
+                };
+                u8::from(self.next_of(i).is_some_and(|j| same(&self.next_obs, &self.obs, j)))
+            })
+            .collect();
+        let kept = |r: &ObsRows| {
+            let rows = (0..n).filter(|&i| next_is_successor[i] == 0);
+            match r {
+                ObsRows::F32(v) => RowsSnapshot::F32(F32s(rows.flat_map(|i| v[i * w..(i + 1) * w].iter().copied()).collect())),
+                ObsRows::U8(v) => RowsSnapshot::U8(Bytes(rows.flat_map(|i| v[i * w..(i + 1) * w].iter().copied()).collect())),
+            }
+        };
+        ReplaySnapshot {
+            capacity: self.capacity,
+            obs_dim: self.obs_dim,
+            act_dim: self.act_dim,
+            len: n,
+            head: self.head,
+            episodes_started: self.episodes_started,
+            streams: self.streams.clone(),
+            obs: rows(&self.obs),
+            next_obs: kept(&self.next_obs),
+            next_is_successor: Bytes(next_is_successor),
+            actions: F32s(self.actions[..n * self.act_dim].to_vec()),
+            rewards: F32s(self.rewards[..n].to_vec()),
+            terminated: F32s(self.terminated[..n].to_vec()),
+            ended: Bytes(self.ended[..n].iter().map(|&e| u8::from(e)).collect()),
+            episode: U64s(self.episode[..n].to_vec()),
+            step: U64s(self.step[..n].to_vec()),
+            prev_slot: slots(&self.prev_slot),
+            next_slot: slots(&self.next_slot),
+            priorities: self.priorities.as_ref().map(|p| (F64s(p.tree[p.leaves..p.leaves + n].to_vec()), p.max_priority)),
+        }
+    }
+
+    /// Takes the contents of `s`, a snapshot of a buffer of the same shape
+    /// (capacity, widths, storage, priorities on or off).
+    pub fn restore(&mut self, s: &ReplaySnapshot) -> Result<(), CheckpointError> {
+        let pixels = matches!(self.obs, ObsRows::U8(_));
+        let same_shape = s.capacity == self.capacity
+            && s.obs_dim == self.obs_dim
+            && s.act_dim == self.act_dim
+            && matches!(s.obs, RowsSnapshot::U8(_)) == pixels
+            && s.priorities.is_some() == self.priorities.is_some()
+            && s.len <= s.capacity
+            && s.head < s.capacity;
+        if !same_shape {
+            return Err(CheckpointError::Mismatch(format!(
+                "the replay buffer was saved as {} slots of {}+{} values, this run's has {} of {}+{}",
+                s.capacity, s.obs_dim, s.act_dim, self.capacity, self.obs_dim, self.act_dim
+            )));
+        }
+        let n = s.len;
+        let bad = |what: &str| CheckpointError::Mismatch(format!("the replay buffer's {what} has the wrong length"));
+        let restore_rows = |dst: &mut ObsRows, src: &RowsSnapshot, what: &str| match (dst, src) {
+            (ObsRows::F32(d), RowsSnapshot::F32(v)) if v.0.len() == n * s.obs_dim => {
+                d[..v.0.len()].copy_from_slice(&v.0);
+                Ok(())
+            }
+            (ObsRows::U8(d), RowsSnapshot::U8(v)) if v.0.len() == n * s.obs_dim => {
+                d[..v.0.len()].copy_from_slice(&v.0);
+                Ok(())
+            }
+            _ => Err(bad(what)),
+        };
+        restore_rows(&mut self.obs, &s.obs, "observations")?;
+        let lengths = [
+            (s.next_is_successor.0.len(), n, "successor marks"),
+            (s.actions.0.len(), n * s.act_dim, "actions"),
+            (s.rewards.0.len(), n, "rewards"),
+            (s.terminated.0.len(), n, "terminations"),
+            (s.ended.0.len(), n, "episode ends"),
+            (s.episode.0.len(), n, "episode ids"),
+            (s.step.0.len(), n, "step indices"),
+            (s.prev_slot.0.len(), n, "links"),
+            (s.next_slot.0.len(), n, "links"),
+        ];
+        if let Some((_, _, what)) = lengths.iter().find(|(got, want, _)| got != want) {
+            return Err(bad(what));
+        }
+        self.actions[..n * s.act_dim].copy_from_slice(&s.actions.0);
+        self.rewards[..n].copy_from_slice(&s.rewards.0);
+        self.terminated[..n].copy_from_slice(&s.terminated.0);
+        for (d, &e) in self.ended.iter_mut().zip(&s.ended.0) {
+            *d = e != 0;
+        }
+        self.episode[..n].copy_from_slice(&s.episode.0);
+        self.step[..n].copy_from_slice(&s.step.0);
+        let slot = |v: u64| (v != u64::MAX).then_some(v as usize);
+        for (d, &v) in self.prev_slot.iter_mut().zip(&s.prev_slot.0) {
+            *d = slot(v);
+        }
+        for (d, &v) in self.next_slot.iter_mut().zip(&s.next_slot.0) {
+            *d = slot(v);
+        }
+        (self.len, self.head, self.episodes_started, self.streams) = (n, s.head, s.episodes_started, s.streams.clone());
+        // `s_{t+1}`: stored, or the successor's `s_t` (the links are restored above).
+        let w = s.obs_dim;
+        let stored = s.next_is_successor.0.iter().filter(|&&m| m == 0).count();
+        let mut from = 0;
+        for i in 0..n {
+            let successor = if s.next_is_successor.0[i] == 1 { Some(self.next_of(i).ok_or_else(|| bad("successor links"))?) } else { None };
+            match (&mut self.next_obs, &self.obs, &s.next_obs, successor) {
+                (ObsRows::F32(d), ObsRows::F32(o), _, Some(j)) => d[i * w..(i + 1) * w].copy_from_slice(&o[j * w..(j + 1) * w]),
+                (ObsRows::U8(d), ObsRows::U8(o), _, Some(j)) => d[i * w..(i + 1) * w].copy_from_slice(&o[j * w..(j + 1) * w]),
+                (ObsRows::F32(d), _, RowsSnapshot::F32(v), None) if v.0.len() == stored * w => {
+                    d[i * w..(i + 1) * w].copy_from_slice(&v.0[from * w..(from + 1) * w]);
+                    from += 1;
+                }
+                (ObsRows::U8(d), _, RowsSnapshot::U8(v), None) if v.0.len() == stored * w => {
+                    d[i * w..(i + 1) * w].copy_from_slice(&v.0[from * w..(from + 1) * w]);
+                    from += 1;
+                }
+                _ => return Err(bad("next observations")),
+            }
+        }
+        if let (Some(p), Some((leaves, max))) = (&mut self.priorities, &s.priorities) {
+            if leaves.0.len() != n {
+                return Err(bad("priorities"));
+            }
+            p.tree.iter_mut().for_each(|x| *x = 0.0);
+            p.tree[p.leaves..p.leaves + n].copy_from_slice(&leaves.0);
+            for k in (1..p.leaves).rev() {
+                p.tree[k] = p.tree[2 * k] + p.tree[2 * k + 1];
+            }
+            p.max_priority = *max;
+        }
+        Ok(())
     }
 
     /// Switches to proportional prioritised sampling (Schaul et al. 2016)
@@ -509,6 +710,50 @@ mod tests {
             assert_eq!(p[1] + 1.0, c[1]);
             assert_eq!(c[1] + 1.0, n[1]);
         }
+    }
+
+    /// A snapshot restored into a fresh buffer (through a checkpoint's
+    /// bytes) samples, prioritises and overwrites as the original does, both
+    /// before the buffer is full and after it wrapped.
+    #[test]
+    fn a_restored_snapshot_behaves_as_the_original() {
+        for (capacity, episodes) in [(1000, &[3usize, 1, 2, 7][..]), (10, &[4, 6, 13][..])] {
+            let mut a = filled(capacity, episodes);
+            a.enable_priorities(PriorityConfig::default());
+            let mut b = ReplayBuffer::new(capacity, 2, 1);
+            b.enable_priorities(PriorityConfig::default());
+            a.update_priorities(&[0, 1, 2], &[0.5, 3.0, 0.01]);
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("r.checkpoint");
+            std::fs::write(&path, crate::checkpoint::encode(&a.snapshot()).unwrap()).unwrap();
+            b.restore(&crate::checkpoint::decode(&path).unwrap()).unwrap();
+            for rb in [&mut a, &mut b] {
+                rb.push(&Transition {
+                    obs: &[9.0, 0.0],
+                    action: &[0.5],
+                    reward: 1.0,
+                    next_obs: &[9.0, 1.0],
+                    terminated: false,
+                    truncated: false,
+                    first_in_episode: false,
+                });
+            }
+            let draw = |rb: &ReplayBuffer| {
+                let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+                let n = rb.sample_n_step(64, 1, 0.9, &mut rng, Device::Cpu);
+                let t = rb.sample_triples(64, &mut rng, Device::Cpu);
+                (n.slots, Vec::<f32>::try_from(n.weights.flatten(0, -1)).unwrap(), Vec::<f32>::try_from(t.prev.flatten(0, -1)).unwrap())
+            };
+            assert_eq!(draw(&a), draw(&b), "capacity {capacity}");
+            assert_eq!(a.priorities.as_ref().unwrap().tree, b.priorities.as_ref().unwrap().tree);
+            let rows = |r: &ObsRows| match r {
+                ObsRows::F32(v) => v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>(),
+                ObsRows::U8(_) => unreachable!(),
+            };
+            assert_eq!((rows(&a.obs), rows(&a.next_obs)), (rows(&b.obs), rows(&b.next_obs)), "capacity {capacity}");
+        }
+        let mut other = ReplayBuffer::new(10, 3, 1);
+        assert!(other.restore(&filled(10, &[4]).snapshot()).is_err(), "another width is refused");
     }
 
     #[test]

@@ -429,10 +429,43 @@ pub fn load(path: &Path) -> anyhow::Result<RunResult> {
 
 /// Whether `spec` already has a complete result with exactly this spec.
 /// A result from another spec under the same id (say, a smoke run in the
-/// same folder) does not count: the run is redone and the file replaced.
+/// same folder) does not count, and a sweep refuses to replace it
+/// ([`conflicting_result`]).
 pub fn is_complete(results: &Path, spec: &RunSpec) -> bool {
     let path = result_path(results, spec);
     path.exists() && load(&path).is_ok_and(|r| r.format == RESULT_FORMAT && &r.spec == spec)
+}
+
+/// The top-level fields in which `a` and `b` differ, each with its value
+/// in `a` and in `b` (as JSON, long values shortened).
+pub fn spec_differences(a: &RunSpec, b: &RunSpec) -> Vec<(String, String, String)> {
+    let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) = (serde_json::to_value(a), serde_json::to_value(b)) else {
+        return vec![("(spec)".into(), "?".into(), "?".into())];
+    };
+    let show = |v: Option<&serde_json::Value>| {
+        let text = v.map_or_else(|| "(absent)".to_owned(), |v| v.to_string());
+        if text.chars().count() > 80 { format!("{}…", text.chars().take(79).collect::<String>()) } else { text }
+    };
+    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter().filter(|k| a.get(*k) != b.get(*k)).map(|k| (k.clone(), show(a.get(k)), show(b.get(k)))).collect()
+}
+
+/// Where `spec`'s result file holds a complete result of another spec under
+/// the same id: the message that refuses to replace it, naming the fields
+/// that differ. A run never silently overwrites another computation's result.
+pub fn conflicting_result(results: &Path, spec: &RunSpec) -> Option<String> {
+    let path = result_path(results, spec);
+    let found = load(&path).ok().filter(|r| r.format == RESULT_FORMAT && &r.spec != spec)?;
+    let fields: Vec<String> =
+        spec_differences(&found.spec, spec).into_iter().map(|(k, there, here)| format!("`{k}` is {there} there and {here} here")).collect();
+    Some(format!(
+        "{} holds a complete result of run `{}` with another spec ({}); remove it, or name another results folder (--results)",
+        path.display(),
+        spec.id,
+        fields.join("; ")
+    ))
 }
 
 /// Whether `a` and `b` are one computation: equal specs but for the group and

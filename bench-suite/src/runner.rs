@@ -18,6 +18,10 @@ use crate::results::{EpisodeTrace, EvalPoint, LearnerPoint, PhaseSeconds, RESULT
 use envs::Env;
 
 mod distributed;
+mod resume;
+
+use resume::{Acting, ActorState, EpisodeSoFar, RunCheckpoint as Checkpoint, Schedule};
+pub use resume::{Checkpointing, Every, Interrupted, RunCheckpoint, load as load_checkpoint};
 
 // The streams of a run's generator ([`run_rng`]), one per consumer.
 const STREAM_ENV: u64 = 1;
@@ -213,6 +217,24 @@ fn timed<T>(slot: &mut f64, f: impl FnOnce() -> T) -> T {
 /// [`train`], and where its wall time went (for the timing sidecar; the
 /// result does not depend on it).
 pub fn train_timed(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<(RunResult, PhaseSeconds)> {
+    train_checkpointed(spec, progress, None).map(|t| (t.result, t.phases))
+}
+
+/// A trained run and where its wall time went, over every process that trained it.
+pub struct Trained {
+    /// The result.
+    pub result: RunResult,
+    /// Seconds per phase.
+    pub phases: PhaseSeconds,
+    /// Wall seconds in all.
+    pub wall_seconds: f64,
+}
+
+/// [`train_timed`], writing checkpoints as `checkpoints` says and resuming
+/// from the run's checkpoint where it has one; a stop request ends it with
+/// [`Interrupted`] after a checkpoint. The result is the same file whether
+/// the run was stopped and resumed or not (`tests/checkpoints.rs`).
+pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: Option<&Checkpointing<'_>>) -> anyhow::Result<Trained> {
     crate::nn::use_one_compute_thread();
     let mut env = envs::make(spec.task, &spec.task_params)?;
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
@@ -225,26 +247,45 @@ pub fn train_timed(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<(Ru
         ReplayBuffer::new(capacity, obs_dim, act_spec.dim())
     };
     agent.configure_replay(&mut replay);
+    let checkpoints = checkpoints.filter(|_| resume::supported(agent.as_mut()));
+    let mut schedule = Schedule::new(checkpoints);
+    let saved = schedule.resume(spec);
     if let Some(d) = agent.distributed_acting() {
-        return distributed::train(spec, agent, replay, d, progress);
+        return distributed::train(spec, agent, replay, d, progress, schedule, saved);
     }
 
-    let mut env_rng = run_rng(spec.seed, STREAM_ENV);
-    let mut explore_rng = run_rng(spec.seed, STREAM_EXPLORE);
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
-
-    let mut obs = env.reset(env_rng.next_u64());
-    let mut first = true;
-    let mut episode_return = 0.0;
+    let mut actor = ActorState {
+        env_rng: run_rng(spec.seed, STREAM_ENV),
+        explore_rng: run_rng(spec.seed, STREAM_EXPLORE),
+        episode: EpisodeSoFar::default(),
+        episode_return: 0.0,
+        noise: Vec::new(),
+    };
     let mut train_returns = Vec::new();
     let mut log = EvalLog::new();
     let mut phases = PhaseSeconds::default();
+    let mut start = 0;
+    let mut obs = match saved.map(|ck| restore_single(ck, agent.as_mut(), &mut replay, env.as_mut())).transpose() {
+        Ok(Some(r)) => {
+            (start, learn_rng, actor, log, train_returns, phases) = (r.steps_done, r.learn_rng, r.actor, r.log, r.train_returns, r.phases);
+            progress(start);
+            r.obs
+        }
+        Ok(None) => {
+            let seed = actor.env_rng.next_u64();
+            let obs = env.reset(seed);
+            actor.episode = EpisodeSoFar::start(seed, &obs);
+            obs
+        }
+        Err(e) => anyhow::bail!("resuming from {}: {e}", checkpoints.map(|c| c.path.display().to_string()).unwrap_or_default()),
+    };
 
-    for step in 0..spec.steps {
+    for step in start..spec.steps {
         let action = if step < spec.learning_starts {
-            uniform_action(&act_spec, &mut explore_rng)
+            uniform_action(&act_spec, &mut actor.explore_rng)
         } else {
-            timed(&mut phases.acting, || act_spec.clip(&agent.explore(&obs, &mut explore_rng)))
+            timed(&mut phases.acting, || act_spec.clip(&agent.explore(&obs, &mut actor.explore_rng)))
         };
         let env_start = Instant::now();
         let s = env.step(&action);
@@ -255,18 +296,19 @@ pub fn train_timed(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<(Ru
             next_obs: &s.obs,
             terminated: s.terminated,
             truncated: s.truncated,
-            first_in_episode: first,
+            first_in_episode: actor.episode.first(),
         });
-        episode_return += s.reward;
+        actor.episode_return += s.reward;
         if s.terminated || s.truncated {
-            train_returns.push((step + 1, episode_return));
-            episode_return = 0.0;
-            obs = env.reset(env_rng.next_u64());
+            train_returns.push((step + 1, actor.episode_return));
+            actor.episode_return = 0.0;
+            let seed = actor.env_rng.next_u64();
+            obs = env.reset(seed);
+            actor.episode = EpisodeSoFar::start(seed, &obs);
             agent.episode_start();
-            first = true;
         } else {
             obs = s.obs;
-            first = false;
+            actor.episode.actions.push(action);
         }
         phases.environment += env_start.elapsed().as_secs_f64();
         if step >= spec.learning_starts {
@@ -277,13 +319,59 @@ pub fn train_timed(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<(Ru
             timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1))?;
             progress(step + 1);
         }
+        if let Some(stop) = schedule.due(step, step + 1, spec.steps) {
+            actor.episode.obs.clone_from(&obs);
+            let ck = Checkpoint {
+                format: crate::checkpoint::CHECKPOINT_FORMAT,
+                spec: spec.clone(),
+                suite_commit: resume::commit(),
+                steps_done: step + 1,
+                agent: resume::agent_state(agent.as_mut())?,
+                replay: replay.snapshot(),
+                learn_rng: learn_rng.clone(),
+                log: log.state(),
+                train_returns: train_returns.clone(),
+                acting: Acting::Single(actor.clone()),
+                phases,
+                wall_seconds: schedule.wall_seconds(),
+            };
+            schedule.write(&ck, stop)?;
+        }
     }
     let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));
-    Ok((result, phases))
+    Ok(Trained { result, phases, wall_seconds: schedule.wall_seconds() })
+}
+
+/// A single-loop run put back at its checkpoint.
+struct Restored {
+    steps_done: u64,
+    learn_rng: RunRng,
+    actor: ActorState,
+    log: EvalLog,
+    train_returns: Vec<(u64, f64)>,
+    phases: PhaseSeconds,
+    obs: Vec<f64>,
+}
+
+fn restore_single(ck: Checkpoint, agent: &mut dyn Agent, replay: &mut ReplayBuffer, env: &mut dyn Env) -> Result<Restored, crate::checkpoint::CheckpointError> {
+    let Acting::Single(actor) = ck.acting else {
+        return Err(crate::checkpoint::CheckpointError::Mismatch("it was written by actor threads".into()));
+    };
+    resume::restore_learner(agent, &ck.agent, replay, &ck.replay)?;
+    let obs = actor.episode.replay(env)?;
+    Ok(Restored {
+        steps_done: ck.steps_done,
+        learn_rng: ck.learn_rng,
+        log: EvalLog::restore(ck.log, agent)?,
+        actor,
+        train_returns: ck.train_returns,
+        phases: ck.phases,
+        obs,
+    })
 }
 
 /// Sums of [`UpdateStats`] over a stretch of updates.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone, serde::Serialize, serde::Deserialize)]
 struct UpdateSums {
     updates: u64,
     critic_loss: f64,

@@ -137,6 +137,12 @@ pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: &Rat
     if let Some(p) = &opts.partition {
         s += &format!("#SBATCH --partition={}\n", sbatch_quote(p));
     }
+    // A preempted or requeued task starts again and resumes from its
+    // checkpoint: SIGTERM two minutes before the time limit (and on preemption
+    // or `scontrol requeue`) makes the run write one and stop.
+    s += "#SBATCH --requeue\n";
+    s += &format!("#SBATCH --signal=B:TERM@{SIGNAL_SECONDS_BEFORE_LIMIT}\n");
+    s += "#SBATCH --open-mode=append\n";
     s += "set -euo pipefail\n";
     s += "# Run ids are plain identifiers (the experiment file's names), one per array index.\n";
     s += "runs=(\n";
@@ -153,6 +159,10 @@ pub fn array_job(pending: &[RunSpec], how: &Invocation, logs: &Path, rates: &Rat
     );
     Ok(ArrayJob { script: s, cpus, mem_mib, time_seconds, runs })
 }
+
+/// Seconds before the time limit at which a task is sent SIGTERM (its run
+/// writes a checkpoint in well under a second; the rest is margin).
+const SIGNAL_SECONDS_BEFORE_LIMIT: u64 = 120;
 
 /// The folder of every submission under `results`.
 pub fn submissions_dir(results: &Path) -> PathBuf {
@@ -347,6 +357,7 @@ mod tests {
         assert!(job.script.contains("#SBATCH --partition=\"cpu\"\n"));
         assert!(job.script.contains("#SBATCH --time=0-00:15:00\n"), "short runs get the 15-minute floor: {}", job.script);
         assert!(job.script.contains("#SBATCH --output=\"/scratch/r/.slurm/x/logs/%a.log\"\n"));
+        assert!(job.script.contains("#SBATCH --requeue\n#SBATCH --signal=B:TERM@120\n#SBATCH --open-mode=append\n"), "{}", job.script);
         // Every run id once, in order, and the task's command: the local `run`
         // of exactly one run, paths quoted for the shell.
         let listed: Vec<&str> = job.script.lines().skip_while(|l| *l != "runs=(").skip(1).take_while(|l| *l != ")").map(str::trim).collect();

@@ -74,4 +74,9 @@ impl ActorCopy {
     pub fn episode_start(&mut self) {
         self.exploring.episode_start();
     }
+
+    /// The exploration noise's running state, for a checkpoint.
+    pub fn noise_state(&mut self) -> &mut [f64] {
+        self.exploring.noise_state()
+    }
 }

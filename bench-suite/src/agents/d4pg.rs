@@ -18,6 +18,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyActor};
 use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, RegulariserStates, UpdateStats};
+use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::{PriorityConfig, ReplayBuffer};
@@ -259,6 +260,15 @@ impl Agent for D4pg {
 
     fn episode_start(&mut self) {
         self.exploring.episode_start();
+    }
+
+    fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        self.actor.visit_state("actor", v)?;
+        self.actor_step.visit_state("actor_opt", v)?;
+        self.critic.visit_state("critic", v)?;
+        self.critic_opt.visit_state("critic_opt", v)?;
+        v.values("exploration_noise", self.exploring.noise_state())?;
+        v.count("updates", &mut self.updates)
     }
 
     fn configure_replay(&self, replay: &mut ReplayBuffer) {

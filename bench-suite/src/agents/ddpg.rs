@@ -16,6 +16,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyActor};
 use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
+use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
@@ -157,6 +158,14 @@ impl Agent for Ddpg {
 
     fn episode_start(&mut self) {
         self.exploring.episode_start();
+    }
+
+    fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        self.actor.visit_state("actor", v)?;
+        self.actor_step.visit_state("actor_opt", v)?;
+        self.critic.visit_state("critic", v)?;
+        self.critic_opt.visit_state("critic_opt", v)?;
+        v.values("exploration_noise", self.exploring.noise_state())
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {

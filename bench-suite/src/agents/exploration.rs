@@ -89,6 +89,11 @@ impl NoisyActor {
     pub fn episode_start(&mut self) {
         self.noise.reset();
     }
+
+    /// The noise process's running state (Ornstein–Uhlenbeck's `x`), for a checkpoint.
+    pub fn noise_state(&mut self) -> &mut [f64] {
+        &mut self.noise.state
+    }
 }
 
 #[cfg(test)]

@@ -19,6 +19,7 @@ use std::cell::RefCell;
 use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor};
 
+use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::{Batch, ReplayBuffer, StateTriples};
@@ -159,7 +160,7 @@ pub struct UpdateStats {
 /// the critic's pull on the action, `mean_B ‖∂Q/∂a‖` at the policy's
 /// action. A regulariser whose gradient outweighs the objective's holds the
 /// actor where it is (with the norm forms, however small the change).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct ActorForces {
     /// `‖∇_θ J‖`, the policy objective's gradient alone.
     pub objective_grad_norm: f64,
@@ -212,6 +213,11 @@ pub trait Agent {
     /// [`Agent::exploit`] computes with. Copying it out and back is a
     /// checkpoint of the policy.
     fn policy_parameters(&self) -> &Tensor;
+    /// Everything of the agent that decides its future — networks, targets,
+    /// optimiser moments and step counts, update counters, exploration
+    /// noise — visited in one fixed order: saved into a checkpoint and
+    /// restored from it by the same walk ([`StateVisitor`]).
+    fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError>;
     /// Called by the environment loop when a new episode starts (resets
     /// temporally correlated exploration noise).
     fn episode_start(&mut self) {}
@@ -352,6 +358,11 @@ impl DeterministicActorStep {
         }
         self.opt.step(&mut actor.params);
         (f64::try_from(&loss).unwrap_or(f64::NAN) + reg, reg)
+    }
+
+    /// Its optimiser's state, for a checkpoint.
+    pub(crate) fn visit_state(&mut self, name: &str, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        self.opt.visit_state(name, v)
     }
 
     /// The forces of the step [`DeterministicActorStep::run`] took last, once.

@@ -28,6 +28,7 @@
 use tch::{Device, Kind, Tensor, nn, nn::Module};
 
 use super::{Agent, RegulariserStates, UpdateStats};
+use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{ActionScale, Adam, FlatParams, RunRng, init_like_pytorch, standard_normal};
 use crate::regularisers::{self, RegulariserConfig};
 use crate::replay::ReplayBuffer;
@@ -293,6 +294,10 @@ impl PixelSac {
 }
 
 impl Agent for PixelSac {
+    fn visit_state(&mut self, _: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        Err(CheckpointError::Unsupported("pixel SAC (its networks are libtorch modules with their own optimiser)"))
+    }
+
     fn policy_parameters(&self) -> &Tensor {
         &self.actor_params.values
     }

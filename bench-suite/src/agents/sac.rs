@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor, nn};
 
 use super::{ActorForces, Agent, Phase, PhaseTimer, RegulariserStates, UpdateStats, regulariser_step};
+use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{
     Adam, FlatParams, GradWrite, PolicyObjective, RunRng, SquashedGaussianActor, Tape, TwinCritic, WithTarget, first_row, obs_tensor, soft_bellman_target,
 };
@@ -237,6 +238,18 @@ impl Sac {
 impl Agent for Sac {
     fn policy_parameters(&self) -> &Tensor {
         &self.actor_params.values
+    }
+
+    fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        self.actor_params.visit_state("actor", v)?;
+        self.actor_opt.visit_state("actor_opt", v)?;
+        self.critic.visit_state("critic", v)?;
+        self.critic_opt.visit_state("critic_opt", v)?;
+        self.temperature.log_alpha.visit_state("log_alpha", v)?;
+        match &mut self.temperature.opt {
+            Some(opt) => opt.visit_state("log_alpha_opt", v),
+            None => Ok(()),
+        }
     }
 
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {

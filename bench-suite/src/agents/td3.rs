@@ -10,6 +10,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyActor};
 use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
+use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{ActionScale, Adam, DeterministicActor, RunRng, Tape, TwinCritic, WithTarget, standard_normal};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::ReplayBuffer;
@@ -141,6 +142,15 @@ impl Agent for Td3 {
 
     fn episode_start(&mut self) {
         self.exploring.episode_start();
+    }
+
+    fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        self.actor.visit_state("actor", v)?;
+        self.actor_step.visit_state("actor_opt", v)?;
+        self.critic.visit_state("critic", v)?;
+        self.critic_opt.visit_state("critic_opt", v)?;
+        v.values("exploration_noise", self.exploring.noise_state())?;
+        v.count("updates", &mut self.updates)
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {

@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use anyhow::Context;
-use bench_suite::{config::Experiment, cost, harness, slurm};
+use bench_suite::{config::Experiment, cost, harness, runner, slurm};
 
 use super::results_dir;
 use crate::cli::{CostArgs, PlanArgs, RunArgs, StatusArgs, SubmitArgs};
@@ -58,7 +58,28 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
 
 /// Trains every run without a complete result.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let RunArgs { file, profile, jobs, results, quiet, only, reuse_from, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
+    let RunArgs {
+        file,
+        profile,
+        jobs,
+        results,
+        quiet,
+        only,
+        reuse_from,
+        checkpoint_minutes,
+        checkpoint_steps,
+        cost: CostArgs { rates, step_costs, max_run_hours },
+    } = args;
+    anyhow::ensure!(
+        checkpoint_minutes.is_finite() && checkpoint_minutes >= 0.0,
+        "--checkpoint-minutes must be a number of minutes ≥ 0, not {checkpoint_minutes}"
+    );
+    let checkpoints = match checkpoint_steps {
+        Some(0) => anyhow::bail!("--checkpoint-steps must be at least 1"),
+        Some(n) => Some(runner::Every::Steps(n)),
+        None if checkpoint_minutes == 0.0 => None,
+        None => Some(runner::Every::Wall(std::time::Duration::from_secs_f64(checkpoint_minutes * 60.0))),
+    };
     let exp = Experiment::load(&file)?;
     let mut runs = exp.expand(profile.as_deref())?;
     if !only.is_empty() {
@@ -75,7 +96,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         outln!("{}: {} runs reused from {} (the same computation under another group)", file.display(), taken.len(), source.display());
     }
     let start = std::time::Instant::now();
-    let summary = harness::run_sweep(&runs, &dir, jobs, !quiet)?;
+    let summary = harness::run_sweep(&runs, &dir, jobs, !quiet, checkpoints)?;
     outln!(
         "{}: {} runs completed, {} already complete, {} failed, {} being trained by another process, in {:.1} s; results in {}",
         file.display(),
@@ -88,6 +109,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     );
     for (id, e) in &summary.failed {
         eprintln!("failed: {id}: {e}");
+    }
+    if !summary.interrupted.is_empty() {
+        eprintln!(
+            "stopped by a signal: {} runs left to do ({}); the same command resumes them from their checkpoints",
+            summary.interrupted.len(),
+            summary.interrupted.join(", ")
+        );
+        // EX_TEMPFAIL: try again.
+        return Ok(ExitCode::from(75));
     }
     Ok(if summary.failed.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
@@ -145,11 +175,18 @@ pub fn status(args: StatusArgs) -> anyhow::Result<ExitCode> {
     let dir = results_dir(&profile, results);
     let states = slurm::status(&runs, &dir);
     let mut counts = std::collections::BTreeMap::<&str, usize>::new();
-    for (id, state) in &states {
+    for ((id, state), spec) in states.iter().zip(&runs) {
         *counts.entry(state.name()).or_default() += 1;
+        // A checkpoint is not a result: the run is still to do, from there.
+        let checkpoint = std::fs::metadata(bench_suite::checkpoint::checkpoint_path(&dir, spec))
+            .ok()
+            .filter(|_| !matches!(state, slurm::RunState::Complete))
+            .and_then(|m| m.modified().ok()?.elapsed().ok())
+            .map(|age| format!(" (resumes from its checkpoint, written {:.0} min ago)", age.as_secs_f64() / 60.0))
+            .unwrap_or_default();
         match state {
-            slurm::RunState::Failed(why) => outln!("{:<9} {id}: {why}", state.name()),
-            _ => outln!("{:<9} {id}", state.name()),
+            slurm::RunState::Failed(why) => outln!("{:<9} {id}: {why}{checkpoint}", state.name()),
+            _ => outln!("{:<9} {id}{checkpoint}", state.name()),
         }
     }
     let counts: Vec<String> = counts.iter().map(|(k, v)| format!("{v} {k}")).collect();

@@ -8,6 +8,7 @@ use super::mlp::{GradWrite, Mlp, Tape, Taped};
 use super::optim::{Adam, FlatParams};
 use super::rng::{RunRng, uniform};
 use super::tensors::{first_row, obs_tensor};
+use crate::checkpoint::{CheckpointError, StateVisitor};
 
 /// Maps the unit box `[−1, 1]^d` onto an environment's action bounds.
 #[derive(Debug)]
@@ -268,6 +269,12 @@ impl<N> WithTarget<N> {
     /// before its target is next read, the same as updating the target later.
     pub fn step_and_soft_update(&mut self, opt: &mut Adam, tau: f64) {
         opt.step_and_track(&mut self.params, &mut self.target_params, tau);
+    }
+
+    /// The online network's values and gradients and the target's values, for a checkpoint.
+    pub fn visit_state(&self, name: &str, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        self.params.visit_state(name, v)?;
+        v.tensor(&format!("{name}.target"), &self.target_params.values)
     }
 
     /// `target ← τ·online + (1 − τ)·target`, one pass over the flat buffers.

@@ -3,6 +3,8 @@
 //! the global norm.
 use tch::{Device, Kind, Tensor, nn};
 
+use crate::checkpoint::{CheckpointError, StateVisitor};
+
 /// The variables of a [`nn::VarStore`] moved into one flat buffer, with a
 /// gradient buffer of the same layout, so that an optimiser step or a target
 /// update is one pass over memory instead of one per tensor.
@@ -48,6 +50,12 @@ impl FlatParams {
         offset
     }
 
+    /// Its values and gradients, for a checkpoint.
+    pub fn visit_state(&self, name: &str, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        v.tensor(&format!("{name}.values"), &self.values)?;
+        v.tensor(&format!("{name}.grads"), &self.grads)
+    }
+
     /// The gradient slot of `param`, one of the adopted variables.
     pub fn grad_of(&self, param: &Tensor) -> Tensor {
         self.grads.narrow(0, self.offset_of(param) as i64, param.numel() as i64).view(param.size().as_slice())
@@ -80,6 +88,16 @@ impl Adam {
     pub fn with_weight_decay(mut self, wd: f64) -> Self {
         self.weight_decay = wd;
         self
+    }
+
+    /// Its moments and step count, for a checkpoint.
+    pub fn visit_state(&mut self, name: &str, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
+        v.tensor(&format!("{name}.m"), &self.m)?;
+        v.tensor(&format!("{name}.v"), &self.v)?;
+        let mut t = u64::try_from(self.t).unwrap_or(0);
+        v.count(&format!("{name}.t"), &mut t)?;
+        self.t = i32::try_from(t).map_err(|_| CheckpointError::Mismatch(format!("`{name}.t` = {t} is out of range")))?;
+        Ok(())
     }
 
     /// One step from the gradients in `params.grads`.

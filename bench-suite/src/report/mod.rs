@@ -67,7 +67,9 @@ pub fn load_experiments(dir: &Path) -> anyhow::Result<Vec<Experiment>> {
 
 /// Writes tables, figures and `README.md` under `paths.out`.
 pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
-    let located = results::load_all_located(&paths.results).with_context(|| "no results to report on: run `bench-suite run` first")?;
+    anyhow::ensure!(paths.results.is_dir(), "no results to report on: {} is not a folder (run `bench-suite run` first)", paths.results.display());
+    // A file that does not parse is named with its error, as it is: the folder is there.
+    let located = results::load_all_located(&paths.results)?;
     anyhow::ensure!(!located.is_empty(), "no result files under {}: nothing to report (run `bench-suite run` first)", paths.results.display());
     inputs::check_cells(&located)?;
     let experiments = load_experiments(&paths.experiments)?;

@@ -5,12 +5,14 @@ use std::sync::mpsc;
 
 use rand::RngCore;
 
-use super::{EvalLog, STREAM_ACTOR_ENV, STREAM_ACTOR_EXPLORE, STREAM_LEARN, timed, uniform_action};
+use super::resume::{self, Acting, ActorState, EpisodeSoFar, RunCheckpoint as Checkpoint, Schedule};
+use super::{EvalLog, STREAM_ACTOR_ENV, STREAM_ACTOR_EXPLORE, STREAM_LEARN, Trained, timed, uniform_action};
 use crate::agents::{ActorCopy, ActorParams, Agent, DistributedActing};
+use crate::checkpoint::CheckpointError;
 use crate::config::RunSpec;
 use crate::nn::run_rng;
 use crate::replay::{ReplayBuffer, Transition};
-use crate::results::{PhaseSeconds, RunResult};
+use crate::results::PhaseSeconds;
 
 /// A transition an actor thread recorded.
 struct OwnedTransition {
@@ -28,61 +30,88 @@ struct ActorTask {
     params: ActorParams,
     steps: u64,
     random: bool,
+    /// Return the thread's state after the round (for a checkpoint).
+    snapshot: bool,
 }
 
 /// What an actor thread returns after a round.
 struct ActorOutput {
     transitions: Vec<OwnedTransition>,
     episode_returns: Vec<f64>,
+    state: Option<ActorState>,
 }
 
 /// One actor thread: its own environment (built here, so environments need
-/// not be `Send`), noise and RNG streams, acting with the latest parameters.
-fn actor_loop(spec: &RunSpec, actor: usize, tasks: mpsc::Receiver<ActorTask>, out: mpsc::Sender<ActorOutput>) {
+/// not be `Send`), noise and RNG streams, acting with the latest parameters;
+/// from `resumed`, a checkpoint's state, where there is one.
+fn actor_loop(spec: &RunSpec, actor: usize, resumed: Option<ActorState>, tasks: mpsc::Receiver<ActorTask>, out: mpsc::Sender<ActorOutput>) {
     crate::nn::use_one_compute_thread();
     // The learner built this task already, so it exists.
     let Ok(mut env) = envs::make(spec.task, &spec.task_params) else { return };
     let act_spec = env.action_spec().clone();
-    let mut env_rng = run_rng(spec.seed, STREAM_ACTOR_ENV + 2 * actor as u64);
-    let mut explore_rng = run_rng(spec.seed, STREAM_ACTOR_EXPLORE + 2 * actor as u64);
-    let mut obs = env.reset(env_rng.next_u64());
-    let mut first = true;
-    let mut episode_return = 0.0;
+    let (mut me, mut obs) = match resumed {
+        // The learner checked the episode on resuming (`restore_threads`); replayed here, it arrives there again.
+        Some(state) => match state.episode.replay(env.as_mut()) {
+            Ok(obs) => (state, obs),
+            Err(_) => return,
+        },
+        None => {
+            let mut env_rng = run_rng(spec.seed, STREAM_ACTOR_ENV + 2 * actor as u64);
+            let seed = env_rng.next_u64();
+            let obs = env.reset(seed);
+            let explore_rng = run_rng(spec.seed, STREAM_ACTOR_EXPLORE + 2 * actor as u64);
+            (ActorState { env_rng, explore_rng, episode: EpisodeSoFar::start(seed, &obs), episode_return: 0.0, noise: Vec::new() }, obs)
+        }
+    };
     let mut policy: Option<ActorCopy> = None;
     while let Ok(task) = tasks.recv() {
-        match &mut policy {
-            None => policy = Some(ActorCopy::new(&task.params)),
-            Some(p) => p.load(&task.params),
-        }
-        let p = policy.as_mut().expect("set above");
+        let p = match &mut policy {
+            Some(p) => {
+                p.load(&task.params);
+                p
+            }
+            None => {
+                let p = policy.insert(ActorCopy::new(&task.params));
+                if me.noise.len() == p.noise_state().len() {
+                    p.noise_state().copy_from_slice(&me.noise);
+                }
+                p
+            }
+        };
         let mut transitions = Vec::with_capacity(task.steps as usize);
         let mut episode_returns = Vec::new();
         for _ in 0..task.steps {
-            let action = if task.random { uniform_action(&act_spec, &mut explore_rng) } else { act_spec.clip(&p.explore(&obs, &mut explore_rng)) };
+            let action = if task.random { uniform_action(&act_spec, &mut me.explore_rng) } else { act_spec.clip(&p.explore(&obs, &mut me.explore_rng)) };
             let s = env.step(&action);
-            episode_return += s.reward;
+            me.episode_return += s.reward;
             let done = s.terminated || s.truncated;
             transitions.push(OwnedTransition {
                 obs: obs.clone(),
-                action,
+                action: action.clone(),
                 reward: s.reward,
                 next_obs: s.obs.clone(),
                 terminated: s.terminated,
                 truncated: s.truncated,
-                first,
+                first: me.episode.first(),
             });
             if done {
-                episode_returns.push(episode_return);
-                episode_return = 0.0;
-                obs = env.reset(env_rng.next_u64());
+                episode_returns.push(me.episode_return);
+                me.episode_return = 0.0;
+                let seed = me.env_rng.next_u64();
+                obs = env.reset(seed);
+                me.episode = EpisodeSoFar::start(seed, &obs);
                 p.episode_start();
-                first = true;
             } else {
                 obs = s.obs;
-                first = false;
+                me.episode.actions.push(action);
             }
         }
-        if out.send(ActorOutput { transitions, episode_returns }).is_err() {
+        let state = task.snapshot.then(|| {
+            me.episode.obs.clone_from(&obs);
+            me.noise = p.noise_state().to_vec();
+            me.clone()
+        });
+        if out.send(ActorOutput { transitions, episode_returns, state }).is_err() {
             return;
         }
     }
@@ -98,33 +127,47 @@ pub(super) fn train(
     mut replay: ReplayBuffer,
     d: DistributedActing,
     progress: &dyn Fn(u64),
-) -> anyhow::Result<(RunResult, PhaseSeconds)> {
+    mut schedule: Schedule<'_>,
+    saved: Option<Checkpoint>,
+) -> anyhow::Result<Trained> {
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
     let mut train_returns = Vec::new();
     let mut log = EvalLog::new();
     let mut phases = PhaseSeconds::default();
+    let mut env_steps = 0u64;
+    let mut next_eval = spec.eval_every.max(1);
+    let mut resumed: Vec<Option<ActorState>> = vec![None; d.actors];
+    if let Some(ck) = saved {
+        let r = restore_threads(ck, agent.as_mut(), &mut replay, d.actors, spec).map_err(|e| anyhow::anyhow!("resuming: {e}"))?;
+        (env_steps, next_eval, learn_rng, log, train_returns, phases) = (r.steps_done, r.next_eval, r.learn_rng, r.log, r.train_returns, r.phases);
+        resumed = r.actors.into_iter().map(Some).collect();
+        progress(env_steps);
+    }
     std::thread::scope(|scope| -> anyhow::Result<()> {
         let mut links = Vec::new();
-        for a in 0..d.actors {
+        for (a, state) in resumed.into_iter().enumerate() {
             let (task_tx, task_rx) = mpsc::channel::<ActorTask>();
             let (out_tx, out_rx) = mpsc::channel::<ActorOutput>();
-            scope.spawn(move || actor_loop(spec, a, task_rx, out_tx));
+            scope.spawn(move || actor_loop(spec, a, state, task_rx, out_tx));
             links.push((task_tx, out_rx));
         }
-        let mut env_steps = 0u64;
-        let mut next_eval = spec.eval_every.max(1);
         while env_steps < spec.steps {
             let remaining = spec.steps - env_steps;
             let per_actor = d.sync_period.min(remaining.div_ceil(d.actors as u64));
             let random = env_steps < spec.learning_starts;
+            // Whether a checkpoint is due after this round is decided before
+            // it, so that the threads report their state at its end.
+            let round_end = (env_steps + remaining.min(per_actor * d.actors as u64)).min(spec.steps);
+            let checkpoint = schedule.due(env_steps, round_end, spec.steps);
             let mut assigned = 0;
             for (task_tx, _) in &links {
                 let steps = per_actor.min(remaining - assigned);
                 assigned += steps;
                 let params = agent.actor_params().ok_or_else(|| anyhow::anyhow!("this algorithm cannot act from actor threads"))?;
-                task_tx.send(ActorTask { params, steps, random }).map_err(|_| anyhow::anyhow!("an actor thread stopped"))?;
+                task_tx.send(ActorTask { params, steps, random, snapshot: checkpoint.is_some() }).map_err(|_| anyhow::anyhow!("an actor thread stopped"))?;
             }
+            let mut states = Vec::new();
             for (a, (_, out_rx)) in links.iter().enumerate() {
                 let out = timed(&mut phases.environment, || out_rx.recv()).map_err(|_| anyhow::anyhow!("actor thread {a} stopped (it panicked?)"))?;
                 for t in &out.transitions {
@@ -147,6 +190,7 @@ pub(super) fn train(
                     }
                 }
                 train_returns.extend(out.episode_returns.iter().map(|r| (env_steps, *r)));
+                states.extend(out.state);
             }
             if env_steps >= next_eval || env_steps >= spec.steps {
                 while next_eval <= env_steps {
@@ -155,10 +199,62 @@ pub(super) fn train(
                 timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps))?;
                 progress(env_steps);
             }
+            if let Some(stop) = checkpoint.filter(|_| states.len() == d.actors) {
+                let ck = Checkpoint {
+                    format: crate::checkpoint::CHECKPOINT_FORMAT,
+                    spec: spec.clone(),
+                    suite_commit: resume::commit(),
+                    steps_done: env_steps,
+                    agent: resume::agent_state(agent.as_mut())?,
+                    replay: replay.snapshot(),
+                    learn_rng: learn_rng.clone(),
+                    log: log.state(),
+                    train_returns: train_returns.clone(),
+                    acting: Acting::Threads { actors: std::mem::take(&mut states), next_eval },
+                    phases,
+                    wall_seconds: schedule.wall_seconds(),
+                };
+                schedule.write(&ck, stop)?;
+            }
         }
         Ok(())
         // Dropping the task senders ends the actor threads.
     })?;
     let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));
-    Ok((result, phases))
+    Ok(Trained { result, phases, wall_seconds: schedule.wall_seconds() })
+}
+
+/// A distributed run put back at its checkpoint.
+struct Restored {
+    steps_done: u64,
+    next_eval: u64,
+    learn_rng: crate::nn::RunRng,
+    actors: Vec<ActorState>,
+    log: EvalLog,
+    train_returns: Vec<(u64, f64)>,
+    phases: PhaseSeconds,
+}
+
+fn restore_threads(ck: Checkpoint, agent: &mut dyn Agent, replay: &mut ReplayBuffer, threads: usize, spec: &RunSpec) -> Result<Restored, CheckpointError> {
+    let Acting::Threads { actors, next_eval } = ck.acting else {
+        return Err(CheckpointError::Mismatch("it was written by the single environment loop".into()));
+    };
+    if actors.len() != threads {
+        return Err(CheckpointError::Mismatch(format!("it has {} actor threads, this run {threads}", actors.len())));
+    }
+    resume::restore_learner(agent, &ck.agent, replay, &ck.replay)?;
+    // Each thread's episode is checked here, where a mismatch can still be reported.
+    let mut env = envs::make(spec.task, &spec.task_params).map_err(|e| CheckpointError::Mismatch(e.to_string()))?;
+    for a in &actors {
+        a.episode.replay(env.as_mut())?;
+    }
+    Ok(Restored {
+        steps_done: ck.steps_done,
+        next_eval,
+        learn_rng: ck.learn_rng,
+        log: EvalLog::restore(ck.log, agent)?,
+        actors,
+        train_returns: ck.train_returns,
+        phases: ck.phases,
+    })
 }

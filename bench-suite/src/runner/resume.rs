@@ -1,0 +1,294 @@
+//! What the environment loop owns in a checkpoint ([`crate::checkpoint`] is
+//! the file): when one is due, what it holds, and putting a run back where
+//! it was.
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use super::{EvalLog, UpdateSums};
+use crate::agents::Agent;
+use crate::checkpoint::{self, AgentState, CHECKPOINT_FORMAT, CheckpointError, F32s, StateVisitor};
+use crate::config::RunSpec;
+use crate::nn::RunRng;
+use crate::replay::{ReplayBuffer, ReplaySnapshot};
+use crate::results::{EpisodeTrace, EvalPoint, LearnerPoint, PhaseSeconds};
+use envs::Env;
+
+/// When a run writes its checkpoint, and where.
+pub struct Checkpointing<'a> {
+    /// The checkpoint file ([`checkpoint::checkpoint_path`]).
+    pub path: PathBuf,
+    /// How often.
+    pub every: Every,
+    /// Set when the process is asked to stop (SIGTERM, SIGINT): the run
+    /// writes its checkpoint at the next step boundary and stops.
+    pub stop: &'a AtomicBool,
+}
+
+/// How often a checkpoint is written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Every {
+    /// After this much wall time since the last (or since the run began).
+    Wall(Duration),
+    /// Every this many environment steps.
+    Steps(u64),
+}
+
+/// The error of a run that stopped on a signal after writing its checkpoint.
+#[derive(Debug, thiserror::Error)]
+#[error("stopped at step {step} on a signal; its checkpoint is {}", path.display())]
+pub struct Interrupted {
+    /// Environment steps done.
+    pub step: u64,
+    /// The checkpoint written.
+    pub path: PathBuf,
+}
+
+/// Decides, at each step boundary, whether a checkpoint is due.
+pub(super) struct Schedule<'a> {
+    config: Option<&'a Checkpointing<'a>>,
+    last: Instant,
+    /// When this process took the run up, and the wall seconds of the
+    /// processes before it (from the checkpoint resumed).
+    began: Instant,
+    earlier: f64,
+}
+
+impl<'a> Schedule<'a> {
+    pub(super) fn new(config: Option<&'a Checkpointing<'a>>) -> Self {
+        Self { config, last: Instant::now(), began: Instant::now(), earlier: 0.0 }
+    }
+
+    /// Wall seconds of the run so far, over every process that trained it.
+    pub(super) fn wall_seconds(&self) -> f64 {
+        self.earlier + self.began.elapsed().as_secs_f64()
+    }
+
+    /// Whether to checkpoint once the steps done go from `from` to `to` (of
+    /// `total`; none after the last), and if so whether the run is to stop after it.
+    pub(super) fn due(&self, from: u64, to: u64, total: u64) -> Option<bool> {
+        let c = self.config?;
+        if to >= total {
+            return None;
+        }
+        let stop = c.stop.load(Ordering::Relaxed);
+        let due = stop
+            || match c.every {
+                Every::Wall(d) => self.last.elapsed() >= d,
+                Every::Steps(n) => n > 0 && to / n > from / n,
+            };
+        due.then_some(stop)
+    }
+
+    /// Writes `checkpoint`; after a stop request, ends the run with [`Interrupted`].
+    pub(super) fn write(&mut self, checkpoint: &RunCheckpoint, stop: bool) -> anyhow::Result<()> {
+        let Some(c) = self.config else { return Ok(()) };
+        let start = Instant::now();
+        let bytes = checkpoint::encode(checkpoint)?;
+        crate::results::write_atomic(&c.path, &bytes)?;
+        tracing::debug!(
+            "{}: checkpoint at step {} ({:.1} MB, {:.2} s)",
+            checkpoint.spec.id,
+            checkpoint.steps_done,
+            bytes.len() as f64 / 1e6,
+            start.elapsed().as_secs_f64()
+        );
+        self.last = Instant::now();
+        if stop {
+            anyhow::bail!(Interrupted { step: checkpoint.steps_done, path: c.path.clone() });
+        }
+        Ok(())
+    }
+
+    /// The run's checkpoint, if it has one that fits `spec`; one that does
+    /// not is reported, removed, and the run starts over.
+    pub(super) fn resume(&mut self, spec: &RunSpec) -> Option<RunCheckpoint> {
+        let c = self.config?;
+        if !c.path.exists() {
+            return None;
+        }
+        match load(&c.path, spec) {
+            Ok(ck) => {
+                tracing::info!("{}: resuming from its checkpoint at step {}", spec.id, ck.steps_done);
+                self.earlier = ck.wall_seconds;
+                Some(ck)
+            }
+            Err(e) => {
+                tracing::warn!("{}: refusing its checkpoint, the run starts over: {e}", spec.id);
+                let _ = std::fs::remove_file(&c.path);
+                None
+            }
+        }
+    }
+}
+
+/// Reads a checkpoint and holds it to `spec`.
+pub fn load(path: &Path, spec: &RunSpec) -> Result<RunCheckpoint, CheckpointError> {
+    let ck: RunCheckpoint = checkpoint::decode(path)?;
+    if ck.format != CHECKPOINT_FORMAT {
+        return Err(CheckpointError::Corrupt { path: path.to_owned(), reason: format!("it has format {}, this build reads {CHECKPOINT_FORMAT}", ck.format) });
+    }
+    if &ck.spec != spec {
+        return Err(CheckpointError::OtherSpec {
+            path: path.to_owned(),
+            fields: crate::results::spec_differences(&ck.spec, spec).into_iter().map(|(k, ..)| k).collect::<Vec<_>>().join(", "),
+        });
+    }
+    Ok(ck)
+}
+
+/// Everything that decides the rest of a run.
+#[derive(Serialize, Deserialize)]
+pub struct RunCheckpoint {
+    /// [`CHECKPOINT_FORMAT`].
+    pub format: u32,
+    /// The run.
+    pub spec: RunSpec,
+    /// The commit of the binary that wrote it (for the reader; resuming does not depend on it).
+    pub suite_commit: String,
+    /// Environment steps done.
+    pub steps_done: u64,
+    pub(super) agent: AgentState,
+    pub(super) replay: ReplaySnapshot,
+    pub(super) learn_rng: RunRng,
+    pub(super) log: EvalLogState,
+    pub(super) train_returns: Vec<(u64, f64)>,
+    pub(super) acting: Acting,
+    /// Wall seconds per phase so far, and in all (the timing sidecar adds them up).
+    pub(super) phases: PhaseSeconds,
+    pub(super) wall_seconds: f64,
+}
+
+impl RunCheckpoint {
+    /// Bytes of the replay buffer's and the agent's arrays.
+    pub fn array_bytes(&self) -> (usize, usize) {
+        (self.replay.bytes(), self.agent.bytes())
+    }
+}
+
+/// The acting side of a run.
+#[derive(Serialize, Deserialize)]
+pub(super) enum Acting {
+    /// The one environment loop.
+    Single(ActorState),
+    /// D4PG's actor threads, in order, and the next evaluation's step.
+    Threads { actors: Vec<ActorState>, next_eval: u64 },
+}
+
+/// One acting environment's position: its random streams, the episode in
+/// progress, and the exploration noise of a thread's own policy copy.
+#[derive(Clone, Serialize, Deserialize)]
+pub(super) struct ActorState {
+    pub(super) env_rng: RunRng,
+    pub(super) explore_rng: RunRng,
+    pub(super) episode: EpisodeSoFar,
+    pub(super) episode_return: f64,
+    pub(super) noise: Vec<f64>,
+}
+
+/// The episode in progress: its reset seed and the actions taken so far
+/// rebuild the simulator's state exactly; `obs` is where that must arrive.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub(super) struct EpisodeSoFar {
+    pub(super) seed: u64,
+    pub(super) actions: Vec<Vec<f64>>,
+    pub(super) obs: Vec<f64>,
+}
+
+impl EpisodeSoFar {
+    /// A new episode of `seed`, starting at `obs`.
+    pub(super) fn start(seed: u64, obs: &[f64]) -> Self {
+        Self { seed, actions: Vec::new(), obs: obs.to_vec() }
+    }
+
+    /// Whether no step of it is taken yet.
+    pub(super) fn first(&self) -> bool {
+        self.actions.is_empty()
+    }
+
+    /// Resets `env` to the episode's seed and takes its actions again; the
+    /// observation reached must be the saved one, bit for bit.
+    pub(super) fn replay(&self, env: &mut dyn Env) -> Result<Vec<f64>, CheckpointError> {
+        let mut obs = env.reset(self.seed);
+        for (k, a) in self.actions.iter().enumerate() {
+            let s = env.step(a);
+            if s.terminated || s.truncated {
+                return Err(CheckpointError::Mismatch(format!("the saved episode ended at its step {} on replay", k + 1)));
+            }
+            obs = s.obs;
+        }
+        let same = obs.len() == self.obs.len() && obs.iter().zip(&self.obs).all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same {
+            return Err(CheckpointError::Mismatch(format!("replaying the episode's {} actions does not reach the saved observation", self.actions.len())));
+        }
+        Ok(obs)
+    }
+}
+
+/// [`EvalLog`] as saved.
+#[derive(Serialize, Deserialize)]
+pub(super) struct EvalLogState {
+    curve: Vec<EvalPoint>,
+    best: Option<(EvalPoint, Vec<EpisodeTrace>)>,
+    best_policy: Option<F32s>,
+    learner: Vec<LearnerPoint>,
+    since_last: UpdateSums,
+}
+
+impl EvalLog {
+    pub(super) fn state(&self) -> EvalLogState {
+        EvalLogState {
+            curve: self.curve.clone(),
+            best: self.best.clone(),
+            best_policy: self.best_policy.as_ref().map(|t| F32s(Vec::<f32>::try_from(t.flatten(0, -1).to_device(tch::Device::Cpu)).unwrap_or_default())),
+            learner: self.learner.clone(),
+            since_last: self.since_last.clone(),
+        }
+    }
+
+    pub(super) fn restore(s: EvalLogState, agent: &dyn Agent) -> Result<Self, CheckpointError> {
+        let policy = agent.policy_parameters();
+        let best_policy = match s.best_policy {
+            Some(v) if v.0.len() == policy.numel() => Some(tch::Tensor::from_slice(&v.0).to_device(policy.device())),
+            Some(_) => return Err(CheckpointError::Mismatch("the best policy has another size than the agent's".into())),
+            None => None,
+        };
+        Ok(Self { curve: s.curve, best: s.best, best_policy, learner: s.learner, since_last: s.since_last })
+    }
+}
+
+/// The agent's state, saved.
+pub(super) fn agent_state(agent: &mut dyn Agent) -> Result<AgentState, CheckpointError> {
+    let mut state = AgentState::default();
+    let mut v = StateVisitor::saving(&mut state);
+    agent.visit_state(&mut v)?;
+    v.finish()?;
+    Ok(state)
+}
+
+/// Puts `state` back into `agent` and `snapshot` into `replay`.
+pub(super) fn restore_learner(agent: &mut dyn Agent, state: &AgentState, replay: &mut ReplayBuffer, snapshot: &ReplaySnapshot) -> Result<(), CheckpointError> {
+    let mut v = StateVisitor::loading(state);
+    agent.visit_state(&mut v)?;
+    v.finish()?;
+    replay.restore(snapshot)
+}
+
+/// Whether `agent` can be checkpointed at all (pixel SAC cannot): a run
+/// that cannot trains without checkpoints, as before.
+pub(super) fn supported(agent: &mut dyn Agent) -> bool {
+    match agent_state(agent) {
+        Err(CheckpointError::Unsupported(what)) => {
+            tracing::info!("{what} cannot be checkpointed; this run trains without checkpoints");
+            false
+        }
+        _ => true,
+    }
+}
+
+/// The commit this binary was built from.
+pub(super) fn commit() -> String {
+    option_env!("GRADCAPS_COMMIT").unwrap_or("unknown").to_string()
+}

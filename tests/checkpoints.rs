@@ -1,0 +1,187 @@
+//! A run stopped at any moment and resumed from its checkpoint writes the
+//! result file it would have written uninterrupted, byte for byte: SIGKILL at
+//! random moments (several times over), SIGTERM (a checkpoint, then exit
+//! 75), and checkpoints that are damaged or another run's (refused, the run
+//! starts over). SAC, TD3, DDPG with Ornstein–Uhlenbeck noise and D4PG with
+//! three actor threads and priorities, on the wave task and on
+//! cartpole-swingup (1000-step episodes, so every stop falls mid-episode).
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const EXPERIMENT: &str = r#"experiment: ck
+defaults:
+  steps: 1600
+  learning_starts: 200
+  eval_every: 500
+  eval_episodes: 2
+  sac: {hidden: [16, 16], batch_size: 32}
+  td3: {hidden: [16, 16], batch_size: 32}
+  ddpg: {hidden: [16, 16], batch_size: 32, exploration: {ornstein_uhlenbeck: {theta: 0.15, sigma: 0.2, dt: 1.0}}}
+  d4pg: {hidden: [16, 16], batch_size: 32, actors: 3, actor_sync_period: 40, n_step: 3}
+groups:
+  wave:
+    tasks: [wave_cosine]
+    algorithms: [sac, td3, d4pg]
+    regularisers: [grad_caps]
+    seeds: [0]
+    # The sum tree of priorities, with one-step windows (every sampled slot has one).
+    settings: {d4pg: {hidden: [16, 16], batch_size: 32, actors: 3, actor_sync_period: 40, n_step: 1, prioritized: {alpha: 0.6, beta: 0.4}}}
+  mujoco:
+    tasks: [cartpole_swingup]
+    algorithms: [sac, ddpg, d4pg]
+    regularisers: [caps]
+    seeds: [1]
+"#;
+
+/// Result files (not timings, not the harness's records) by name.
+fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if name.ends_with(".json") && !name.ends_with(".timing.json") && !name.starts_with('.') {
+            out.insert(name, std::fs::read(&p).unwrap());
+        }
+    }
+    out
+}
+
+fn checkpoints(dir: &Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    let mut v: Vec<String> = entries.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.ends_with(".checkpoint")).collect();
+    v.sort();
+    v
+}
+
+fn spawn(cwd: &Path, results: &str, extra: &[&str], log: &Path) -> Child {
+    Command::new(common::bin())
+        .args(["run", "ck.yaml", "--jobs", "2", "--quiet", "--results", results])
+        .args(extra)
+        .current_dir(cwd)
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::options().create(true).append(true).open(log).unwrap())
+        .spawn()
+        .unwrap()
+}
+
+fn reference(cwd: &Path) -> BTreeMap<String, Vec<u8>> {
+    let out = common::run(&["run", "ck.yaml", "--jobs", "2", "--quiet", "--results", "reference", "--checkpoint-minutes", "0"], cwd);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = results(&cwd.join("reference/ck"));
+    assert_eq!(r.len(), 6);
+    r
+}
+
+fn assert_same(got: &BTreeMap<String, Vec<u8>>, want: &BTreeMap<String, Vec<u8>>, how: &str) {
+    assert_eq!(got.keys().collect::<Vec<_>>(), want.keys().collect::<Vec<_>>(), "{how}");
+    for (name, bytes) in want {
+        assert!(&got[name] == bytes, "{name}: the result after {how} differs from the uninterrupted run's");
+    }
+}
+
+#[test]
+fn runs_killed_at_random_moments_resume_to_the_uninterrupted_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let cwd = dir.path();
+    std::fs::write(cwd.join("ck.yaml"), EXPERIMENT).unwrap();
+    let want = reference(cwd);
+
+    let log = cwd.join("killed.log");
+    let folder = cwd.join("killed/ck");
+    // Kill times from a fixed sequence (milliseconds after the start): the
+    // moments fall anywhere in a step, an update, an evaluation or a write.
+    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let (mut kills, mut killed_with_checkpoint) = (0, 0);
+    let finished = loop {
+        assert!(kills < 40, "not finished after {kills} kills");
+        let mut child = spawn(cwd, "killed", &["--checkpoint-steps", "150"], &log);
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let after = Duration::from_millis(400 + x % 1800);
+        let start = Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break Some(s);
+            }
+            if start.elapsed() >= after {
+                break None;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        };
+        match status {
+            Some(s) => break s,
+            None => {
+                killed_with_checkpoint += usize::from(!checkpoints(&folder).is_empty());
+                child.kill().unwrap(); // SIGKILL: nothing gets to clean up
+                child.wait().unwrap();
+                kills += 1;
+            }
+        }
+    };
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(finished.success(), "{text}");
+    assert!(kills >= 3 && killed_with_checkpoint >= 2, "{kills} kills, {killed_with_checkpoint} with a checkpoint on disk");
+    let resumed = text.matches("resuming from its checkpoint").count();
+    assert!(resumed >= 2, "only {resumed} resumes in:\n{text}");
+    assert!(!text.contains("refusing its checkpoint"), "{text}");
+    eprintln!("{kills} kills ({killed_with_checkpoint} with a checkpoint on disk), {resumed} resumes");
+    assert_same(&results(&folder), &want, &format!("{kills} kills and {resumed} resumes"));
+    assert!(checkpoints(&folder).is_empty(), "checkpoints are removed once the result is written: {:?}", checkpoints(&folder));
+}
+
+#[test]
+fn sigterm_checkpoints_and_exits_and_bad_checkpoints_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cwd = dir.path();
+    std::fs::write(cwd.join("ck.yaml"), EXPERIMENT).unwrap();
+    let want = reference(cwd);
+
+    let log = cwd.join("term.log");
+    let folder = cwd.join("term/ck");
+    // Checkpoints on the signal only; the signal once two runs are under way.
+    let mut child = spawn(cwd, "term", &["--checkpoint-minutes", "600"], &log);
+    let start = Instant::now();
+    while std::fs::read_dir(&folder).map_or(true, |d| !d.flatten().any(|e| e.file_name().to_string_lossy().ends_with(".lock"))) {
+        assert!(start.elapsed() < Duration::from_secs(60), "no run started");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
+    let status = child.wait().unwrap();
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert_eq!(status.code(), Some(75), "{text}");
+    let written = checkpoints(&folder);
+    assert!(!written.is_empty() && written.len() <= 2, "{written:?}\n{text}");
+    assert!(text.contains("stopped at step") && text.contains("the same command resumes them"), "{text}");
+
+    // One checkpoint resumes; a copy of it under another run's name and a
+    // damaged file are refused, and those runs start over.
+    let mine = &written[0];
+    let others: Vec<&String> = want.keys().filter(|k| !written.contains(&k.replace(".json", ".checkpoint"))).collect();
+    let (foreign, damaged) = (others[0].replace(".json", ".checkpoint"), others[1].replace(".json", ".checkpoint"));
+    std::fs::copy(folder.join(mine), folder.join(&foreign)).unwrap();
+    let mut bytes = std::fs::read(folder.join(mine)).unwrap();
+    bytes.truncate(bytes.len() / 2);
+    std::fs::write(folder.join(&damaged), bytes).unwrap();
+    let status = spawn(cwd, "term", &[], &log).wait().unwrap();
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(status.success(), "{text}");
+    assert!(text.contains("resuming from its checkpoint"), "{text}");
+    let stem = |f: &str| f.trim_end_matches(".checkpoint").to_owned();
+    let refused_foreign = text.lines().find(|l| l.contains(&stem(&foreign)) && l.contains("refusing its checkpoint")).unwrap_or_else(|| panic!("{text}"));
+    assert!(refused_foreign.contains("written for another spec (it differs in"), "{refused_foreign}");
+    let refused_damaged = text.lines().find(|l| l.contains(&stem(&damaged)) && l.contains("refusing its checkpoint")).unwrap_or_else(|| panic!("{text}"));
+    assert!(refused_damaged.contains("is damaged"), "{refused_damaged}");
+    assert_same(&results(&folder), &want, "SIGTERM and a resume");
+    assert!(checkpoints(&folder).is_empty(), "{:?}", checkpoints(&folder));
+    // The timing sidecar of the resumed run counts both processes' time.
+    let timing: serde_json::Value = serde_json::from_slice(&std::fs::read(folder.join(mine.replace(".checkpoint", ".timing.json"))).unwrap()).unwrap();
+    let phases: f64 = ["acting", "environment", "updates", "evaluation"].iter().map(|k| timing["phases"][k].as_f64().unwrap()).sum();
+    assert!(phases <= timing["wall_seconds"].as_f64().unwrap(), "{timing}");
+}
