@@ -123,4 +123,4 @@ echo "$log" | grep -q "resuming from its checkpoint" || fail "the requeued task 
 "$BIN" status "$FILE" --profile "$PROFILE" --results "$work/requeue" | tail -1 | grep -q "$total runs: $total complete" || fail "status after the requeue"
 n=$(same_results "$local_results" "$work/requeue")
 ls "$work/requeue/wave_tracking/" | grep -q '\.checkpoint$' && fail "a checkpoint was left behind"
-echo "slurm round trip: task requeued at $(echo "$log" | grep -o 'stopped at step [0-9]*'), resumed; all $n result files equal the local run's; passed in $(( $(date +%s) - start )) s"
+echo "slurm round trip: task requeued while it trained: it $(echo "$log" | grep -o 'stopped at step [0-9]*' | head -1) with a checkpoint and resumed; all $n result files equal the local run's; passed in $(( $(date +%s) - start )) s"
