@@ -418,6 +418,31 @@ groups:
     );
 }
 
+/// Two experiment files of one file name in two folders, one `experiment:`
+/// name and other task settings, run into one results folder: the second is
+/// refused, naming the setting, and the first one's result stays.
+#[test]
+fn a_same_named_file_with_other_settings_does_not_replace_a_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = |settings: &str| {
+        format!(
+            "experiment: probe\ndefaults: {{steps: 300, learning_starts: 200, eval_every: 300, eval_episodes: 2, sac: {{hidden: [16, 16], batch_size: 32}}}}\n\
+             groups:\n  main: {{tasks: [wave_square], algorithms: [sac], regularisers: [grad_caps], seeds: [0]{settings}}}\n"
+        )
+    };
+    for (folder, settings) in [("a", ""), ("b", ", settings: {tasks: {wave: {amplitude: 2.0}}}")] {
+        std::fs::create_dir(dir.path().join(folder)).unwrap();
+        std::fs::write(dir.path().join(folder).join("wave.yaml"), yaml(settings)).unwrap();
+    }
+    run_ok(&["run", "a/wave.yaml", "--results", "r", "--quiet"], dir.path());
+    let result = dir.path().join("r/probe/main-wave_square-sac-grad_caps-s0.json");
+    let first = std::fs::read(&result).unwrap();
+    let out = common::run(&["run", "b/wave.yaml", "--results", "r", "--quiet"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("`task_params.wave.amplitude` is 1.0 there and 2.0 here"), "{err}");
+    assert_eq!(first, std::fs::read(&result).unwrap(), "the first file's result is untouched");
+}
+
 #[test]
 fn an_unwritable_results_folder_fails_before_anything_trains() {
     let dir = tempfile::tempdir().unwrap();

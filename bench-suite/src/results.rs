@@ -436,20 +436,30 @@ pub fn is_complete(results: &Path, spec: &RunSpec) -> bool {
     path.exists() && load(&path).is_ok_and(|r| r.format == RESULT_FORMAT && &r.spec == spec)
 }
 
-/// The top-level fields in which `a` and `b` differ, each with its value
-/// in `a` and in `b` (as JSON, long values shortened).
+/// The fields in which `a` and `b` differ, each as its path into the spec
+/// (`task_params.wave.amplitude`) with its value in `a` and in `b` (as JSON,
+/// long values shortened).
 pub fn spec_differences(a: &RunSpec, b: &RunSpec) -> Vec<(String, String, String)> {
-    let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) = (serde_json::to_value(a), serde_json::to_value(b)) else {
-        return vec![("(spec)".into(), "?".into(), "?".into())];
-    };
-    let show = |v: Option<&serde_json::Value>| {
-        let text = v.map_or_else(|| "(absent)".to_owned(), |v| v.to_string());
-        if text.chars().count() > 80 { format!("{}…", text.chars().take(79).collect::<String>()) } else { text }
-    };
-    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
-    keys.sort();
-    keys.dedup();
-    keys.into_iter().filter(|k| a.get(*k) != b.get(*k)).map(|k| (k.clone(), show(a.get(k)), show(b.get(k)))).collect()
+    fn walk(path: &str, a: Option<&serde_json::Value>, b: Option<&serde_json::Value>, out: &mut Vec<(String, String, String)>) {
+        if let (Some(serde_json::Value::Object(a)), Some(serde_json::Value::Object(b))) = (a, b) {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                let inner = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                walk(&inner, a.get(k), b.get(k), out);
+            }
+        } else if a != b {
+            let show = |v: Option<&serde_json::Value>| {
+                let text = v.map_or_else(|| "(absent)".to_owned(), |v| v.to_string());
+                if text.chars().count() > 80 { format!("{}…", text.chars().take(79).collect::<String>()) } else { text }
+            };
+            out.push((path.to_owned(), show(a), show(b)));
+        }
+    }
+    let mut out = Vec::new();
+    walk("", serde_json::to_value(a).ok().as_ref(), serde_json::to_value(b).ok().as_ref(), &mut out);
+    out
 }
 
 /// Where `spec`'s result file holds a complete result of another spec under
