@@ -247,8 +247,7 @@ pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: O
         ReplayBuffer::new(capacity, obs_dim, act_spec.dim())
     };
     agent.configure_replay(&mut replay);
-    let checkpoints = checkpoints.filter(|_| resume::supported(agent.as_mut()));
-    let mut schedule = Schedule::new(checkpoints);
+    let mut schedule = Schedule::new(checkpoints, resume::supported(agent.as_mut()));
     let saved = schedule.resume(spec);
     if let Some(d) = agent.distributed_acting() {
         return distributed::train(spec, agent, replay, d, progress, schedule, saved);
@@ -320,22 +319,24 @@ pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: O
             progress(step + 1);
         }
         if let Some(stop) = schedule.due(step, step + 1, spec.steps) {
-            actor.episode.obs.clone_from(&obs);
-            let ck = Checkpoint {
-                format: crate::checkpoint::CHECKPOINT_FORMAT,
-                spec: spec.clone(),
-                suite_commit: resume::commit(),
-                steps_done: step + 1,
-                agent: resume::agent_state(agent.as_mut())?,
-                replay: replay.snapshot(),
-                learn_rng: learn_rng.clone(),
-                log: log.state(),
-                train_returns: train_returns.clone(),
-                acting: Acting::Single(actor.clone()),
-                phases,
-                wall_seconds: schedule.wall_seconds(),
-            };
-            schedule.write(&ck, stop)?;
+            let wall_seconds = schedule.wall_seconds();
+            schedule.take(step + 1, stop, || {
+                actor.episode.obs.clone_from(&obs);
+                Ok(Checkpoint {
+                    format: crate::checkpoint::CHECKPOINT_FORMAT,
+                    spec: spec.clone(),
+                    suite_commit: resume::commit(),
+                    steps_done: step + 1,
+                    agent: resume::agent_state(agent.as_mut())?,
+                    replay: replay.snapshot(),
+                    learn_rng: learn_rng.clone(),
+                    log: log.state(),
+                    train_returns: train_returns.clone(),
+                    acting: Acting::Single(actor.clone()),
+                    phases,
+                    wall_seconds,
+                })
+            })?;
         }
     }
     let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));

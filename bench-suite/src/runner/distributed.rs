@@ -200,21 +200,23 @@ pub(super) fn train(
                 progress(env_steps);
             }
             if let Some(stop) = checkpoint.filter(|_| states.len() == d.actors) {
-                let ck = Checkpoint {
-                    format: crate::checkpoint::CHECKPOINT_FORMAT,
-                    spec: spec.clone(),
-                    suite_commit: resume::commit(),
-                    steps_done: env_steps,
-                    agent: resume::agent_state(agent.as_mut())?,
-                    replay: replay.snapshot(),
-                    learn_rng: learn_rng.clone(),
-                    log: log.state(),
-                    train_returns: train_returns.clone(),
-                    acting: Acting::Threads { actors: std::mem::take(&mut states), next_eval },
-                    phases,
-                    wall_seconds: schedule.wall_seconds(),
-                };
-                schedule.write(&ck, stop)?;
+                let wall_seconds = schedule.wall_seconds();
+                schedule.take(env_steps, stop, || {
+                    Ok(Checkpoint {
+                        format: crate::checkpoint::CHECKPOINT_FORMAT,
+                        spec: spec.clone(),
+                        suite_commit: resume::commit(),
+                        steps_done: env_steps,
+                        agent: resume::agent_state(agent.as_mut())?,
+                        replay: replay.snapshot(),
+                        learn_rng: learn_rng.clone(),
+                        log: log.state(),
+                        train_returns: train_returns.clone(),
+                        acting: Acting::Threads { actors: std::mem::take(&mut states), next_eval },
+                        phases,
+                        wall_seconds,
+                    })
+                })?;
             }
         }
         Ok(())

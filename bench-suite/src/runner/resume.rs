@@ -36,19 +36,22 @@ pub enum Every {
     Steps(u64),
 }
 
-/// The error of a run that stopped on a signal after writing its checkpoint.
+/// The error of a run that stopped on a signal after writing its checkpoint
+/// (none where its agent cannot be checkpointed: it starts over).
 #[derive(Debug, thiserror::Error)]
-#[error("stopped at step {step} on a signal; its checkpoint is {}", path.display())]
+#[error("stopped at step {step} on a signal; {}", path.as_ref().map_or("it has no checkpoint and starts over".into(), |p| format!("its checkpoint is {}", p.display())))]
 pub struct Interrupted {
     /// Environment steps done.
     pub step: u64,
     /// The checkpoint written.
-    pub path: PathBuf,
+    pub path: Option<PathBuf>,
 }
 
 /// Decides, at each step boundary, whether a checkpoint is due.
 pub(super) struct Schedule<'a> {
     config: Option<&'a Checkpointing<'a>>,
+    /// Whether the agent can be checkpointed; one that cannot still stops on a signal.
+    writes: bool,
     last: Instant,
     /// When this process took the run up, and the wall seconds of the
     /// processes before it (from the checkpoint resumed).
@@ -57,8 +60,8 @@ pub(super) struct Schedule<'a> {
 }
 
 impl<'a> Schedule<'a> {
-    pub(super) fn new(config: Option<&'a Checkpointing<'a>>) -> Self {
-        Self { config, last: Instant::now(), began: Instant::now(), earlier: 0.0 }
+    pub(super) fn new(config: Option<&'a Checkpointing<'a>>, writes: bool) -> Self {
+        Self { config, writes, last: Instant::now(), began: Instant::now(), earlier: 0.0 }
     }
 
     /// Wall seconds of the run so far, over every process that trained it.
@@ -75,17 +78,24 @@ impl<'a> Schedule<'a> {
         }
         let stop = c.stop.load(Ordering::Relaxed);
         let due = stop
-            || match c.every {
-                Every::Wall(d) => self.last.elapsed() >= d,
-                Every::Steps(n) => n > 0 && to / n > from / n,
-            };
+            || self.writes
+                && match c.every {
+                    Every::Wall(d) => self.last.elapsed() >= d,
+                    Every::Steps(n) => n > 0 && to / n > from / n,
+                };
         due.then_some(stop)
     }
 
-    /// Writes `checkpoint`; after a stop request, ends the run with [`Interrupted`].
-    pub(super) fn write(&mut self, checkpoint: &RunCheckpoint, stop: bool) -> anyhow::Result<()> {
+    /// Writes the checkpoint `build` makes, after `step` steps; after a stop
+    /// request, ends the run with [`Interrupted`].
+    pub(super) fn take(&mut self, step: u64, stop: bool, build: impl FnOnce() -> anyhow::Result<RunCheckpoint>) -> anyhow::Result<()> {
         let Some(c) = self.config else { return Ok(()) };
+        if !self.writes {
+            anyhow::ensure!(!stop, Interrupted { step, path: None });
+            return Ok(());
+        }
         let start = Instant::now();
+        let checkpoint = &build()?;
         let bytes = checkpoint::encode(checkpoint)?;
         crate::results::write_atomic(&c.path, &bytes)?;
         tracing::debug!(
@@ -97,7 +107,7 @@ impl<'a> Schedule<'a> {
         );
         self.last = Instant::now();
         if stop {
-            anyhow::bail!(Interrupted { step: checkpoint.steps_done, path: c.path.clone() });
+            anyhow::bail!(Interrupted { step: checkpoint.steps_done, path: Some(c.path.clone()) });
         }
         Ok(())
     }
@@ -105,7 +115,7 @@ impl<'a> Schedule<'a> {
     /// The run's checkpoint, if it has one that fits `spec`; one that does
     /// not is reported, removed, and the run starts over.
     pub(super) fn resume(&mut self, spec: &RunSpec) -> Option<RunCheckpoint> {
-        let c = self.config?;
+        let c = self.config.filter(|_| self.writes)?;
         if !c.path.exists() {
             return None;
         }
@@ -277,7 +287,7 @@ pub(super) fn restore_learner(agent: &mut dyn Agent, state: &AgentState, replay:
 }
 
 /// Whether `agent` can be checkpointed at all (pixel SAC cannot): a run
-/// that cannot trains without checkpoints, as before.
+/// that cannot trains without checkpoints, and a stop request ends it.
 pub(super) fn supported(agent: &mut dyn Agent) -> bool {
     match agent_state(agent) {
         Err(CheckpointError::Unsupported(what)) => {
