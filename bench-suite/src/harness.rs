@@ -186,7 +186,7 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar, every: Opt
         return Outcome::Failed(format!("{e:#}"));
     }
     let reported = AtomicU64::new(0);
-    let progress = |steps: u64| {
+    let progress = |steps: u64, _: &crate::results::PhaseSeconds| {
         let before = reported.swap(steps, Ordering::Relaxed);
         bar.inc(steps.saturating_sub(before));
     };

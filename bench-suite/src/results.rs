@@ -139,6 +139,10 @@ pub struct PhaseSeconds {
     /// Training's environment steps, resets and replay insertions; with actor
     /// threads (D4PG), the learner's wait for their steps, acting included.
     pub environment: f64,
+    /// The replay insertions alone, a part of `environment` (absent in
+    /// sidecars written before it was recorded).
+    #[serde(default)]
+    pub replay_insertion: f64,
     /// Gradient updates.
     pub updates: f64,
     /// Evaluations, the best policy's on fresh episodes included.

@@ -206,6 +206,10 @@ pub fn train(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<RunResult
     train_timed(spec, progress).map(|(result, _)| result)
 }
 
+/// What a run tells its caller after each evaluation: the steps done and
+/// the seconds per phase so far.
+pub type Progress<'a> = &'a dyn Fn(u64, &PhaseSeconds);
+
 /// Adds the seconds `f` takes to `slot`.
 fn timed<T>(slot: &mut f64, f: impl FnOnce() -> T) -> T {
     let start = Instant::now();
@@ -217,7 +221,7 @@ fn timed<T>(slot: &mut f64, f: impl FnOnce() -> T) -> T {
 /// [`train`], and where its wall time went (for the timing sidecar; the
 /// result does not depend on it).
 pub fn train_timed(spec: &RunSpec, progress: &dyn Fn(u64)) -> anyhow::Result<(RunResult, PhaseSeconds)> {
-    train_checkpointed(spec, progress, None).map(|t| (t.result, t.phases))
+    train_checkpointed(spec, &|step, _| progress(step), None).map(|t| (t.result, t.phases))
 }
 
 /// A trained run and where its wall time went, over every process that trained it.
@@ -234,7 +238,7 @@ pub struct Trained {
 /// from the run's checkpoint where it has one; a stop request ends it with
 /// [`Interrupted`] after a checkpoint. The result is the same file whether
 /// the run was stopped and resumed or not (`tests/checkpoints.rs`).
-pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: Option<&Checkpointing<'_>>) -> anyhow::Result<Trained> {
+pub fn train_checkpointed(spec: &RunSpec, progress: Progress<'_>, checkpoints: Option<&Checkpointing<'_>>) -> anyhow::Result<Trained> {
     crate::nn::use_one_compute_thread();
     let mut env = envs::make(spec.task, &spec.task_params)?;
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
@@ -268,7 +272,7 @@ pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: O
     let mut obs = match saved.map(|ck| restore_single(ck, agent.as_mut(), &mut replay, env.as_mut())).transpose() {
         Ok(Some(r)) => {
             (start, learn_rng, actor, log, train_returns, phases) = (r.steps_done, r.learn_rng, r.actor, r.log, r.train_returns, r.phases);
-            progress(start);
+            progress(start, &phases);
             r.obs
         }
         Ok(None) => {
@@ -288,6 +292,7 @@ pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: O
         };
         let env_start = Instant::now();
         let s = env.step(&action);
+        let insert_start = Instant::now();
         replay.push(&Transition {
             obs: &obs,
             action: &action,
@@ -297,6 +302,7 @@ pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: O
             truncated: s.truncated,
             first_in_episode: actor.episode.first(),
         });
+        phases.replay_insertion += insert_start.elapsed().as_secs_f64();
         actor.episode_return += s.reward;
         if s.terminated || s.truncated {
             train_returns.push((step + 1, actor.episode_return));
@@ -316,7 +322,7 @@ pub fn train_checkpointed(spec: &RunSpec, progress: &dyn Fn(u64), checkpoints: O
         }
         if (step + 1) % spec.eval_every.max(1) == 0 || step + 1 == spec.steps {
             timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1))?;
-            progress(step + 1);
+            progress(step + 1, &phases);
         }
         if let Some(stop) = schedule.due(step, step + 1, spec.steps) {
             let wall_seconds = schedule.wall_seconds();

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use bench_suite::agents::{AlgorithmConfig, SacConfig};
 use bench_suite::config::RunSpec;
+use bench_suite::results::PhaseSeconds;
 
 use super::learner::spec_for;
 use super::pytorch_reference;
@@ -18,6 +19,8 @@ pub struct TrainReport {
     pub steps: u64,
     /// Our median training steps per second.
     pub ours: f64,
+    /// Where our median repeat's training step went, in seconds per step.
+    pub phases: StepPhases,
     /// Each of our repeats.
     pub ours_repeats: Vec<f64>,
     /// The reference's median, where it ran.
@@ -26,6 +29,43 @@ pub struct TrainReport {
     pub pytorch_repeats: Vec<f64>,
     /// Why the reference did not run, if it did not.
     pub note: Option<String>,
+}
+
+/// A training step's time by phase, in seconds per timed step: the
+/// environment loop's own clocks ([`PhaseSeconds`]) over the timed steps.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StepPhases {
+    /// The whole step.
+    pub total: f64,
+    /// Choosing the action with the policy.
+    pub acting: f64,
+    /// The environment's step and resets.
+    pub environment: f64,
+    /// Writing the transition into the replay buffer.
+    pub replay_insertion: f64,
+    /// The gradient update (its batch sampling included).
+    pub update: f64,
+    /// The evaluation episode at the end, spread over the steps.
+    pub evaluation: f64,
+}
+
+impl StepPhases {
+    fn over(total: f64, a: &PhaseSeconds, b: &PhaseSeconds, steps: u64) -> Self {
+        let per = |x: f64| x / steps as f64;
+        Self {
+            total: per(total),
+            acting: per(b.acting - a.acting),
+            environment: per((b.environment - b.replay_insertion) - (a.environment - a.replay_insertion)),
+            replay_insertion: per(b.replay_insertion - a.replay_insertion),
+            update: per(b.updates - a.updates),
+            evaluation: per(b.evaluation - a.evaluation),
+        }
+    }
+
+    /// What no phase's clock holds: the loop's own bookkeeping.
+    pub fn unaccounted(&self) -> f64 {
+        self.total - self.acting - self.environment - self.replay_insertion - self.update - self.evaluation
+    }
 }
 
 /// The run a training benchmark times: SAC's defaults (256×256, batch 256),
@@ -45,20 +85,26 @@ fn train_spec(steps: u64, learning_starts: u64) -> RunSpec {
 
 /// Seconds from the end of the random steps to the end of training: the
 /// steps that act with the policy and update (and one evaluation episode,
-/// 1000 steps of acting, at the end, as the reference also runs).
-fn time_our_training(spec: &RunSpec) -> anyhow::Result<f64> {
-    let started = std::cell::Cell::new(None::<Instant>);
-    let ended = std::cell::Cell::new(None::<Instant>);
+/// 1000 steps of acting, at the end, as the reference also runs), and where
+/// they went.
+fn time_our_training(spec: &RunSpec) -> anyhow::Result<(f64, StepPhases)> {
+    let started = std::cell::Cell::new(None::<(Instant, PhaseSeconds)>);
+    let ended = std::cell::Cell::new(None::<(Instant, PhaseSeconds)>);
     let learning_starts = spec.learning_starts;
-    bench_suite::runner::train(spec, &|step| {
-        if step == learning_starts {
-            started.set(Some(Instant::now()));
-        } else {
-            ended.set(Some(Instant::now()));
-        }
-    })?;
-    let (Some(a), Some(b)) = (started.get(), ended.get()) else { anyhow::bail!("the run reported no progress") };
-    Ok((b - a).as_secs_f64())
+    bench_suite::runner::train_checkpointed(
+        spec,
+        &|step, phases| {
+            if step == learning_starts {
+                started.set(Some((Instant::now(), *phases)));
+            } else {
+                ended.set(Some((Instant::now(), *phases)));
+            }
+        },
+        None,
+    )?;
+    let (Some((a, pa)), Some((b, pb))) = (started.get(), ended.get()) else { anyhow::bail!("the run reported no progress") };
+    let seconds = (b - a).as_secs_f64();
+    Ok((seconds, StepPhases::over(seconds, &pa, &pb, spec.steps - learning_starts)))
 }
 
 /// Measures ours and, when `python` exists, the reference, in alternating repeats.
@@ -70,9 +116,11 @@ pub fn train(steps: u64, learning_starts: u64, repeats: usize, python: &Path, sc
     bench_suite::nn::use_one_compute_thread();
     let spec = train_spec(steps, learning_starts);
     let mut note = (!python.exists()).then(|| format!("{} not found: run `make bench-setup` for the PyTorch reference", python.display()));
-    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    let (mut ours, mut theirs, mut phases) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..repeats.max(1) {
-        ours.push(steps as f64 / time_our_training(&spec)?);
+        let (seconds, split) = time_our_training(&spec)?;
+        ours.push(steps as f64 / seconds);
+        phases.push(split);
         if note.is_some() {
             continue;
         }
@@ -88,7 +136,9 @@ pub fn train(steps: u64, learning_starts: u64, repeats: usize, python: &Path, sc
         v[v.len() / 2]
     };
     let (ours_repeats, pytorch_repeats) = (ours.clone(), theirs.clone());
-    Ok(TrainReport { steps, ours: med(&mut ours), ours_repeats, pytorch: (!theirs.is_empty()).then(|| med(&mut theirs)), pytorch_repeats, note })
+    phases.sort_by(|a, b| a.total.total_cmp(&b.total));
+    let phases = phases[phases.len() / 2];
+    Ok(TrainReport { steps, ours: med(&mut ours), phases, ours_repeats, pytorch: (!theirs.is_empty()).then(|| med(&mut theirs)), pytorch_repeats, note })
 }
 
 impl std::fmt::Display for TrainReport {
@@ -96,6 +146,21 @@ impl std::fmt::Display for TrainReport {
         let list = |v: &[f64]| v.iter().map(|x| format!("{x:.1}")).collect::<Vec<_>>().join(", ");
         writeln!(f, "train benchmark: SAC on cartpole-swingup, 256x256, batch 256, 1 thread, {} timed steps (environment, acting, update)", self.steps)?;
         writeln!(f, "ours:    {:.1} steps/s (median of {})", self.ours, list(&self.ours_repeats))?;
+        let p = &self.phases;
+        let ms = |x: f64| format!("{:>8.3} ms  {:>5.1} %", x * 1e3, 100.0 * x / p.total);
+        writeln!(f, "ours, one training step by phase (the median repeat; the loop's own clocks):")?;
+        for (name, x) in [
+            ("acting", p.acting),
+            ("environment step", p.environment),
+            ("replay insertion", p.replay_insertion),
+            ("update (sampling included)", p.update),
+            ("evaluation (spread)", p.evaluation),
+            ("the rest (bookkeeping)", p.unaccounted()),
+            ("training step", p.total),
+        ] {
+            writeln!(f, "  {name:<28}{}", ms(x))?;
+        }
+        writeln!(f, "  training step / update: {:.3}", p.total / p.update)?;
         match self.pytorch {
             Some(p) => {
                 writeln!(f, "PyTorch: {p:.1} steps/s (median of {}; CleanRL's SAC on dm_control)", list(&self.pytorch_repeats))?;

@@ -126,7 +126,7 @@ pub(super) fn train(
     mut agent: Box<dyn Agent>,
     mut replay: ReplayBuffer,
     d: DistributedActing,
-    progress: &dyn Fn(u64),
+    progress: super::Progress<'_>,
     mut schedule: Schedule<'_>,
     saved: Option<Checkpoint>,
 ) -> anyhow::Result<Trained> {
@@ -142,7 +142,7 @@ pub(super) fn train(
         let r = restore_threads(ck, agent.as_mut(), &mut replay, d.actors, spec).map_err(|e| anyhow::anyhow!("resuming: {e}"))?;
         (env_steps, next_eval, learn_rng, log, train_returns, phases) = (r.steps_done, r.next_eval, r.learn_rng, r.log, r.train_returns, r.phases);
         resumed = r.actors.into_iter().map(Some).collect();
-        progress(env_steps);
+        progress(env_steps, &phases);
     }
     std::thread::scope(|scope| -> anyhow::Result<()> {
         let mut links = Vec::new();
@@ -171,18 +171,23 @@ pub(super) fn train(
             for (a, (_, out_rx)) in links.iter().enumerate() {
                 let out = timed(&mut phases.environment, || out_rx.recv()).map_err(|_| anyhow::anyhow!("actor thread {a} stopped (it panicked?)"))?;
                 for t in &out.transitions {
-                    replay.push_stream(
-                        a,
-                        &Transition {
-                            obs: &t.obs,
-                            action: &t.action,
-                            reward: t.reward,
-                            next_obs: &t.next_obs,
-                            terminated: t.terminated,
-                            truncated: t.truncated,
-                            first_in_episode: t.first,
-                        },
-                    );
+                    // Insertion counts in the environment phase too, as in the one loop.
+                    let before = phases.replay_insertion;
+                    timed(&mut phases.replay_insertion, || {
+                        replay.push_stream(
+                            a,
+                            &Transition {
+                                obs: &t.obs,
+                                action: &t.action,
+                                reward: t.reward,
+                                next_obs: &t.next_obs,
+                                terminated: t.terminated,
+                                truncated: t.truncated,
+                                first_in_episode: t.first,
+                            },
+                        )
+                    });
+                    phases.environment += phases.replay_insertion - before;
                     env_steps += 1;
                     if env_steps > spec.learning_starts {
                         let stats = timed(&mut phases.updates, || agent.update(&mut replay, &mut learn_rng));
@@ -197,7 +202,7 @@ pub(super) fn train(
                     next_eval += spec.eval_every.max(1);
                 }
                 timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), env_steps))?;
-                progress(env_steps);
+                progress(env_steps, &phases);
             }
             if let Some(stop) = checkpoint.filter(|_| states.len() == d.actors) {
                 let wall_seconds = schedule.wall_seconds();
