@@ -39,20 +39,6 @@ fn kernel_paths() -> Vec<&'static str> {
     paths
 }
 
-/// Where two result files first differ: the first evaluation whose numbers
-/// differ, else the first differing top-level field.
-fn first_difference(got: &[u8], want: &[u8]) -> String {
-    let (got, want): (serde_json::Value, serde_json::Value) = (serde_json::from_slice(got).unwrap(), serde_json::from_slice(want).unwrap());
-    if let (Some(g), Some(w)) = (got["curve"].as_array(), want["curve"].as_array())
-        && let Some((g, w)) = g.iter().zip(w).find(|(g, w)| g != w)
-    {
-        return format!("evaluation at step {}: return {} against {}", w["step"], g["return_mean"], w["return_mean"]);
-    }
-    let fields = want.as_object().unwrap();
-    let field = fields.keys().find(|k| got.get(k.as_str()) != want.get(k.as_str()));
-    format!("field {}", field.map_or("(formatting)", String::as_str))
-}
-
 #[test]
 fn golden_runs_give_the_committed_bytes_on_every_kernel_path() {
     let committed_dir = golden_dir().join("results/golden");
@@ -84,7 +70,8 @@ fn golden_runs_give_the_committed_bytes_on_every_kernel_path() {
         assert_eq!(ours.keys().collect::<Vec<_>>(), committed.keys().collect::<Vec<_>>(), "{label}: the same runs");
         for (name, want) in &committed {
             if ours[name] != *want {
-                failures.push(format!("{label}: {name} differs from the committed file at its {}", first_difference(&ours[name], want)));
+                failures
+                    .push(format!("{label}: {name} differs from the committed file, first at {}", bench_suite::verify::first_difference(&ours[name], want)));
             }
             // The sidecar records the path the run took.
             let timing: serde_json::Value = serde_json::from_slice(&std::fs::read(here.join(name.replace(".json", ".timing.json"))).unwrap()).unwrap();
@@ -97,4 +84,43 @@ fn golden_runs_give_the_committed_bytes_on_every_kernel_path() {
 fn cpu_here() -> String {
     let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
     info.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map_or("unknown".into(), |(_, m)| m.trim().to_string())
+}
+
+/// `bench-suite verify`, the reader's check, on copies of the golden files:
+/// the untouched ones reproduce, a changed number is found at its
+/// evaluation, and a result whose sidecar names no fingerprint (made before
+/// the suite's own kernels) is not rerun.
+#[test]
+fn verify_reproduces_the_golden_files_and_finds_a_changed_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("golden");
+    std::fs::create_dir(&folder).unwrap();
+    for e in std::fs::read_dir(golden_dir().join("results/golden")).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, folder.join(p.file_name().unwrap())).unwrap();
+    }
+    let changed = folder.join("td3-cartpole_swingup-td3-grad_caps-s0.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&changed).unwrap()).unwrap();
+    let r = v["curve"][1]["return_mean"].as_f64().unwrap();
+    v["curve"][1]["return_mean"] = serde_json::json!(r + 0.5);
+    std::fs::write(&changed, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+    let unmarked = folder.join("wave-wave_square-sac-grad_caps-s0.timing.json");
+    let mut t: serde_json::Value = serde_json::from_slice(&std::fs::read(&unmarked).unwrap()).unwrap();
+    t.as_object_mut().unwrap().remove("machine");
+    std::fs::write(&unmarked, serde_json::to_vec_pretty(&t).unwrap()).unwrap();
+
+    let out = common::run(&["verify", &dir.path().to_string_lossy(), "--jobs", "2"], dir.path());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!out.status.success(), "a differing file fails verify:\n{text}");
+    let line = |name: &str| text.lines().find(|l| l.contains(name)).unwrap_or_else(|| panic!("no line for {name}:\n{text}")).to_owned();
+    assert!(line("td3-cartpole").starts_with("DIFFERS") && line("td3-cartpole").contains("the evaluation at step 2000"), "{text}");
+    assert!(line("wave-wave_square").starts_with("not rerun") && line("wave-wave_square").contains("no machine fingerprint"), "{text}");
+    for name in ["cartpole-cartpole_swingup-sac-caps-s0", "d4pg-reacher_easy-d4pg-vanilla-s0"] {
+        assert!(line(name).starts_with("reproduced"), "{text}");
+    }
+    assert!(text.contains("verify: 2 of 4 reproduced byte for byte, 1 differ, 1 not rerun"), "{text}");
+    // A sample is drawn by its seed, the same every time.
+    let draw = |seed| bench_suite::verify::choose(dir.path(), Some(2), seed).unwrap().into_iter().map(|(p, _)| p).collect::<Vec<_>>();
+    assert_eq!(draw(3).len(), 2);
+    assert_eq!(draw(3), draw(3));
 }

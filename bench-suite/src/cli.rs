@@ -25,6 +25,10 @@ pub enum Command {
     Status(StatusArgs),
     /// Aggregate result files into tables, figures and a README.
     Report(ReportArgs),
+    /// Rerun committed result files from the specs they hold and compare the bytes: which
+    /// reproduce, which differ (and at which evaluation the curves part), and which cannot be
+    /// rerun by this build (made by other numerics, named by their timing sidecar).
+    Verify(VerifyArgs),
     /// rliable's interval estimates (mean, median, IQM, probability of improvement, performance
     /// profiles; stratified bootstrap, 95 % percentile intervals) of score matrices given as JSON:
     /// `{"scores": {"name": [[run 0's task scores], …]}, "comparisons": [["x", "y"]], "taus": [0.5]}`.
@@ -106,6 +110,21 @@ pub struct RunArgs {
     pub checkpoint_steps: Option<u64>,
     #[command(flatten)]
     pub cost: CostArgs,
+}
+
+#[derive(Args)]
+pub struct VerifyArgs {
+    /// A results folder (every result file below it is a candidate).
+    pub results: PathBuf,
+    /// Verify this many result files drawn at random (all without it).
+    #[arg(long, value_name = "N")]
+    pub sample: Option<usize>,
+    /// The seed of the draw.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Reruns in parallel (one thread each).
+    #[arg(long, default_value_t = default_jobs())]
+    pub jobs: usize,
 }
 
 #[derive(Args)]

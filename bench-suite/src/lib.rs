@@ -39,3 +39,4 @@ pub mod results;
 pub mod runner;
 pub mod setting;
 pub mod slurm;
+pub mod verify;

@@ -18,6 +18,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Submit(args) => experiment::submit(args),
         Command::Status(args) => experiment::status(args),
         Command::Report(args) => report::report(args),
+        Command::Verify(args) => report::verify(args),
         Command::Stats(args) => report::stats(args),
         Command::Rollout(args) => parity::rollout(args),
         Command::InitStates(args) => parity::init_states(args),

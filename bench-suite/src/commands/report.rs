@@ -1,5 +1,5 @@
 //! `report` and `stats`: tables, figures and the document from result files;
-//! rliable's estimates of a score matrix.
+//! rliable's estimates of a score matrix; `verify`: committed results rerun and compared.
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -7,7 +7,7 @@ use anyhow::Context;
 use bench_suite::report;
 
 use super::results_dir;
-use crate::cli::{ReportArgs, StatsArgs};
+use crate::cli::{ReportArgs, StatsArgs, VerifyArgs};
 
 /// Writes the report from the results.
 pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
@@ -31,4 +31,26 @@ pub fn stats(args: StatsArgs) -> anyhow::Result<ExitCode> {
     let out = report::stats::estimates(&input).with_context(|| file.display().to_string())?;
     outln!("{}", serde_json::to_string_pretty(&out)?);
     Ok(ExitCode::SUCCESS)
+}
+
+/// Reruns result files and compares the bytes; fails if any differs.
+pub fn verify(args: VerifyArgs) -> anyhow::Result<ExitCode> {
+    use bench_suite::verify::{self, Verdict};
+    let VerifyArgs { results, sample, seed, jobs } = args;
+    let chosen = verify::choose(&results, sample, seed)?;
+    outln!("verify: rerunning {} result files under {} ({jobs} at a time)", chosen.len(), results.display());
+    // As each rerun finishes (a closed pipe only stops the lines).
+    let verdicts = verify::verify(&chosen, jobs, &|path, v| {
+        use std::io::Write;
+        let line = match v {
+            Verdict::Reproduced => format!("reproduced  {} (byte for byte)", path.display()),
+            Verdict::Differs(at) => format!("DIFFERS     {}: first at {at}", path.display()),
+            Verdict::Refused(why) => format!("not rerun   {}: {why}", path.display()),
+        };
+        let _ = writeln!(std::io::stdout().lock(), "{line}");
+    })?;
+    let count = |f: &dyn Fn(&Verdict) -> bool| verdicts.iter().filter(|v| f(v)).count();
+    let (same, differ) = (count(&|v| *v == Verdict::Reproduced), count(&|v| matches!(v, Verdict::Differs(_))));
+    outln!("verify: {same} of {} reproduced byte for byte, {differ} differ, {} not rerun (other numerics)", verdicts.len(), verdicts.len() - same - differ);
+    Ok(if differ == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
