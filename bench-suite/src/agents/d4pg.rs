@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyActor};
-use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, RegulariserStates, UpdateStats};
+use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, RegulariserStates, UpdateStats, visit_deterministic_agent};
 use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf};
 use crate::regularisers::RegulariserConfig;
@@ -263,11 +263,7 @@ impl Agent for D4pg {
     }
 
     fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
-        self.actor.visit_state("actor", v)?;
-        self.actor_step.visit_state("actor_opt", v)?;
-        self.critic.visit_state("critic", v)?;
-        self.critic_opt.visit_state("critic_opt", v)?;
-        v.values("exploration_noise", self.exploring.noise_state())?;
+        visit_deterministic_agent(&self.actor, &mut self.actor_step, &self.critic, &mut self.critic_opt, &mut self.exploring, v)?;
         v.count("updates", &mut self.updates)
     }
 

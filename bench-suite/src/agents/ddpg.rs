@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Kind, Tensor};
 
 use super::exploration::{Exploration, NoisyActor};
-use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats};
+use super::{Agent, DeterministicActorStep, RegulariserStates, UpdateStats, visit_deterministic_agent};
 use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget};
 use crate::regularisers::RegulariserConfig;
@@ -161,11 +161,7 @@ impl Agent for Ddpg {
     }
 
     fn visit_state(&mut self, v: &mut StateVisitor<'_>) -> Result<(), CheckpointError> {
-        self.actor.visit_state("actor", v)?;
-        self.actor_step.visit_state("actor_opt", v)?;
-        self.critic.visit_state("critic", v)?;
-        self.critic_opt.visit_state("critic_opt", v)?;
-        v.values("exploration_noise", self.exploring.noise_state())
+        visit_deterministic_agent(&self.actor, &mut self.actor_step, &self.critic, &mut self.critic_opt, &mut self.exploring, v)
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {

@@ -233,6 +233,24 @@ pub trait Agent {
     }
 }
 
+/// The state DDPG, TD3 and D4PG share, for a checkpoint: the actor, its
+/// target and optimiser, the critic, its target and optimiser, and the
+/// exploration noise.
+pub(crate) fn visit_deterministic_agent<C>(
+    actor: &WithTarget<DeterministicActor>,
+    actor_step: &mut DeterministicActorStep,
+    critic: &WithTarget<C>,
+    critic_opt: &mut Adam,
+    exploring: &mut exploration::NoisyActor,
+    v: &mut StateVisitor<'_>,
+) -> Result<(), CheckpointError> {
+    actor.visit_state("actor", v)?;
+    actor_step.visit_state("actor_opt", v)?;
+    critic.visit_state("critic", v)?;
+    critic_opt.visit_state("critic_opt", v)?;
+    v.values("exploration_noise", exploring.noise_state())
+}
+
 /// Adds the regulariser's gradient to the actor's (`params.grads`) and
 /// returns its value; 0 for Vanilla.
 ///
