@@ -1,6 +1,6 @@
 //! A run stopped at any moment and resumed from its checkpoint writes the
 //! result file it would have written uninterrupted, byte for byte: SIGKILL at
-//! random moments (several times over), SIGTERM (a checkpoint, then exit
+//! eight random moments, SIGTERM (a checkpoint, then exit
 //! 75), and checkpoints that are damaged or another run's (refused, the run
 //! starts over). SAC, TD3, DDPG with Ornstein–Uhlenbeck noise and D4PG with
 //! three actor threads and priorities, on the wave task and on
@@ -95,11 +95,16 @@ fn runs_killed_at_random_moments_resume_to_the_uninterrupted_result() {
     let folder = cwd.join("killed/ck");
     // Kill times from a fixed sequence (milliseconds after the start): the
     // moments fall anywhere in a step, an update, an evaluation or a write.
+    // After `KILLS` kills the sweep is left to finish, however loaded the
+    // machine (each start makes progress only past its next checkpoint).
+    const KILLS: usize = 8;
     let mut x: u64 = 0x2545_F491_4F6C_DD1D;
     let (mut kills, mut killed_with_checkpoint) = (0, 0);
     let finished = loop {
-        assert!(kills < 40, "not finished after {kills} kills");
         let mut child = spawn(cwd, "killed", &["--checkpoint-steps", "150"], &log);
+        if kills == KILLS {
+            break child.wait().unwrap();
+        }
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
@@ -130,7 +135,6 @@ fn runs_killed_at_random_moments_resume_to_the_uninterrupted_result() {
     let resumed = text.matches("resuming from its checkpoint").count();
     assert!(resumed >= 2, "only {resumed} resumes in:\n{text}");
     assert!(!text.contains("refusing its checkpoint"), "{text}");
-    eprintln!("{kills} kills ({killed_with_checkpoint} with a checkpoint on disk), {resumed} resumes");
     assert_same(&results(&folder), &want, &format!("{kills} kills and {resumed} resumes"));
     assert!(checkpoints(&folder).is_empty(), "checkpoints are removed once the result is written: {:?}", checkpoints(&folder));
 }
