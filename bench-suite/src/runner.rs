@@ -242,21 +242,24 @@ pub fn train_checkpointed(spec: &RunSpec, progress: Progress<'_>, checkpoints: O
     crate::nn::use_one_compute_thread();
     let mut env = envs::make(spec.task, &spec.task_params)?;
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
-    let mut agent = make_agent(spec, env.as_ref())?;
-    let act_spec = env.action_spec().clone();
-    let (capacity, obs_dim) = (spec.buffer_size.max(2), env.observation_spec().dim());
-    let mut replay = if env.image_shape().is_some() {
-        ReplayBuffer::for_pixels(capacity, obs_dim, act_spec.dim())
-    } else {
-        ReplayBuffer::new(capacity, obs_dim, act_spec.dim())
-    };
-    agent.configure_replay(&mut replay);
+    let (mut agent, mut replay) = learner(spec, env.as_ref())?;
     let mut schedule = Schedule::new(checkpoints, resume::supported(agent.as_mut()));
-    let saved = schedule.resume(spec);
+    let threads = agent.distributed_acting().map_or(0, |d| d.actors);
+    let restored = match schedule.resume(spec).map(|ck| resume::restore(ck, agent.as_mut(), &mut replay, env.as_mut(), threads)) {
+        Some(Ok(r)) => Some(r),
+        Some(Err(e)) => {
+            // Part of the checkpoint may be in the agent already: it starts from its first state again.
+            schedule.refuse(spec, &e);
+            (agent, replay) = learner(spec, env.as_ref())?;
+            None
+        }
+        None => None,
+    };
     if let Some(d) = agent.distributed_acting() {
-        return distributed::train(spec, agent, replay, d, progress, schedule, saved);
+        return distributed::train(spec, agent, replay, d, progress, schedule, restored);
     }
 
+    let act_spec = env.action_spec().clone();
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
     let mut actor = ActorState {
         env_rng: run_rng(spec.seed, STREAM_ENV),
@@ -269,19 +272,19 @@ pub fn train_checkpointed(spec: &RunSpec, progress: Progress<'_>, checkpoints: O
     let mut log = EvalLog::new();
     let mut phases = PhaseSeconds::default();
     let mut start = 0;
-    let mut obs = match saved.map(|ck| restore_single(ck, agent.as_mut(), &mut replay, env.as_mut())).transpose() {
-        Ok(Some(r)) => {
-            (start, learn_rng, actor, log, train_returns, phases) = (r.steps_done, r.learn_rng, r.actor, r.log, r.train_returns, r.phases);
+    let mut obs = match restored {
+        Some(r) => {
+            let Acting::Single(a) = r.acting else { unreachable!("resume::restore checks the acting side against the run") };
+            (start, learn_rng, actor, log, train_returns, phases) = (r.steps_done, r.learn_rng, a, r.log, r.train_returns, r.phases);
             progress(start, &phases);
             r.obs
         }
-        Ok(None) => {
+        None => {
             let seed = actor.env_rng.next_u64();
             let obs = env.reset(seed);
             actor.episode = EpisodeSoFar::start(seed, &obs);
             obs
         }
-        Err(e) => anyhow::bail!("resuming from {}: {e}", checkpoints.map(|c| c.path.display().to_string()).unwrap_or_default()),
     };
 
     for step in start..spec.steps {
@@ -349,32 +352,14 @@ pub fn train_checkpointed(spec: &RunSpec, progress: Progress<'_>, checkpoints: O
     Ok(Trained { result, phases, wall_seconds: schedule.wall_seconds() })
 }
 
-/// A single-loop run put back at its checkpoint.
-struct Restored {
-    steps_done: u64,
-    learn_rng: RunRng,
-    actor: ActorState,
-    log: EvalLog,
-    train_returns: Vec<(u64, f64)>,
-    phases: PhaseSeconds,
-    obs: Vec<f64>,
-}
-
-fn restore_single(ck: Checkpoint, agent: &mut dyn Agent, replay: &mut ReplayBuffer, env: &mut dyn Env) -> Result<Restored, crate::checkpoint::CheckpointError> {
-    let Acting::Single(actor) = ck.acting else {
-        return Err(crate::checkpoint::CheckpointError::Mismatch("it was written by actor threads".into()));
-    };
-    resume::restore_learner(agent, &ck.agent, replay, &ck.replay)?;
-    let obs = actor.episode.replay(env)?;
-    Ok(Restored {
-        steps_done: ck.steps_done,
-        learn_rng: ck.learn_rng,
-        log: EvalLog::restore(ck.log, agent)?,
-        actor,
-        train_returns: ck.train_returns,
-        phases: ck.phases,
-        obs,
-    })
+/// The agent a spec names, in its first state, and its empty replay buffer.
+fn learner(spec: &RunSpec, env: &dyn Env) -> anyhow::Result<(Box<dyn Agent>, ReplayBuffer)> {
+    let agent = make_agent(spec, env)?;
+    let (capacity, obs_dim, act_dim) = (spec.buffer_size.max(2), env.observation_spec().dim(), env.action_spec().dim());
+    let mut replay =
+        if env.image_shape().is_some() { ReplayBuffer::for_pixels(capacity, obs_dim, act_dim) } else { ReplayBuffer::new(capacity, obs_dim, act_dim) };
+    agent.configure_replay(&mut replay);
+    Ok((agent, replay))
 }
 
 /// Sums of [`UpdateStats`] over a stretch of updates.

@@ -5,10 +5,9 @@ use std::sync::mpsc;
 
 use rand::RngCore;
 
-use super::resume::{self, Acting, ActorState, EpisodeSoFar, RunCheckpoint as Checkpoint, Schedule};
+use super::resume::{self, Acting, ActorState, EpisodeSoFar, Restored, RunCheckpoint as Checkpoint, Schedule};
 use super::{EvalLog, STREAM_ACTOR_ENV, STREAM_ACTOR_EXPLORE, STREAM_LEARN, Trained, timed, uniform_action};
 use crate::agents::{ActorCopy, ActorParams, Agent, DistributedActing};
-use crate::checkpoint::CheckpointError;
 use crate::config::RunSpec;
 use crate::nn::run_rng;
 use crate::replay::{ReplayBuffer, Transition};
@@ -50,7 +49,7 @@ fn actor_loop(spec: &RunSpec, actor: usize, resumed: Option<ActorState>, tasks: 
     let Ok(mut env) = envs::make(spec.task, &spec.task_params) else { return };
     let act_spec = env.action_spec().clone();
     let (mut me, mut obs) = match resumed {
-        // The learner checked the episode on resuming (`restore_threads`); replayed here, it arrives there again.
+        // The learner checked the episode on resuming (`resume::restore`); replayed here, it arrives there again.
         Some(state) => match state.episode.replay(env.as_mut()) {
             Ok(obs) => (state, obs),
             Err(_) => return,
@@ -128,7 +127,7 @@ pub(super) fn train(
     d: DistributedActing,
     progress: super::Progress<'_>,
     mut schedule: Schedule<'_>,
-    saved: Option<Checkpoint>,
+    restored: Option<Restored>,
 ) -> anyhow::Result<Trained> {
     let mut eval_env = envs::make(spec.task, &spec.task_params)?;
     let mut learn_rng = run_rng(spec.seed, STREAM_LEARN);
@@ -138,10 +137,10 @@ pub(super) fn train(
     let mut env_steps = 0u64;
     let mut next_eval = spec.eval_every.max(1);
     let mut resumed: Vec<Option<ActorState>> = vec![None; d.actors];
-    if let Some(ck) = saved {
-        let r = restore_threads(ck, agent.as_mut(), &mut replay, d.actors, spec).map_err(|e| anyhow::anyhow!("resuming: {e}"))?;
-        (env_steps, next_eval, learn_rng, log, train_returns, phases) = (r.steps_done, r.next_eval, r.learn_rng, r.log, r.train_returns, r.phases);
-        resumed = r.actors.into_iter().map(Some).collect();
+    if let Some(r) = restored {
+        let Acting::Threads { actors, next_eval: saved_next_eval } = r.acting else { unreachable!("resume::restore checks the acting side against the run") };
+        (env_steps, next_eval, learn_rng, log, train_returns, phases) = (r.steps_done, saved_next_eval, r.learn_rng, r.log, r.train_returns, r.phases);
+        resumed = actors.into_iter().map(Some).collect();
         progress(env_steps, &phases);
     }
     std::thread::scope(|scope| -> anyhow::Result<()> {
@@ -229,39 +228,4 @@ pub(super) fn train(
     })?;
     let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));
     Ok(Trained { result, phases, wall_seconds: schedule.wall_seconds() })
-}
-
-/// A distributed run put back at its checkpoint.
-struct Restored {
-    steps_done: u64,
-    next_eval: u64,
-    learn_rng: crate::nn::RunRng,
-    actors: Vec<ActorState>,
-    log: EvalLog,
-    train_returns: Vec<(u64, f64)>,
-    phases: PhaseSeconds,
-}
-
-fn restore_threads(ck: Checkpoint, agent: &mut dyn Agent, replay: &mut ReplayBuffer, threads: usize, spec: &RunSpec) -> Result<Restored, CheckpointError> {
-    let Acting::Threads { actors, next_eval } = ck.acting else {
-        return Err(CheckpointError::Mismatch("it was written by the single environment loop".into()));
-    };
-    if actors.len() != threads {
-        return Err(CheckpointError::Mismatch(format!("it has {} actor threads, this run {threads}", actors.len())));
-    }
-    resume::restore_learner(agent, &ck.agent, replay, &ck.replay)?;
-    // Each thread's episode is checked here, where a mismatch can still be reported.
-    let mut env = envs::make(spec.task, &spec.task_params).map_err(|e| CheckpointError::Mismatch(e.to_string()))?;
-    for a in &actors {
-        a.episode.replay(env.as_mut())?;
-    }
-    Ok(Restored {
-        steps_done: ck.steps_done,
-        next_eval,
-        learn_rng: ck.learn_rng,
-        log: EvalLog::restore(ck.log, agent)?,
-        actors,
-        train_returns: ck.train_returns,
-        phases: ck.phases,
-    })
 }

@@ -126,10 +126,18 @@ impl<'a> Schedule<'a> {
                 Some(ck)
             }
             Err(e) => {
-                tracing::warn!("{}: refusing its checkpoint, the run starts over: {e}", spec.id);
-                let _ = std::fs::remove_file(&c.path);
+                self.refuse(spec, &e);
                 None
             }
+        }
+    }
+
+    /// Reports why the run's checkpoint is not taken up and removes it.
+    pub(super) fn refuse(&mut self, spec: &RunSpec, why: &CheckpointError) {
+        tracing::warn!("{}: refusing its checkpoint, the run starts over: {why}", spec.id);
+        self.earlier = 0.0;
+        if let Some(c) = self.config {
+            let _ = std::fs::remove_file(&c.path);
         }
     }
 }
@@ -278,12 +286,59 @@ pub(super) fn agent_state(agent: &mut dyn Agent) -> Result<AgentState, Checkpoin
     Ok(state)
 }
 
-/// Puts `state` back into `agent` and `snapshot` into `replay`.
-pub(super) fn restore_learner(agent: &mut dyn Agent, state: &AgentState, replay: &mut ReplayBuffer, snapshot: &ReplaySnapshot) -> Result<(), CheckpointError> {
-    let mut v = StateVisitor::loading(state);
+/// A run put back at its checkpoint: what the loop takes up again.
+pub(super) struct Restored {
+    pub(super) steps_done: u64,
+    pub(super) learn_rng: RunRng,
+    pub(super) log: EvalLog,
+    pub(super) train_returns: Vec<(u64, f64)>,
+    pub(super) phases: PhaseSeconds,
+    pub(super) acting: Acting,
+    /// The one loop's observation, reached by replaying its episode.
+    pub(super) obs: Vec<f64>,
+}
+
+/// Puts `ck` back into `agent` and `replay`, with `actors` actor threads
+/// (0: the one loop), replaying each episode in progress on `env` to its
+/// saved observation. On an error the agent and replay may hold part of the
+/// checkpoint: the caller builds them afresh.
+pub(super) fn restore(
+    ck: RunCheckpoint,
+    agent: &mut dyn Agent,
+    replay: &mut ReplayBuffer,
+    env: &mut dyn Env,
+    actors: usize,
+) -> Result<Restored, CheckpointError> {
+    let mut obs = Vec::new();
+    match &ck.acting {
+        Acting::Single(_) if actors > 0 => {
+            return Err(CheckpointError::Mismatch("it was written by the one environment loop, this run has actor threads".into()));
+        }
+        Acting::Threads { .. } if actors == 0 => return Err(CheckpointError::Mismatch("it was written by actor threads, this run has none".into())),
+        Acting::Threads { actors: saved, .. } if saved.len() != actors => {
+            return Err(CheckpointError::Mismatch(format!("it has {} actor threads, this run {actors}", saved.len())));
+        }
+        Acting::Single(a) => obs = a.episode.replay(env)?,
+        // Each thread replays its episode again in its own environment; a mismatch is found here, where it can be reported.
+        Acting::Threads { actors: saved, .. } => {
+            for a in saved {
+                a.episode.replay(env)?;
+            }
+        }
+    }
+    let mut v = StateVisitor::loading(&ck.agent);
     agent.visit_state(&mut v)?;
     v.finish()?;
-    replay.restore(snapshot)
+    replay.restore(&ck.replay)?;
+    Ok(Restored {
+        steps_done: ck.steps_done,
+        learn_rng: ck.learn_rng,
+        log: EvalLog::restore(ck.log, agent)?,
+        train_returns: ck.train_returns,
+        phases: ck.phases,
+        acting: ck.acting,
+        obs,
+    })
 }
 
 /// Whether `agent` can be checkpointed at all (pixel SAC cannot): a run
@@ -301,4 +356,42 @@ pub(super) fn supported(agent: &mut dyn Agent) -> bool {
 /// The commit this binary was built from.
 pub(super) fn commit() -> String {
     option_env!("GRADCAPS_COMMIT").unwrap_or("unknown").to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Experiment;
+
+    fn spec() -> RunSpec {
+        let yaml = "experiment: r\ndefaults: {steps: 700, learning_starts: 200, eval_every: 300, eval_episodes: 2, sac: {hidden: [8, 8], batch_size: 16}}\n\
+                    groups:\n  main: {tasks: [wave_cosine], algorithms: [sac], regularisers: [grad_caps], seeds: [4]}\n";
+        Experiment::parse(Path::new("r.yaml"), yaml).unwrap().expand(None).unwrap().remove(0)
+    }
+
+    /// A checkpoint whose spec and bytes check but whose episode does not
+    /// replay to its saved observation (say, a simulator that changed) is
+    /// refused after part of it went into the agent: the run starts over
+    /// with a fresh agent and gives the uninterrupted result.
+    #[test]
+    fn a_checkpoint_that_does_not_fit_is_refused_and_the_run_starts_over() {
+        let spec = spec();
+        let want = serde_json::to_vec(&super::super::train(&spec, &|_| {}).unwrap()).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.checkpoint");
+        let stop = AtomicBool::new(false);
+        let stopping = Checkpointing { path: path.clone(), every: Every::Steps(1_000_000), stop: &stop };
+        stop.store(true, Ordering::Relaxed);
+        let e = super::super::train_checkpointed(&spec, &|_, _| {}, Some(&stopping)).err().unwrap();
+        assert!(e.is::<Interrupted>(), "{e}");
+        let mut ck = load(&path, &spec).unwrap();
+        assert_eq!(ck.steps_done, 1, "it stopped at the first step boundary");
+        let Acting::Single(a) = &mut ck.acting else { panic!("one loop") };
+        a.episode.obs[0] += 1.0;
+        std::fs::write(&path, checkpoint::encode(&ck).unwrap()).unwrap();
+        stop.store(false, Ordering::Relaxed);
+        let got = super::super::train_checkpointed(&spec, &|_, _| {}, Some(&stopping)).unwrap();
+        assert_eq!(serde_json::to_vec(&got.result).unwrap(), want);
+        assert!(!path.exists(), "the refused checkpoint is removed");
+    }
 }
