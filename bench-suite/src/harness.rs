@@ -11,8 +11,8 @@
 //! stopped early leaves every cell with the same number of seeds, give or take one.
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, LazyLock, Mutex};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -47,13 +47,13 @@ pub struct SweepSummary {
 /// Set by SIGTERM or SIGINT once a sweep with checkpoints has begun: each
 /// run in progress writes its checkpoint and stops, and no new run starts.
 /// A second SIGINT ends the process at once.
-static STOP: std::sync::LazyLock<std::sync::Arc<std::sync::atomic::AtomicBool>> = std::sync::LazyLock::new(|| {
-    let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+static STOP: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| {
+    let flag = Arc::new(AtomicBool::new(false));
     use signal_hook::consts::{SIGINT, SIGTERM};
     for signal in [SIGTERM, SIGINT] {
         // Exit on a signal that comes while the flag is already set, then set it.
-        let registered = signal_hook::flag::register_conditional_shutdown(signal, 130, std::sync::Arc::clone(&flag))
-            .and_then(|_| signal_hook::flag::register(signal, std::sync::Arc::clone(&flag)));
+        let registered = signal_hook::flag::register_conditional_shutdown(signal, 130, Arc::clone(&flag))
+            .and_then(|_| signal_hook::flag::register(signal, Arc::clone(&flag)));
         if let Err(e) = registered {
             tracing::warn!("signal {signal} cannot be caught ({e}); a stop will lose the runs in progress");
         }
