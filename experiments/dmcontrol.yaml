@@ -35,15 +35,25 @@ defaults:
   caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05}
   grad_caps: {lambda_t: 1.0}
   # DMControl rewards are in [0, 1] per step: discounted values lie in
-  # [0, 100]; Acme's D4PG support ±150 covers them. The actor's last layer
-  # starts near zero, as Acme's D4PG policy's does: with the default
-  # initialisation the actor's output tanh saturates within its first few
-  # hundred updates on cartpole-swingup (Adam moves every last-layer weight by
-  # about its learning rate per step in the one direction the young critic's
-  # ∂Q/∂a gives, over 256 non-negative ReLU units), its gradient is then 0 in
-  # float32 and the policy holds one action for good (README, "DMControl and
-  # Gym at the short budget").
-  d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, final_layer_init: 1.0e-4}
+  # [0, 100]; Acme's D4PG support ±150 covers them. The networks are Acme's
+  # D4PG networks (the default `torso: layer_norm`): LayerNorm and tanh after
+  # the first layer, ELU after the second, the policy's last layer near zero,
+  # at the suite's 256×256; ∂Q/∂a clipped at ±1 as Acme does. The ReLU
+  # networks these tables first had, even with a near-zero last layer, froze
+  # in 7 of 24 grid100k runs: the output tanh saturated within 5000 updates
+  # (pre-tanh −5.8 … −8.7), the objective's gradient fell to 0 while the
+  # critic's pull stayed (README, "D4PG"). One update per environment step,
+  # as every algorithm of the tables (Acme: 32 samples per insert with
+  # batch 256, 1/8 of an update per step): the tables compare algorithms at
+  # one budget of updates.
+  #
+  # The rule for these networks, fixed before their first grid100k run: they
+  # stay the D4PG default if D4PG Vanilla's mean best evaluation over seeds
+  # 0–2 is at least the ReLU networks' on cartpole-swingup (652.7: 852.6 and
+  # 452.8, seeds 0–1) and on reacher-easy (414.0: 815.9 and 12.1), and no
+  # Vanilla run collapses (‡); otherwise the default goes back to the ReLU
+  # networks. Either way every run is reported, with the head's saturation.
+  d4pg: {v_min: -150.0, v_max: 150.0, actors: 4}
 
 groups:
   main:
@@ -57,12 +67,16 @@ groups:
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1]
+  # D4PG here has the ReLU networks its committed short results were made
+  # with (a near-zero last layer, no ∂Q/∂a clipping); grid100k has Acme's.
   short_baselines:
     only_in: [short]
     tasks: [cartpole_swingup, reacher_easy]
     algorithms: [td3, ddpg, d4pg]
     regularisers: [vanilla]
     seeds: [0]
+    settings:
+      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, final_layer_init: 1.0e-4, dqda_clipping: null}
 
   # Which loss is Grad-CAPS? The paper writes both terms as unsquared norms with
   # λ_T = 1 "as in CAPS"; CAPS's own code squares its term (λ·½‖Δ‖², batch mean).
@@ -111,10 +125,11 @@ groups:
     seeds: [0, 1, 2]
     lambda_t: [0.01]
 
-  # D4PG's actor initialisation on cartpole-swingup, Vanilla seed 0 for 20k steps
-  # (the d4pg_init profile): with the default last layer the output tanh
-  # saturates and the policy holds one action; with the near-zero one of the
-  # defaults (Acme's) it does not. A diagnosis of one seed, not a result.
+  # The ReLU networks' last-layer initialisation on cartpole-swingup, D4PG
+  # Vanilla seed 0 for 20k steps (the d4pg_init profile): with PyTorch's last
+  # layer the output tanh saturates and the policy holds one action within
+  # 20k steps; with a near-zero one it does not that early (the grid's 100k
+  # runs froze later). A diagnosis of one seed, not a result.
   d4pg_default_init:
     label: "D4PG, default last layer"
     only_in: [d4pg_init]
@@ -123,7 +138,7 @@ groups:
     regularisers: [vanilla]
     seeds: [0]
     settings:
-      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4}
+      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, dqda_clipping: null}
   d4pg_near_zero_init:
     label: "D4PG, near-zero last layer"
     only_in: [d4pg_init]
@@ -131,6 +146,8 @@ groups:
     algorithms: [d4pg]
     regularisers: [vanilla]
     seeds: [0]
+    settings:
+      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, final_layer_init: 1.0e-4, dqda_clipping: null}
 
 profiles:
   # Runs on 2 cores in about 2.5 hours; see the head of this file.

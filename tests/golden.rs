@@ -104,6 +104,14 @@ fn verify_reproduces_the_golden_files_and_finds_a_changed_number() {
     let r = v["curve"][1]["return_mean"].as_f64().unwrap();
     v["curve"][1]["return_mean"] = serde_json::json!(r + 0.5);
     std::fs::write(&changed, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+    // A file from before the head's saturation was recorded: its values reproduce, the rerun adds the fields.
+    let older = folder.join("cartpole-cartpole_swingup-sac-caps-s0.json");
+    let mut o: serde_json::Value = serde_json::from_slice(&std::fs::read(&older).unwrap()).unwrap();
+    for p in o["learner"].as_array_mut().unwrap() {
+        let p = p.as_object_mut().unwrap();
+        assert!(p.remove("pre_tanh_abs").is_some() && p.remove("pre_tanh_saturated").is_some());
+    }
+    std::fs::write(&older, serde_json::to_vec_pretty(&o).unwrap()).unwrap();
     let unmarked = folder.join("wave-wave_square-sac-grad_caps-s0.timing.json");
     let mut t: serde_json::Value = serde_json::from_slice(&std::fs::read(&unmarked).unwrap()).unwrap();
     t.as_object_mut().unwrap().remove("machine");
@@ -115,10 +123,10 @@ fn verify_reproduces_the_golden_files_and_finds_a_changed_number() {
     let line = |name: &str| text.lines().find(|l| l.contains(name)).unwrap_or_else(|| panic!("no line for {name}:\n{text}")).to_owned();
     assert!(line("td3-cartpole").starts_with("DIFFERS") && line("td3-cartpole").contains("the evaluation at step 2000"), "{text}");
     assert!(line("wave-wave_square").starts_with("not rerun") && line("wave-wave_square").contains("no machine fingerprint"), "{text}");
-    for name in ["cartpole-cartpole_swingup-sac-caps-s0", "d4pg-reacher_easy-d4pg-vanilla-s0"] {
-        assert!(line(name).starts_with("reproduced"), "{text}");
-    }
-    assert!(text.contains("verify: 2 of 4 reproduced byte for byte, 1 differ, 1 not rerun"), "{text}");
+    assert!(line("d4pg-reacher_easy").starts_with("reproduced") && line("d4pg-reacher_easy").contains("byte for byte"), "{text}");
+    let older = line("cartpole-cartpole_swingup-sac-caps-s0");
+    assert!(older.starts_with("reproduced") && older.contains("adds pre_tanh_abs, pre_tanh_saturated"), "{text}");
+    assert!(text.contains("verify: 2 of 4 reproduced (every value the file holds), 1 differ, 1 not rerun"), "{text}");
     // A sample is drawn by its seed, the same every time.
     let draw = |seed| bench_suite::verify::choose(dir.path(), Some(2), seed).unwrap().into_iter().map(|(p, _)| p).collect::<Vec<_>>();
     assert_eq!(draw(3).len(), 2);

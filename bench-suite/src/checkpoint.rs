@@ -28,8 +28,11 @@ use tch::{Device, Kind, Tensor};
 
 use crate::config::RunSpec;
 
-/// Version of the checkpoint layout; a checkpoint of another is refused.
-pub const CHECKPOINT_FORMAT: u32 = 1;
+/// Version of the checkpoint layout; a checkpoint of another is refused
+/// (the run starts over). 2: the learner's running sums hold the actor
+/// head's saturation, which a run resumed from format 1 would average over
+/// only part of its stretch.
+pub const CHECKPOINT_FORMAT: u32 = 2;
 
 const MAGIC: &[u8; 8] = b"GCAPSCK\x01";
 

@@ -529,24 +529,46 @@ impl ReplayBuffer {
         let valid = |i: usize| self.n_step_window(i, n, gamma).map(|w| (i, w));
         let mut picked = Vec::with_capacity(batch_size);
         let mut probs = Vec::with_capacity(batch_size);
+        // Prioritised: the slots drawn without a complete window yet (the
+        // newest of each actor's stream, which enter at the largest priority)
+        // are masked out of the mass for the rest of the batch, so that the
+        // batch is drawn from the valid slots' priorities, and a slice whose
+        // mass lies wholly on such slots is not redrawn for ever.
+        let mut masked: Vec<(f64, f64, usize)> = Vec::new();
         let mut tries = 0usize;
         while picked.len() < batch_size {
             tries += 1;
             assert!(tries < 1000 * batch_size + 1000, "no transition with a complete n-step window");
             let (i, p) = match &self.priorities {
                 Some(pr) => {
-                    // Stratified: one draw in each of `batch_size` equal slices of the total.
+                    // Stratified: one draw in each of `batch_size` equal slices of the valid mass.
                     let k = picked.len();
-                    let total = pr.total();
-                    let u = (k as f64 + rng.random::<f64>()) / batch_size as f64 * total;
+                    let total = pr.total() - masked.iter().map(|m| m.1).sum::<f64>();
+                    let mut u = (k as f64 + rng.random::<f64>()) / batch_size as f64 * total;
+                    for &(start, mass, _) in &masked {
+                        if u >= start {
+                            u += mass;
+                        }
+                    }
                     let i = pr.find(u).min(self.len - 1);
                     (i, pr.get(i) / total)
                 }
                 None => (rng.random_range(0..self.len), 1.0 / self.len as f64),
             };
-            if let Some(v) = valid(i) {
-                picked.push(v);
-                probs.push(p);
+            match valid(i) {
+                Some(v) => {
+                    picked.push(v);
+                    probs.push(p);
+                }
+                None => {
+                    if let Some(pr) = &self.priorities
+                        && pr.get(i) > 0.0
+                        && !masked.iter().any(|m| m.2 == i)
+                    {
+                        masked.push((pr.prefix(i), pr.get(i), i));
+                        masked.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    }
+                }
             }
         }
         let weights: Vec<f32> = match &self.priorities {
@@ -649,6 +671,18 @@ impl PrioritySampler {
 
     fn set_max(&mut self, i: usize) {
         self.set_raw(i, self.max_priority.powf(self.config.alpha));
+    }
+
+    /// The sum of the leaves before leaf `i`.
+    fn prefix(&self, i: usize) -> f64 {
+        let (mut k, mut sum) = (self.leaves + i, 0.0);
+        while k > 1 {
+            if k % 2 == 1 {
+                sum += self.tree[k - 1];
+            }
+            k /= 2;
+        }
+        sum
     }
 
     /// The leaf where the prefix sum reaches `u`.
@@ -859,6 +893,23 @@ mod tests {
         }
         let frac = hits as f64 / total as f64;
         assert!((frac - 10.0 / 17.0).abs() < 0.03, "slot 3 drawn {frac}");
+    }
+
+    #[test]
+    fn a_slice_whose_mass_has_no_complete_window_gives_way_to_the_whole_mass() {
+        // Slots 5 and 6 (episode C, still running) hold nearly all the
+        // priority but have no complete 3-step window: they leave the mass,
+        // and the batch comes from the other five by their priorities.
+        let mut rb = three_episodes();
+        rb.enable_priorities(PriorityConfig { alpha: 1.0, beta: 1.0, epsilon: 0.0 });
+        rb.update_priorities(&[0, 1, 2, 3, 4, 5, 6], &[1.0, 1.0, 1.0, 1.0, 1.0, 1e6, 1e6]);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(2);
+        let b = rb.sample_n_step(8, 3, 0.5, &mut rng, Device::Cpu);
+        assert_eq!(b.slots.len(), 8);
+        assert!(b.slots.iter().all(|s| *s < 5), "{:?}", b.slots);
+        // Equal priorities among the valid slots: equal weights.
+        assert!(Vec::<f32>::try_from(b.weights.flatten(0, -1)).unwrap().iter().all(|w| (w - 1.0).abs() < 1e-6));
+        assert_eq!(rb.priorities.as_ref().unwrap().prefix(5), 5.0f64.powf(1.0));
     }
 
     #[test]

@@ -73,6 +73,14 @@ pub struct LearnerPoint {
     /// Mean `‖∂Q/∂a‖` per sample at the policy's action: the critic's pull.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub critic_pull: Option<f64>,
+    /// Mean `|x|` of the actor's `tanh` head inputs over the stretch's actor
+    /// steps (SAC: of its mean `μ`); absent in older result files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pre_tanh_abs: Option<f64>,
+    /// Mean fraction of those inputs with `|x| > 5`: a saturated head, whose
+    /// gradient has all but vanished.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pre_tanh_saturated: Option<f64>,
 }
 
 /// A recorded evaluation episode.
@@ -397,7 +405,25 @@ pub fn save_failure(results: &Path, spec: &RunSpec, reason: &str) -> anyhow::Res
 
 /// The failure recorded for `spec`, if any.
 pub fn load_failure(results: &Path, spec: &RunSpec) -> Option<FailureRecord> {
-    serde_json::from_slice(&std::fs::read(failure_path(results, spec)).ok()?).ok()
+    parse_record(&std::fs::read(failure_path(results, spec)).ok()?).ok()
+}
+
+/// A result or failure record as any version of the suite wrote it. A
+/// setting added later reads, where a file lacks it, as what the file was
+/// made with, which is not always the setting's default for new runs: a
+/// D4PG spec without `torso` ran the ReLU networks without `∂Q/∂a` clipping
+/// (the LayerNorm torso and Acme's clipping, the defaults since, came with
+/// those keys).
+pub fn parse_record<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> serde_json::Result<T> {
+    let mut value: serde_json::Value = serde_json::from_slice(bytes)?;
+    if let Some(d4pg) = value.pointer_mut("/spec/algorithm/d4pg").and_then(serde_json::Value::as_object_mut)
+        && !d4pg.contains_key("torso")
+    {
+        d4pg.insert("torso".into(), "relu".into());
+        d4pg.insert("dqda_clipping".into(), serde_json::Value::Null);
+    }
+    // A file that does not fit is reported where it breaks, by line and column.
+    serde_json::from_value(value).map_err(|e| serde_json::from_slice::<T>(bytes).err().unwrap_or(e))
 }
 
 /// Every failure record below `dir` (sorted by path); unreadable ones are skipped.
@@ -405,7 +431,7 @@ pub fn load_failures(dir: &Path) -> Vec<FailureRecord> {
     let mut files = Vec::new();
     let _ = collect_with(dir, &mut files, &|name| name.ends_with(".failed.json"));
     files.sort();
-    files.iter().filter_map(|p| serde_json::from_slice(&std::fs::read(p).ok()?).ok()).collect()
+    files.iter().filter_map(|p| parse_record(&std::fs::read(p).ok()?).ok()).collect()
 }
 
 /// Removes a recorded failure of `spec`, once it has a result.
@@ -428,7 +454,7 @@ pub fn check_writable(results: &Path, specs: &[RunSpec]) -> anyhow::Result<()> {
 /// Loads one result file.
 pub fn load(path: &Path) -> anyhow::Result<RunResult> {
     let text = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    serde_json::from_slice(&text).with_context(|| format!("parsing result file {}", path.display()))
+    parse_record(&text).with_context(|| format!("parsing result file {}", path.display()))
 }
 
 /// Whether `spec` already has a complete result with exactly this spec.

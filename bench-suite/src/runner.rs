@@ -396,6 +396,8 @@ impl UpdateSums {
             self.forces.objective_grad_norm += f.objective_grad_norm;
             self.forces.regulariser_grad_norm += f.regulariser_grad_norm;
             self.forces.critic_pull += f.critic_pull;
+            self.forces.pre_tanh_abs += f.pre_tanh_abs;
+            self.forces.pre_tanh_saturated += f.pre_tanh_saturated;
         }
     }
 
@@ -414,6 +416,8 @@ impl UpdateSums {
             objective_grad_norm: (self.actor_steps > 0).then(|| self.forces.objective_grad_norm / self.actor_steps as f64),
             regulariser_grad_norm: (self.actor_steps > 0).then(|| self.forces.regulariser_grad_norm / self.actor_steps as f64),
             critic_pull: (self.actor_steps > 0).then(|| self.forces.critic_pull / self.actor_steps as f64),
+            pre_tanh_abs: (self.actor_steps > 0).then(|| self.forces.pre_tanh_abs / self.actor_steps as f64),
+            pre_tanh_saturated: (self.actor_steps > 0).then(|| self.forces.pre_tanh_saturated / self.actor_steps as f64),
         })
     }
 }

@@ -21,6 +21,10 @@ use crate::results::{self, RunResult, RunTiming};
 pub enum Verdict {
     /// The rerun wrote the same bytes.
     Reproduced,
+    /// The rerun wrote every field of the file with the same value, and
+    /// these fields the file predates (a diagnostic added to the format
+    /// since; the numbers the file has are reproduced).
+    ReproducedWithNewFields(Vec<String>),
     /// The rerun wrote other bytes; where they first differ.
     Differs(String),
     /// Not rerun, and why.
@@ -57,6 +61,31 @@ pub fn first_difference(got: &[u8], want: &[u8]) -> String {
     format!("field {}", field.unwrap_or_else(|| "(formatting only)".into()))
 }
 
+/// Where `got` is `want` with fields added (objects only, at any depth),
+/// the added fields' names, deduplicated, in first-seen order; `None` where
+/// any value of `want` differs or is missing from `got`.
+pub fn fields_added(got: &[u8], want: &[u8]) -> Option<Vec<String>> {
+    use serde_json::Value;
+    fn strip(got: &Value, want: &Value, added: &mut Vec<String>) -> Option<()> {
+        match (got, want) {
+            (Value::Object(g), Value::Object(w)) => {
+                for k in g.keys().filter(|k| !w.contains_key(*k)) {
+                    if !added.contains(k) {
+                        added.push(k.clone());
+                    }
+                }
+                w.iter().try_for_each(|(k, wv)| strip(g.get(k)?, wv, added))
+            }
+            (Value::Array(g), Value::Array(w)) if g.len() == w.len() => g.iter().zip(w).try_for_each(|(g, w)| strip(g, w, added)),
+            (g, w) => (g == w).then_some(()),
+        }
+    }
+    let (got, want): (Value, Value) = (serde_json::from_slice(got).ok()?, serde_json::from_slice(want).ok()?);
+    let mut added = Vec::new();
+    strip(&got, &want, &mut added)?;
+    (!added.is_empty()).then_some(added)
+}
+
 /// The result files under `dir` to verify: all, or `sample` of them drawn
 /// with `seed`, in path order.
 pub fn choose(dir: &Path, sample: Option<usize>, seed: u64) -> anyhow::Result<Vec<(PathBuf, RunResult)>> {
@@ -86,7 +115,10 @@ pub fn verify_one(path: &Path, result: &RunResult, here: &Fingerprint) -> Verdic
     };
     match serde_json::to_vec_pretty(&rerun) {
         Ok(got) if got == want => Verdict::Reproduced,
-        Ok(got) => Verdict::Differs(first_difference(&got, &want)),
+        Ok(got) => match fields_added(&got, &want) {
+            Some(added) => Verdict::ReproducedWithNewFields(added),
+            None => Verdict::Differs(first_difference(&got, &want)),
+        },
         Err(e) => Verdict::Differs(format!("the rerun's result does not serialise: {e}")),
     }
 }
@@ -108,4 +140,21 @@ pub fn verify(chosen: &[(PathBuf, RunResult)], jobs: usize, report: &(dyn Fn(&Pa
             })
             .collect()
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fields_added;
+
+    #[test]
+    fn a_rerun_that_only_adds_fields_reproduces_and_one_that_changes_a_value_does_not() {
+        let want = br#"{"a": 1, "learner": [{"step": 5, "loss": 0.5}]}"#;
+        let added = br#"{"a": 1, "learner": [{"step": 5, "loss": 0.5, "pre_tanh_abs": 2.0}], "z": []}"#;
+        assert_eq!(fields_added(added, want), Some(vec!["z".to_string(), "pre_tanh_abs".to_string()]));
+        let changed = br#"{"a": 1, "learner": [{"step": 5, "loss": 0.6, "pre_tanh_abs": 2.0}]}"#;
+        assert_eq!(fields_added(changed, want), None);
+        let dropped = br#"{"learner": [{"step": 5, "loss": 0.5}]}"#;
+        assert_eq!(fields_added(dropped, want), None);
+        assert_eq!(fields_added(want, want), None, "nothing added is byte equality's case, not this one");
+    }
 }

@@ -3,7 +3,7 @@
 use tch::{Device, Tensor, nn};
 
 use super::exploration::{Exploration, NoisyActor};
-use crate::nn::{ActionScale, DeterministicActor, RunRng};
+use crate::nn::{ActionScale, DeterministicActor, RunRng, Torso};
 
 /// How many actor threads act, and how often they fetch new parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,6 +19,7 @@ pub struct DistributedActing {
 pub struct ActorParams {
     obs_dim: i64,
     hidden: Vec<i64>,
+    torso: Torso,
     low: Vec<f64>,
     high: Vec<f64>,
     exploration: Exploration,
@@ -27,9 +28,9 @@ pub struct ActorParams {
 
 impl ActorParams {
     /// A snapshot of the deterministic actor in `vs`.
-    pub fn of(vs: &nn::VarStore, obs_dim: i64, hidden: &[i64], low: &[f64], high: &[f64], exploration: &Exploration) -> Self {
+    pub fn of(vs: &nn::VarStore, obs_dim: i64, hidden: &[i64], torso: Torso, low: &[f64], high: &[f64], exploration: &Exploration) -> Self {
         let values = tch::no_grad(|| vs.variables().into_iter().map(|(n, t)| (n, t.detach().to_device(Device::Cpu).copy())).collect());
-        Self { obs_dim, hidden: hidden.to_vec(), low: low.to_vec(), high: high.to_vec(), exploration: exploration.clone(), values }
+        Self { obs_dim, hidden: hidden.to_vec(), torso, low: low.to_vec(), high: high.to_vec(), exploration: exploration.clone(), values }
     }
 }
 
@@ -45,7 +46,7 @@ impl ActorCopy {
     pub fn new(p: &ActorParams) -> Self {
         let mut vs = nn::VarStore::new(Device::Cpu);
         // The initial values are overwritten by `load` at once.
-        let actor = DeterministicActor::new(&vs.root(), p.obs_dim, &p.hidden, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
+        let actor = DeterministicActor::with_torso(&vs.root(), p.obs_dim, &p.hidden, p.torso, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
         // Frozen, as the learner's networks are: no gradient is recorded, so
         // acting takes the suite's own kernels (`Mlp::forward`).
         vs.freeze();

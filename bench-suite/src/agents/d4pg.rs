@@ -19,19 +19,42 @@ use tch::{Device, Kind, Tensor};
 use super::exploration::{Exploration, NoisyActor};
 use super::{ActorParams, Agent, DeterministicActorStep, DistributedActing, RegulariserStates, UpdateStats, visit_deterministic_agent};
 use crate::checkpoint::{CheckpointError, StateVisitor};
-use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf};
+use crate::nn::{ActionScale, Adam, Critic, DeterministicActor, RunRng, Tape, Torso, WithTarget, clip_grad_norm, grad, leaf};
 use crate::regularisers::RegulariserConfig;
 use crate::replay::{PriorityConfig, ReplayBuffer};
 use crate::setting::{self, LearningRate, SettingError, UnitInterval};
 
-/// D4PG hyperparameters. Defaults: Acme's D4PG (learning rates 1e-4,
-/// n = 5, 51 atoms on ±150, Gaussian exploration σ = 0.3, hard target
-/// updates every 100 steps), 256×256 layers, 4 actors, uniform replay.
+/// D4PG hyperparameters. Defaults: Acme's D4PG (`acme/agents/jax/d4pg`:
+/// its networks, learning rates 1e-4, n = 5, 51 atoms on ±150, Gaussian
+/// exploration σ = 0.3, hard target updates every 100 steps, gradients
+/// clipped at norm 40 and `∂Q/∂a` at ±1), at the suite's common 256×256
+/// width, 4 actors, uniform replay, one update per environment step. Where
+/// this differs from Acme, and why, is README's D4PG parameter table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct D4pgConfig {
-    /// Hidden layer widths of actor and critic.
+    /// Hidden layer widths of the actor, and of the critic unless
+    /// `critic_hidden` is given.
     pub hidden: Vec<i64>,
+    /// The critic's hidden widths (Acme's control-suite D4PG: policy
+    /// `[256, 256, 256]`, critic `[512, 512, 256]`); absent: `hidden`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critic_hidden: Option<Vec<i64>>,
+    /// The networks' torso: Acme's `LayerNormMLP` (`layer_norm`, with Acme's
+    /// initialisation and the policy's near-zero last layer) or ReLU between
+    /// layers (`relu`, PyTorch's initialisation).
+    pub torso: Torso,
+    /// Each component of `∂Q/∂a` clipped to `±dqda_clipping` in the actor
+    /// step (Acme's `clipping`, `rlax.dpg_loss`'s `dqda_clipping` of 1);
+    /// absent (`null`): not clipped.
+    pub dqda_clipping: Option<f64>,
+    /// The policy that acts in the environment and is evaluated: the online
+    /// one, which the regulariser trains (every algorithm of the tables), or
+    /// its target copy, as Acme's actors and evaluator use.
+    pub act_with: ActingPolicy,
+    /// Take the actor step on the batch's bootstrap states `s_{t+n}` rather
+    /// than its `s_t`, as Acme's learner does (`transitions.next_observation`).
+    pub actor_on_next_observation: bool,
     /// Adam learning rate of the actor.
     pub actor_lr: LearningRate,
     /// Adam learning rate of the critic.
@@ -65,12 +88,23 @@ pub struct D4pgConfig {
     /// Acme's default (false) takes both steps from the critic as it was
     /// before the update.
     pub actor_on_updated_critic: bool,
-    /// Re-draw the actor's last layer from `U(±final_layer_init)` (Acme's D4PG
-    /// policy ends in a near-zero-initialised linear layer, a truncated
-    /// normal of σ 1e-4): the first actions sit at the centre of the `tanh`,
-    /// where its gradient is whole. Absent: the default initialisation.
+    /// With the ReLU torso, re-draw the actor's last layer from
+    /// `U(±final_layer_init)`, so that the first actions sit at the centre of
+    /// the `tanh`; absent: PyTorch's initialisation. (The LayerNorm torso's
+    /// last layer is Acme's near-zero one.)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub final_layer_init: Option<f64>,
+}
+
+/// Which copy of D4PG's policy acts and is evaluated.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActingPolicy {
+    /// The online policy.
+    #[default]
+    Online,
+    /// The target policy (Acme's `get_variables` hands actors the target).
+    Target,
 }
 
 /// D4PG's atoms at most: far above the paper's 51, far below a support that
@@ -93,6 +127,17 @@ impl D4pgConfig {
         setting::require(self.final_layer_init.is_none_or(|b| b.is_finite() && b > 0.0), "final_layer_init", || {
             format!("`final_layer_init` is {:?}: a bound must be finite and above 0", self.final_layer_init.unwrap_or_default())
         })?;
+        setting::require(self.final_layer_init.is_none() || self.torso == Torso::Relu, "final_layer_init", || {
+            "`final_layer_init` re-draws the ReLU torso's last layer; the layer_norm torso's last layer is Acme's near-zero one: drop the key or set `torso: relu`".into()
+        })?;
+        setting::require(self.dqda_clipping.is_none_or(|c| c.is_finite() && c > 0.0), "dqda_clipping", || {
+            format!("`dqda_clipping` is {:?}: a clipping bound must be finite and above 0 (null: no clipping)", self.dqda_clipping.unwrap_or_default())
+        })?;
+        for (key, widths) in [("hidden", Some(&self.hidden)), ("critic_hidden", self.critic_hidden.as_ref())] {
+            if let Some(w) = widths {
+                setting::require(!w.is_empty() || self.torso == Torso::Relu, key, || format!("`{key}` is empty: the layer_norm torso begins with a hidden layer"))?;
+            }
+        }
         setting::require(self.target_update_period >= 1, "target_update_period", || {
             format!("`target_update_period` is {}: it must be at least 1", self.target_update_period)
         })
@@ -119,6 +164,11 @@ impl Default for D4pgConfig {
             clip_grad_norm: Some(40.0),
             actor_on_updated_critic: false,
             final_layer_init: None,
+            critic_hidden: None,
+            torso: Torso::LayerNorm,
+            dqda_clipping: Some(1.0),
+            act_with: ActingPolicy::Online,
+            actor_on_next_observation: false,
         }
     }
 }
@@ -206,16 +256,19 @@ impl D4pg {
         let actor = WithTarget::new_adjusted(
             device,
             rng,
-            |vs, rng| DeterministicActor::new(&vs.root(), o, &config.hidden, ActionScale::new(low, high, device), rng),
+            |vs, rng| DeterministicActor::with_torso(&vs.root(), o, &config.hidden, config.torso, ActionScale::new(low, high, device), rng),
             |vs, rng| {
                 if let Some(bound) = config.final_layer_init {
                     crate::nn::reinit_uniform(vs, &last, bound, rng);
                 }
             },
         )?;
-        let critic = WithTarget::new(device, rng, |vs, rng| Critic::new(&vs.root(), o, a, &config.hidden, config.atoms, rng))?;
+        let critic_hidden = config.critic_hidden.as_ref().unwrap_or(&config.hidden);
+        let critic = WithTarget::new(device, rng, |vs, rng| Critic::with_torso(&vs.root(), o, a, critic_hidden, config.torso, config.atoms, rng))?;
         Ok(Self {
-            actor_step: DeterministicActorStep::new(&actor, config.actor_lr.get()).with_clip_grad_norm(config.clip_grad_norm),
+            actor_step: DeterministicActorStep::new(&actor, config.actor_lr.get())
+                .with_clip_grad_norm(config.clip_grad_norm)
+                .with_dqda_clipping(config.dqda_clipping),
             critic_opt: Adam::new(&critic.params, config.critic_lr.get()),
             critic_tape: Tape::default(),
             target_tape: Tape::default(),
@@ -235,27 +288,43 @@ impl D4pg {
 }
 
 impl D4pg {
-    /// The actor step: `J = −E[mean of Z(s, π(s))]` plus the regulariser.
-    fn actor_update(&mut self, b: &crate::replay::Batch, replay: &ReplayBuffer, rng: &mut RunRng) -> (f64, f64) {
+    /// The actor step: `J = −E[mean of Z(s, π(s))]` on `policy_states`
+    /// plus the regulariser.
+    fn actor_update(&mut self, b: &crate::replay::Batch, policy_states: &Tensor, replay: &ReplayBuffer, rng: &mut RunRng) -> (f64, f64) {
         let states = RegulariserStates::sample(&self.regulariser, b, replay, self.config.batch_size, rng, self.device);
         let window = states.window();
         let support = &self.support;
         let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
-        self.actor_step.run(&mut self.actor, &self.critic.online, &objective, &b.obs, &self.regulariser, &window, rng)
+        self.actor_step.run(&mut self.actor, &self.critic.online, &objective, policy_states, &self.regulariser, &window, rng)
+    }
+
+    /// The policy that acts and is evaluated ([`ActingPolicy`]).
+    fn acting(&self) -> (&DeterministicActor, &tch::nn::VarStore) {
+        match self.config.act_with {
+            ActingPolicy::Online => (&self.actor.online, &self.actor.vs),
+            ActingPolicy::Target => (&self.actor.target, &self.actor.target_vs),
+        }
     }
 }
 
 impl Agent for D4pg {
     fn policy_parameters(&self) -> &Tensor {
-        &self.actor.params.values
+        match self.config.act_with {
+            ActingPolicy::Online => &self.actor.params.values,
+            ActingPolicy::Target => self.actor.target_values(),
+        }
     }
 
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
-        self.exploring.explore(&self.actor.online, obs, self.device, rng)
+        let policy = match self.config.act_with {
+            ActingPolicy::Online => &self.actor.online,
+            ActingPolicy::Target => &self.actor.target,
+        };
+        self.exploring.explore(policy, obs, self.device, rng)
     }
 
     fn exploit(&self, obs: &[f64]) -> Vec<f64> {
-        self.actor.online.act(obs, self.device)
+        self.acting().0.act(obs, self.device)
     }
 
     fn episode_start(&mut self) {
@@ -278,7 +347,7 @@ impl Agent for D4pg {
     }
 
     fn actor_params(&self) -> Option<ActorParams> {
-        Some(ActorParams::of(&self.actor.vs, self.obs_dim, &self.config.hidden, &self.low, &self.high, &self.config.exploration))
+        Some(ActorParams::of(self.acting().1, self.obs_dim, &self.config.hidden, self.config.torso, &self.low, &self.high, &self.config.exploration))
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {
@@ -295,7 +364,8 @@ impl Agent for D4pg {
         });
         // Acme takes the actor step on the critic as it was before this update.
         let actor_first = !c.actor_on_updated_critic;
-        let mut actor_losses = if actor_first { Some(self.actor_update(b, replay, rng)) } else { None };
+        let policy_states = if c.actor_on_next_observation { nb.bootstrap_obs.shallow_clone() } else { b.obs.shallow_clone() };
+        let mut actor_losses = if actor_first { Some(self.actor_update(b, &policy_states, replay, rng)) } else { None };
 
         let (critic, c) = (&self.critic, &self.config);
         let logits = leaf(&tch::no_grad(|| critic.online.forward_taped(&b.obs, &b.actions, &mut self.critic_tape)));
@@ -312,7 +382,7 @@ impl Agent for D4pg {
             replay.update_priorities(&nb.slots, &priorities);
         }
         if !actor_first {
-            actor_losses = Some(self.actor_update(b, replay, rng));
+            actor_losses = Some(self.actor_update(b, &policy_states, replay, rng));
         }
         let (actor_loss, regulariser_loss) = actor_losses.expect("the actor step ran");
         let c = &self.config;
@@ -344,8 +414,11 @@ mod tests {
             (D4pgConfig { v_min: 5.0, v_max: 5.0, ..D4pgConfig::default() }, "v_max"),
             (D4pgConfig { n_step: 0, ..D4pgConfig::default() }, "n_step"),
             (D4pgConfig { actors: MAX_ACTORS + 1, ..D4pgConfig::default() }, "actors"),
-            (D4pgConfig { final_layer_init: Some(0.0), ..D4pgConfig::default() }, "final_layer_init"),
-            (D4pgConfig { final_layer_init: Some(f64::NAN), ..D4pgConfig::default() }, "final_layer_init"),
+            (D4pgConfig { final_layer_init: Some(0.0), torso: Torso::Relu, ..D4pgConfig::default() }, "final_layer_init"),
+            (D4pgConfig { final_layer_init: Some(f64::NAN), torso: Torso::Relu, ..D4pgConfig::default() }, "final_layer_init"),
+            (D4pgConfig { final_layer_init: Some(1e-4), ..D4pgConfig::default() }, "final_layer_init"),
+            (D4pgConfig { dqda_clipping: Some(0.0), ..D4pgConfig::default() }, "dqda_clipping"),
+            (D4pgConfig { critic_hidden: Some(vec![]), ..D4pgConfig::default() }, "critic_hidden"),
         ] {
             assert_eq!(bad.check().unwrap_err().key, key);
         }
@@ -353,18 +426,41 @@ mod tests {
 
     #[test]
     fn a_near_zero_final_layer_starts_every_action_at_the_centre_of_tanh() {
-        // Cartpole-swingup's sizes: 5 observations, 1 action in [−1, 1]. With
-        // the last layer in ±1e-4 an action is at most 1e-4·(256 + 1)·max h;
-        // the default initialisation (±1/√256 on 256 units) puts it far from 0.
+        // Cartpole-swingup's sizes: 5 observations, 1 action in [−1, 1]. Acme's
+        // torso ends in a near-zero layer (variance 1e-4/256); the ReLU torso
+        // with its last layer in ±1e-4 gives at most 1e-4·(256 + 1)·max h;
+        // PyTorch's initialisation (±1/√256 on 256 units) puts it far from 0.
         let obs: Vec<Vec<f64>> = (0..32).map(|i| (0..5).map(|j| ((i * 5 + j) as f64 * 0.7).sin() * 3.0).collect()).collect();
-        let largest = |final_layer_init| {
-            let config = D4pgConfig { final_layer_init, ..D4pgConfig::default() };
+        let largest = |torso, final_layer_init| {
+            let config = D4pgConfig { torso, final_layer_init, ..D4pgConfig::default() };
             let agent = D4pg::new(config, RegulariserConfig::Vanilla, 5, &[-1.0], &[1.0], Device::Cpu, &mut crate::nn::run_rng(0, 0)).unwrap();
             obs.iter().map(|o| agent.exploit(o)[0].abs()).fold(0.0, f64::max)
         };
-        let (near_zero, default) = (largest(Some(1e-4)), largest(None));
+        let (acme, near_zero, default) = (largest(Torso::LayerNorm, None), largest(Torso::Relu, Some(1e-4)), largest(Torso::Relu, None));
+        assert!(acme < 0.02, "Acme's torso: |a| up to {acme}");
         assert!(near_zero < 0.02, "near-zero final layer: |a| up to {near_zero}");
         assert!(default > 0.05, "default final layer: |a| up to {default}");
+    }
+
+    #[test]
+    fn the_target_policy_acts_when_asked_and_the_online_one_otherwise() {
+        let agent = |act_with| {
+            let config = D4pgConfig { act_with, hidden: vec![8, 8], target_update_period: 1000, ..D4pgConfig::default() };
+            D4pg::new(config, RegulariserConfig::Vanilla, 3, &[-1.0], &[1.0], Device::Cpu, &mut crate::nn::run_rng(4, 0)).unwrap()
+        };
+        let (mut online, target) = (agent(ActingPolicy::Online), agent(ActingPolicy::Target));
+        // Move the online actor away from its target.
+        tch::no_grad(|| {
+            let _ = online.actor.params.values.g_add_scalar_(0.01);
+        });
+        let mut target_moved = agent(ActingPolicy::Target);
+        tch::no_grad(|| {
+            let _ = target_moved.actor.params.values.g_add_scalar_(0.01);
+        });
+        let obs = [0.3, -0.2, 0.5];
+        assert_ne!(online.exploit(&obs), target.exploit(&obs));
+        assert_eq!(target_moved.exploit(&obs), target.exploit(&obs), "the target acts, not the online actor");
+        assert_eq!(target_moved.policy_parameters().size(), target.policy_parameters().size());
     }
 
     fn project(probs: &[f32], ret: f32, discount: f32) -> Vec<f32> {
@@ -424,6 +520,7 @@ mod tests {
     fn acme_defaults_clip_at_40_and_step_the_actor_on_the_critic_before_its_update() {
         let c = D4pgConfig::default();
         assert_eq!((c.clip_grad_norm, c.actor_on_updated_critic), (Some(40.0), false));
+        assert_eq!((c.torso, c.dqda_clipping), (Torso::LayerNorm, Some(1.0)));
     }
 
     #[test]

@@ -155,11 +155,17 @@ pub struct UpdateStats {
     pub forces: Option<ActorForces>,
 }
 
-/// What steers the actor in one step: the norms of the actor's parameter
-/// gradient from the policy objective and from the regulariser `λ·L`, and
-/// the critic's pull on the action, `mean_B ‖∂Q/∂a‖` at the policy's
-/// action. A regulariser whose gradient outweighs the objective's holds the
-/// actor where it is (with the norm forms, however small the change).
+/// What steers the actor in one step, and where its `tanh` head sits: the
+/// norms of the actor's parameter gradient from the policy objective and
+/// from the regulariser `λ·L`, the critic's pull on the action,
+/// `mean_B ‖∂Q/∂a‖` at the policy's action, and the head's input.
+///
+/// Two different causes hold an action still, and these tell them apart: a
+/// regulariser whose gradient outweighs the objective's holds the actor
+/// where it is (with the norm forms, however small the change), while a
+/// saturated head (`|pre-tanh|` far past 1, where `tanh′ ≈ 4e^{−2|x|}`)
+/// passes almost none of the critic's pull on to the weights, so the
+/// objective's gradient vanishes although the pull does not.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct ActorForces {
     /// `‖∇_θ J‖`, the policy objective's gradient alone.
@@ -168,7 +174,17 @@ pub struct ActorForces {
     pub regulariser_grad_norm: f64,
     /// `mean_B ‖∂Q/∂a‖` at the policy's actions (SAC: of `min_k Q_k`).
     pub critic_pull: f64,
+    /// The batch mean of `|x|` over the `tanh` head's inputs `x` (SAC: its
+    /// mean `μ`), every sample and action dimension.
+    #[serde(default)]
+    pub pre_tanh_abs: f64,
+    /// The fraction of those inputs with `|x| > 5` (`tanh′(5) ≈ 1.8e-4`).
+    #[serde(default)]
+    pub pre_tanh_saturated: f64,
 }
+
+/// `|x|` past which a `tanh` head counts as saturated.
+pub const SATURATED_PRE_TANH: f64 = 5.0;
 
 impl ActorForces {
     /// `‖x‖₂` of a CPU or CUDA tensor, summed in `f64` in one fixed order.
@@ -186,16 +202,28 @@ impl ActorForces {
         total / rows.max(1) as f64
     }
 
+    /// `(mean |x|, fraction with |x| > 5)` over every element of `pre`.
+    fn saturation(pre: &Tensor) -> (f64, f64) {
+        let v = Vec::<f32>::try_from(pre.flatten(0, -1).to_device(Device::Cpu)).unwrap_or_default();
+        let n = v.len().max(1) as f64;
+        let abs_sum: f64 = v.iter().map(|&x| (x as f64).abs()).sum();
+        let saturated = v.iter().filter(|&&x| (x as f64).abs() > SATURATED_PRE_TANH).count();
+        (abs_sum / n, saturated as f64 / n)
+    }
+
     /// The forces of an actor step whose objective wrote `∇J` into
     /// `grads` (`objective_grads`, taken before the regulariser's
-    /// gradient was added) and whose action gradient was `grad_action`
-    /// (`∂J/∂a`, `J = −mean_B Q + …`).
-    fn measure(objective_grads: &Tensor, grads_after: &Tensor, grad_action: &Tensor, regularised: bool) -> Self {
+    /// gradient was added), whose action gradient was `grad_action`
+    /// (`∂J/∂a`, `J = −mean_B Q + …`) and whose `tanh` head read `pre`.
+    fn measure(objective_grads: &Tensor, grads_after: &Tensor, grad_action: &Tensor, pre: &Tensor, regularised: bool) -> Self {
         let batch = grad_action.size().first().copied().unwrap_or(1) as f64;
+        let (pre_tanh_abs, pre_tanh_saturated) = Self::saturation(pre);
         ActorForces {
             objective_grad_norm: Self::norm(objective_grads),
             regulariser_grad_norm: if regularised { Self::norm(&(grads_after - objective_grads)) } else { 0.0 },
             critic_pull: Self::mean_row_norm(grad_action, -batch),
+            pre_tanh_abs,
+            pre_tanh_saturated,
         }
     }
 }
@@ -320,6 +348,7 @@ pub(crate) fn regulariser_step(
 pub(crate) struct DeterministicActorStep {
     opt: Adam,
     clip_grad_norm: Option<f64>,
+    dqda_clipping: Option<f64>,
     actor: Tape,
     critic: Tape,
     regulariser: Tape,
@@ -333,6 +362,7 @@ impl DeterministicActorStep {
         Self {
             opt: Adam::new(&actor.params, lr),
             clip_grad_norm: None,
+            dqda_clipping: None,
             actor: Tape::default(),
             critic: Tape::default(),
             regulariser: Tape::default(),
@@ -343,6 +373,13 @@ impl DeterministicActorStep {
     /// Clips the actor's gradient by its global norm before each step.
     pub(crate) fn with_clip_grad_norm(mut self, max: Option<f64>) -> Self {
         self.clip_grad_norm = max;
+        self
+    }
+
+    /// Clips each component of `∂Q/∂a` to `±max` (Acme's D4PG, through
+    /// `rlax.dpg_loss`): a step never follows a critic's slope beyond it.
+    pub(crate) fn with_dqda_clipping(mut self, max: Option<f64>) -> Self {
+        self.dqda_clipping = max;
         self
     }
 
@@ -366,11 +403,16 @@ impl DeterministicActorStep {
         let loss = objective(&q);
         let grad_q = grad(&loss, &q);
         let grad_action = tch::no_grad(|| critic.backward_action(&mut self.critic, &grad_q));
-        let grad_pre = vjp(&action, &grad_action, &pre);
+        // `∂J/∂a = −∂Q/∂a / B` for `J = −mean_B Q`: clipping `∂Q/∂a` at ±c is clipping this at ±c/B.
+        let clipped = self.dqda_clipping.map(|c| {
+            let bound = c / states.size()[0] as f64;
+            grad_action.clamp(-bound, bound)
+        });
+        let grad_pre = vjp(&action, clipped.as_ref().unwrap_or(&grad_action), &pre);
         tch::no_grad(|| policy.net.backward(&mut self.actor, &grad_pre, Some((&actor.params, GradWrite::Overwrite)), None));
         let objective_grads = actor.params.grads.copy();
         let reg = regulariser_step(regulariser, &policy.net, &|p| policy.head(p), &actor.params, window, rng, &mut self.regulariser);
-        self.forces = Some(ActorForces::measure(&objective_grads, &actor.params.grads, &grad_action, *regulariser != RegulariserConfig::Vanilla));
+        self.forces = Some(ActorForces::measure(&objective_grads, &actor.params.grads, &grad_action, &pre, *regulariser != RegulariserConfig::Vanilla));
         if let Some(max) = self.clip_grad_norm {
             clip_grad_norm(&actor.params.grads, max);
         }

@@ -213,18 +213,19 @@ impl Sac {
 impl Sac {
     /// Writes `∇_θ J_π` on `obs` into the actor's gradient buffer; returns
     /// the objective and `∂J/∂a` of its critic part.
-    fn policy_gradient_step(&mut self, obs: &Tensor, alpha: f64, rng: &mut RunRng) -> (PolicyObjective, Tensor) {
+    fn policy_gradient_step(&mut self, obs: &Tensor, alpha: f64, rng: &mut RunRng) -> (PolicyObjective, Tensor, Tensor) {
         let (actor, critic, tapes) = (&self.actor, &self.critic, &mut self.tapes);
         let batch = obs.size()[0] as f64;
         tch::no_grad(|| {
             let out = actor.net.forward_taped(obs, &mut tapes.actor);
             let pi = actor.sample(&out, rng);
+            let mean = actor.mean(&out).copy();
             let (q1_pi, q2_pi) = critic.online.forward_taped(obs, &pi.action, &mut tapes.critics);
             let policy = PolicyObjective::of(&pi.log_prob, &q1_pi, &q2_pi, alpha);
             let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &policy.q1_smaller, -1.0 / batch);
             let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
             actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
-            (policy, grad_action)
+            (policy, grad_action, mean)
         })
     }
 
@@ -288,11 +289,11 @@ impl Agent for Sac {
         // train them), each sample through the smaller critic only, which is
         // all the minimum's gradient reaches; the squashed Gaussian's
         // derivative is written out in `policy_gradient`.
-        let (policy, grad_action) = self.policy_gradient_step(&b.obs, alpha, rng);
+        let (policy, grad_action, mean) = self.policy_gradient_step(&b.obs, alpha, rng);
         let objective_grads = self.actor_params.grads.copy();
         let states = RegulariserStates::sample(&self.regulariser, &b, replay, self.config.batch_size, rng, self.device);
         let regulariser_loss = self.regulariser_gradient_step(&states.window(), rng);
-        let forces = ActorForces::measure(&objective_grads, &self.actor_params.grads, &grad_action, self.regulariser != RegulariserConfig::Vanilla);
+        let forces = ActorForces::measure(&objective_grads, &self.actor_params.grads, &grad_action, &mean, self.regulariser != RegulariserConfig::Vanilla);
         self.actor_opt.step(&mut self.actor_params);
         self.timer.lap(Phase::ActorStep);
 

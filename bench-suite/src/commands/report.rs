@@ -44,13 +44,16 @@ pub fn verify(args: VerifyArgs) -> anyhow::Result<ExitCode> {
         use std::io::Write;
         let line = match v {
             Verdict::Reproduced => format!("reproduced  {} (byte for byte)", path.display()),
+            Verdict::ReproducedWithNewFields(added) => {
+                format!("reproduced  {} (every value of the file; the rerun adds {}, which the file predates)", path.display(), added.join(", "))
+            }
             Verdict::Differs(at) => format!("DIFFERS     {}: first at {at}", path.display()),
             Verdict::Refused(why) => format!("not rerun   {}: {why}", path.display()),
         };
         let _ = writeln!(std::io::stdout().lock(), "{line}");
     })?;
     let count = |f: &dyn Fn(&Verdict) -> bool| verdicts.iter().filter(|v| f(v)).count();
-    let (same, differ) = (count(&|v| *v == Verdict::Reproduced), count(&|v| matches!(v, Verdict::Differs(_))));
-    outln!("verify: {same} of {} reproduced byte for byte, {differ} differ, {} not rerun (other numerics)", verdicts.len(), verdicts.len() - same - differ);
+    let (same, differ) = (count(&|v| matches!(v, Verdict::Reproduced | Verdict::ReproducedWithNewFields(_))), count(&|v| matches!(v, Verdict::Differs(_))));
+    outln!("verify: {same} of {} reproduced (every value the file holds), {differ} differ, {} not rerun (other numerics)", verdicts.len(), verdicts.len() - same - differ);
     Ok(if differ == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }

@@ -174,7 +174,7 @@ profiles:
     fn a_groups_d4pg_settings_replace_the_files_whole() {
         let file = "experiment: init
 defaults:
-  d4pg: {v_min: -10.0, v_max: 10.0, final_layer_init: 1.0e-4}
+  d4pg: {v_min: -10.0, v_max: 10.0, torso: relu, final_layer_init: 1.0e-4}
 groups:
   near_zero:
     tasks: [wave_cosine]
@@ -191,11 +191,11 @@ groups:
 ";
         let r = Experiment::parse(Path::new("init.yaml"), file).unwrap().expand(None).unwrap();
         let d4pg = |group: &str| match &r.iter().find(|r| r.group == group).unwrap().algorithm {
-            crate::agents::AlgorithmConfig::D4pg(c) => (c.final_layer_init, c.v_max),
+            crate::agents::AlgorithmConfig::D4pg(c) => (c.final_layer_init, c.v_max, c.torso),
             other => panic!("{other:?}"),
         };
-        assert_eq!(d4pg("near_zero"), (Some(1e-4), 10.0));
+        assert_eq!(d4pg("near_zero"), (Some(1e-4), 10.0, crate::nn::Torso::Relu));
         // Whole: a key the group leaves out takes the built-in default, not the file's.
-        assert_eq!(d4pg("default_init"), (None, 10.0));
+        assert_eq!(d4pg("default_init"), (None, 10.0, crate::nn::Torso::LayerNorm));
     }
 }

@@ -2,18 +2,63 @@
 //! activations its hand-written backward pass reads, and that backward pass.
 //! Each pass is written once, in the layer operations of `ops`, which run
 //! through [`super::kernels`] on the CPU and libtorch's operators elsewhere.
+//!
+//! Two torsos: ReLU between layers (CleanRL's and Fujimoto's networks), and
+//! Acme's `LayerNormMLP` (`acme/jax/networks/continuous.py`): the first
+//! layer followed by LayerNorm and `tanh`, ELU after every later hidden
+//! layer, so that every hidden feature is bounded below (by −1) and the first
+//! one on both sides.
 use std::marker::PhantomData;
 use std::ops::Deref;
 
+use serde::{Deserialize, Serialize};
 use tch::{Kind, Tensor, nn};
 
 use super::optim::FlatParams;
 use super::rng::{RunRng, uniform};
 
-/// A fully connected network `in → hidden… → out`, ReLU between layers.
+/// What lies between an MLP's linear layers.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Torso {
+    /// ReLU after every hidden layer; weights and biases initialised like
+    /// PyTorch's `nn.Linear`, `U(±1/√fan_in)`.
+    #[default]
+    Relu,
+    /// Acme's `LayerNormMLP`: LayerNorm (learned scale and offset, `ε` 1e-5)
+    /// and `tanh` after the first layer, ELU after each later hidden layer;
+    /// weights from Haiku's `UniformScaling(0.333)`, `U(±0.333·√(3/fan_in))`,
+    /// biases zero.
+    LayerNorm,
+}
+
+/// How the last layer of a [`Torso::LayerNorm`] network starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LastLayer {
+    /// Like the torso's layers (Acme's critic).
+    LikeTorso,
+    /// Acme's `NearZeroInitializedLinear` (the D4PG policy's last layer):
+    /// Haiku's `VarianceScaling(1e-4)`, a normal of standard deviation
+    /// `√(1e-4/fan_in)/0.8796` truncated at two of them, biases zero.
+    NearZero,
+}
+
+/// The activation after hidden layer `i` of a torso.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Activation {
+    Relu,
+    LayerNormTanh,
+    Elu,
+}
+
+/// A fully connected network `in → hidden… → out` with a [`Torso`] between
+/// its layers.
 #[derive(Debug)]
 pub struct Mlp {
     layers: Vec<nn::Linear>,
+    torso: Torso,
+    /// The LayerNorm's scale `γ` and offset `β` ([`Torso::LayerNorm`]).
+    layer_norm: Option<(Tensor, Tensor)>,
 }
 
 impl Mlp {
@@ -42,7 +87,58 @@ impl Mlp {
                 lin
             })
             .collect();
-        Self { layers }
+        Self { layers, torso: Torso::Relu, layer_norm: None }
+    }
+
+    /// Acme's `LayerNormMLP` with its initialisation ([`Torso::LayerNorm`]),
+    /// the last layer started as `last` says; at least one hidden layer.
+    pub fn layer_norm(path: &nn::Path<'_>, input: i64, hidden: &[i64], output: i64, last: LastLayer, rng: &mut RunRng) -> Self {
+        assert!(!hidden.is_empty(), "a LayerNorm torso has a first hidden layer");
+        let mut sizes = vec![input];
+        sizes.extend_from_slice(hidden);
+        sizes.push(output);
+        let n = sizes.len() - 1;
+        let layers = sizes
+            .windows(2)
+            .enumerate()
+            .map(|(i, w)| {
+                let cfg = nn::LinearConfig { ws_init: nn::Init::Const(0.0), bs_init: Some(nn::Init::Const(0.0)), bias: true };
+                let lin = nn::linear(path / format!("l{i}"), w[0], w[1], cfg);
+                let fan_in = w[0] as f64;
+                let ws = if i + 1 == n && last == LastLayer::NearZero {
+                    // Haiku's truncated normal: N(0, 1) cut at ±2, scaled so that its variance is 1e-4/fan_in.
+                    let stddev = (1e-4 / fan_in).sqrt() / 0.879_625_661_034_239_8;
+                    truncated_normal(&[w[1], w[0]], stddev, rng)
+                } else {
+                    uniform(&[w[1], w[0]], 0.333 * (3.0 / fan_in).sqrt(), rng)
+                };
+                tch::no_grad(|| lin.ws.shallow_clone().copy_(&ws));
+                lin
+            })
+            .collect();
+        let norm = path / "ln0";
+        let layer_norm = Some((norm.ones("weight", &[hidden[0]]), norm.zeros("bias", &[hidden[0]])));
+        Self { layers, torso: Torso::LayerNorm, layer_norm }
+    }
+
+    /// Its torso.
+    pub fn torso(&self) -> Torso {
+        self.torso
+    }
+
+    /// The activation after layer `i`; none after the last.
+    fn activation(&self, i: usize) -> Option<Activation> {
+        (i + 1 < self.layers.len()).then_some(match (self.torso, i) {
+            (Torso::Relu, _) => Activation::Relu,
+            (Torso::LayerNorm, 0) => Activation::LayerNormTanh,
+            (Torso::LayerNorm, _) => Activation::Elu,
+        })
+    }
+
+    /// The LayerNorm's `(γ, β)`.
+    fn norm_params(&self) -> (&Tensor, &Tensor) {
+        let (scale, offset) = self.layer_norm.as_ref().expect("a LayerNorm torso");
+        (scale, offset)
     }
 
     /// The forward pass, allocating its outputs (acting, tests). Where no
@@ -50,14 +146,13 @@ impl Mlp {
     /// (on the CPU, the suite's own matrix product, not MKL's); where autograd
     /// records it (the tests' references), libtorch's modules.
     pub fn forward(&self, x: &Tensor) -> Tensor {
-        let last = self.layers.len() - 1;
         let recorded = x.requires_grad() || self.layers.iter().any(|l| l.ws.requires_grad());
         if !recorded {
             let batch = x.size()[0];
             let mut h = ops::as_input(x);
             for (i, l) in self.layers.iter().enumerate() {
                 let out = Tensor::empty([batch, l.ws.size()[0]], (Kind::Float, x.device()));
-                ops::linear(&h, l, i < last, &out);
+                self.layer(i, &h, &out, None);
                 h = out;
             }
             return h;
@@ -65,11 +160,36 @@ impl Mlp {
         let mut h = x.shallow_clone();
         for (i, l) in self.layers.iter().enumerate() {
             h = h.apply(l);
-            if i < last {
-                h = h.relu();
-            }
+            h = match self.activation(i) {
+                None => h,
+                Some(Activation::Relu) => h.relu(),
+                Some(Activation::Elu) => h.elu(),
+                Some(Activation::LayerNormTanh) => {
+                    let (scale, offset) = self.norm_params();
+                    h.layer_norm([h.size()[1]], Some(scale), Some(offset), super::kernels::LAYER_NORM_EPS, false).tanh()
+                }
+            };
         }
         h
+    }
+
+    /// Layer `i` from `input` into `out`, its activation included; a
+    /// LayerNorm keeps its `x̂` and `1/√(σ² + ε)` in `saved` when given.
+    fn layer(&self, i: usize, input: &Tensor, out: &Tensor, saved: Option<(&Tensor, &Tensor)>) {
+        let l = &self.layers[i];
+        match self.activation(i) {
+            None => ops::linear(input, l, false, out),
+            Some(Activation::Relu) => ops::linear(input, l, true, out),
+            Some(Activation::Elu) => {
+                ops::linear(input, l, false, out);
+                ops::elu(out);
+            }
+            Some(Activation::LayerNormTanh) => {
+                ops::linear(input, l, false, out);
+                let (scale, offset) = self.norm_params();
+                ops::layer_norm_tanh(out, scale, offset, saved);
+            }
+        }
     }
 
     /// The forward pass of a gradient step: `h_i = relu(h_{i−1}·W_iᵀ + b_i)`,
@@ -84,7 +204,12 @@ impl Mlp {
         tape.outputs.resize_with(self.layers.len(), Tensor::new);
         // A scalar head (a critic's) is computed in the pass over the layer
         // before it, which it would otherwise read again.
-        let fold_head = last > 0 && self.layers[last].ws.size()[0] == 1;
+        let fold_head = self.torso == Torso::Relu && last > 0 && self.layers[last].ws.size()[0] == 1;
+        if self.torso == Torso::LayerNorm {
+            let width = self.layers[0].ws.size()[0];
+            let _ = reuse(&mut tape.norm, [batch, width], x);
+            let _ = reuse(&mut tape.rstd, [batch, 1], x);
+        }
         for (i, l) in self.layers.iter().enumerate() {
             if fold_head && i == last {
                 break; // written with the layer before it
@@ -95,7 +220,7 @@ impl Mlp {
             if let Some(q) = head {
                 ops::linear_relu_then_head(input, l, &self.layers[last], &out, &q);
             } else {
-                ops::linear(input, l, i < last, &out);
+                self.layer(i, input, &out, (i == 0 && self.torso == Torso::LayerNorm).then_some((&tape.norm, &tape.rstd)));
             }
         }
         Taped { output: tape.outputs[last].shallow_clone(), _tape: PhantomData }
@@ -111,6 +236,9 @@ impl Mlp {
     /// With `input_grad` `Some(c)`, returns `∂L/∂input` for the input
     /// columns from `c` on (a critic's actor step wants the action's only).
     pub fn backward(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: Option<usize>) -> Option<Tensor> {
+        if self.torso == Torso::LayerNorm {
+            return self.backward_layer_norm(tape, grad_output, grads, input_grad);
+        }
         let n = self.layers.len();
         tape.deltas.resize_with(n, Tensor::new);
         let mut delta = ops::as_input(grad_output);
@@ -146,11 +274,53 @@ impl Mlp {
         Some(delta)
     }
 
+    /// [`Mlp::backward`] through a [`Torso::LayerNorm`]:
+    /// `δ_{i−1} = (δ_i·W_i) ⊙ elu′` after a later hidden layer, and after the
+    /// first one back through its `tanh` and LayerNorm
+    /// ([`ops::tanh_layer_norm_backward`]), whose `∂L/∂γ`, `∂L/∂β` go to their
+    /// slots in `grads`.
+    fn backward_layer_norm(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: Option<usize>) -> Option<Tensor> {
+        let n = self.layers.len();
+        tape.deltas.resize_with(n, Tensor::new);
+        let mut delta = ops::as_input(grad_output);
+        let accumulate = grads.is_some_and(|(_, w)| w == GradWrite::Accumulate);
+        for i in (0..n).rev() {
+            let l = &self.layers[i];
+            let input = if i == 0 { &tape.input } else { &tape.outputs[i - 1] };
+            if let Some((flat, _)) = grads {
+                ops::weight_gradient(&delta, input, &flat.grad_of(&l.ws), accumulate);
+                ops::bias_gradient(&delta, &flat.grad_of(l.bs.as_ref().expect("Mlp layers have biases")), accumulate);
+            }
+            if i == 0 && input_grad.is_none() {
+                return None;
+            }
+            let from = if i == 0 { input_grad.unwrap_or(0) } else { 0 };
+            let prev = reuse(&mut tape.deltas[i], [delta.size()[0], l.ws.size()[1] - from as i64], &delta);
+            ops::propagate(&delta, &l.ws, from, None, None, &prev, None);
+            if i > 0 {
+                let h = &tape.outputs[i - 1];
+                match self.activation(i - 1) {
+                    Some(Activation::Elu) => ops::elu_backward(&prev, h),
+                    Some(Activation::LayerNormTanh) => {
+                        let (scale, offset) = self.norm_params();
+                        let slots = grads.map(|(flat, _)| (flat.grad_of(scale), flat.grad_of(offset), accumulate));
+                        ops::tanh_layer_norm_backward(&prev, h, &tape.norm, &tape.rstd, scale, slots.as_ref().map(|(s, o, a)| (s, o, *a)));
+                    }
+                    Some(Activation::Relu) | None => unreachable!("a LayerNorm torso's hidden layers"),
+                }
+            }
+            delta = prev;
+        }
+        Some(delta)
+    }
+
     /// `∂L/∂input` of the samples `rows` of the pass on `tape`, from their
     /// `grad_output` (`[rows, out]`), for the input columns from `from` on,
     /// without weight gradients: the other rows' gradients are zero and cost
     /// nothing.
+    /// ReLU torsos only (the twin critics' minimum).
     pub fn backward_rows(&self, tape: &mut Tape, rows: &[i64], grad_output: &Tensor, from: usize) -> Tensor {
+        assert_eq!(self.torso, Torso::Relu, "row-subset backward passes are written for ReLU torsos");
         let (n, batch) = (rows.len() as i64, tape.input.size()[0]);
         tape.deltas.resize_with(self.layers.len(), Tensor::new);
         let selected = ops::Rows::new(rows, grad_output);
@@ -185,6 +355,10 @@ pub struct Tape {
     pub(super) input: Tensor,
     outputs: Vec<Tensor>,
     deltas: Vec<Tensor>,
+    /// A LayerNorm's `x̂`, `[B, width]`.
+    norm: Tensor,
+    /// A LayerNorm's `1/√(σ² + ε)`, `[B, 1]`.
+    rstd: Tensor,
 }
 
 /// A network's output recorded on a [`Tape`]: it lives in the tape's buffer,
@@ -207,8 +381,24 @@ impl Deref for Taped<'_> {
 
 impl Default for Tape {
     fn default() -> Self {
-        Self { input: Tensor::new(), outputs: Vec::new(), deltas: Vec::new() }
+        Self { input: Tensor::new(), outputs: Vec::new(), deltas: Vec::new(), norm: Tensor::new(), rstd: Tensor::new() }
     }
+}
+
+/// `N(0, 1)` draws cut at ±2 (redrawn beyond), times `stddev`: Haiku's
+/// `TruncatedNormal`, from the run's RNG.
+fn truncated_normal(shape: &[i64], stddev: f64, rng: &mut RunRng) -> Tensor {
+    use rand::Rng;
+    let n: i64 = shape.iter().product();
+    let v: Vec<f32> = (0..n)
+        .map(|_| loop {
+            let z: f64 = rng.sample(rand_distr::StandardNormal);
+            if z.abs() <= 2.0 {
+                break (z * stddev) as f32;
+            }
+        })
+        .collect();
+    Tensor::from_slice(&v).reshape(shape)
 }
 
 /// `slot`, if it already has `shape`; otherwise a new buffer like `like`.
@@ -244,6 +434,66 @@ mod ops {
         if relu {
             let _ = out.shallow_clone().relu_();
         }
+    }
+
+    /// ELU (`α = 1`) on `x` in place.
+    pub(super) fn elu(x: &Tensor) {
+        if kernels::applies(x) {
+            return kernels::elu(Mat::of(x));
+        }
+        let _ = x.shallow_clone().elu_();
+    }
+
+    /// `δ ← δ ⊙ elu′`, read from the ELU's output `h`: 1 where `h > 0`, `h + 1` elsewhere.
+    pub(super) fn elu_backward(delta: &Tensor, h: &Tensor) {
+        if kernels::applies(delta) {
+            return kernels::elu_backward(Mat::of(delta), Mat::of(h));
+        }
+        let slope = h.ones_like().where_self(&h.gt(0.0), &(h + 1.0));
+        let _ = delta.shallow_clone().g_mul_(&slope);
+    }
+
+    /// `x ← tanh(γ ⊙ x̂ + β)`, `x̂` the row-wise LayerNorm of `x`; `x̂` and
+    /// `1/√(σ² + ε)` kept in `saved` when given.
+    pub(super) fn layer_norm_tanh(x: &Tensor, scale: &Tensor, offset: &Tensor, saved: Option<(&Tensor, &Tensor)>) {
+        if kernels::applies(x) {
+            let row = |t: &Tensor| kernels::values(t).to_vec();
+            return kernels::layer_norm_tanh(Mat::of(x), &row(scale), &row(offset), saved.map(|(n, r)| (Mat::of(n), Mat::of(r))));
+        }
+        let mean = x.mean_dim(-1, true, Kind::Float);
+        let centred = x - &mean;
+        let rstd = (centred.square().mean_dim(-1, true, Kind::Float) + kernels::LAYER_NORM_EPS).rsqrt();
+        let norm = &centred * &rstd;
+        let _ = x.shallow_clone().copy_(&super::super::autograd::tanh(&(&norm * scale + offset)));
+        if let Some((n, r)) = saved {
+            let _ = n.shallow_clone().copy_(&norm);
+            let _ = r.shallow_clone().copy_(&rstd);
+        }
+    }
+
+    /// The backward pass of [`layer_norm_tanh`] in place on `δ = ∂L/∂h`
+    /// (`h` its output, `norm` and `rstd` what it kept), the scale's and
+    /// offset's gradients into `grads` (added when its flag is set).
+    pub(super) fn tanh_layer_norm_backward(delta: &Tensor, h: &Tensor, norm: &Tensor, rstd: &Tensor, scale: &Tensor, grads: Option<(&Tensor, &Tensor, bool)>) {
+        if kernels::applies(delta) {
+            let slots = grads.map(|(gs, go, a)| (Mat::slot(gs, 0, 1, gs.numel()), Mat::slot(go, 0, 1, go.numel()), a));
+            return kernels::tanh_layer_norm_backward(Mat::of(delta), Mat::of(h), Mat::of(norm), Mat::of(rstd), &kernels::values(scale).to_vec(), slots);
+        }
+        let g = delta * (1.0 - h.square());
+        if let Some((gs, go, accumulate)) = grads {
+            let (ds, doff) = ((&g * norm).sum_dim_intlist(0, false, Kind::Float), g.sum_dim_intlist(0, false, Kind::Float));
+            for (slot, value) in [(gs, ds), (go, doff)] {
+                let mut slot = slot.shallow_clone();
+                if accumulate {
+                    let _ = slot.g_add_(&value);
+                } else {
+                    slot.copy_(&value);
+                }
+            }
+        }
+        let d = &g * scale;
+        let dx = rstd * (&d - d.mean_dim(-1, true, Kind::Float) - norm * (&d * norm).mean_dim(-1, true, Kind::Float));
+        let _ = delta.shallow_clone().copy_(&dx);
     }
 
     /// [`linear`] with ReLU into `out`, then the scalar head `q ← out·wᵀ + b`
@@ -395,6 +645,80 @@ mod tests {
         assert_close(&flat(&params.grad_of(&vars["l1.weight"])), &want[2], 1e-5);
     }
 
+    /// Acme's torso, one and two layers after the first: the hand-written
+    /// pass against autograd through libtorch's `layer_norm`, `tanh` and
+    /// `elu`, weight, LayerNorm and input gradients, overwritten then
+    /// accumulated.
+    #[test]
+    fn the_layer_norm_torso_backward_matches_autograd() {
+        for hidden in [vec![6, 5], vec![7, 6, 5]] {
+            let mut vs = nn::VarStore::new(Device::Cpu);
+            let mlp = Mlp::layer_norm(&vs.root(), 3, &hidden, 2, LastLayer::LikeTorso, &mut run_rng(7, 0));
+            // Scale and offset away from 1 and 0, so that their gradients are tested in general.
+            tch::no_grad(|| {
+                let (scale, offset) = mlp.norm_params();
+                scale.shallow_clone().copy_(&(standard_normal(&[hidden[0]], &mut run_rng(8, 0), Device::Cpu) * 0.5 + 1.0));
+                offset.shallow_clone().copy_(&(standard_normal(&[hidden[0]], &mut run_rng(9, 0), Device::Cpu) * 0.3));
+            });
+            let mut rng = run_rng(7, 1);
+            let x = (standard_normal(&[6, 3], &mut rng, Device::Cpu) * 2.0).set_requires_grad(true);
+            let grad_out = standard_normal(&[6, 2], &mut rng, Device::Cpu);
+            (mlp.forward(&x) * &grad_out).sum(Kind::Float).backward();
+            let mut names: Vec<String> = vs.variables().into_keys().collect();
+            names.sort();
+            assert!(names.contains(&"ln0.weight".to_string()) && names.contains(&"ln0.bias".to_string()), "{names:?}");
+            let want: Vec<Vec<f32>> = names.iter().map(|n| grad_of_var(&vs, n)).collect();
+            let want_dx = flat(&x.grad());
+            let want_y = flat(&mlp.forward(&x.detach()));
+
+            let params = FlatParams::adopt(&mut vs);
+            let mut tape = Tape::default();
+            let x = x.detach();
+            let y = mlp.forward_taped(&x, &mut tape).copy();
+            assert_close(&flat(&y), &want_y, 1e-6);
+            let dx = mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Overwrite)), Some(0)).unwrap();
+            assert_close(&flat(&dx), &want_dx, 1e-5);
+            let vars = vs.variables();
+            for (n, w) in names.iter().zip(&want) {
+                assert!(w.iter().any(|g| *g != 0.0), "{n} has a gradient");
+                assert_close(&flat(&params.grad_of(&vars[n])), w, 1e-5);
+            }
+            let _ = mlp.forward_taped(&x, &mut tape);
+            mlp.backward(&mut tape, &grad_out, Some((&params, GradWrite::Accumulate)), None);
+            for (n, w) in names.iter().zip(&want) {
+                let doubled: Vec<f32> = w.iter().map(|g| 2.0 * g).collect();
+                assert_close(&flat(&params.grad_of(&vars[n])), &doubled, 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn the_layer_norm_torso_is_bounded_and_starts_like_acme() {
+        // Acme's initialisation: U(±0.333·√(3/fan_in)) weights, zero biases,
+        // LayerNorm scale 1 and offset 0; a near-zero last layer.
+        let vs = nn::VarStore::new(Device::Cpu);
+        let mlp = Mlp::layer_norm(&vs.root(), 16, &[256, 256], 4, LastLayer::NearZero, &mut run_rng(1, 0));
+        let vars = vs.variables();
+        let max = |n: &str| f64::try_from(vars[n].abs().max()).unwrap();
+        let bound0 = 0.333 * (3.0f64 / 16.0).sqrt();
+        assert!(max("l0.weight") <= bound0 && max("l0.weight") > 0.9 * bound0);
+        assert!(max("l1.weight") <= 0.333 * (3.0f64 / 256.0).sqrt());
+        let near_zero_std = (1e-4f64 / 256.0).sqrt() / 0.879_625_661_034_239_8;
+        assert!(max("l2.weight") <= 2.0 * near_zero_std + 1e-9 && max("l2.weight") > near_zero_std);
+        let std = f64::try_from(vars["l2.weight"].std(true)).unwrap();
+        assert!((std / (1e-4f64 / 256.0).sqrt() - 1.0).abs() < 0.1, "the last layer's variance is 1e-4/fan_in: std {std}");
+        for b in ["l0.bias", "l1.bias", "l2.bias", "ln0.bias"] {
+            assert_eq!(max(b), 0.0, "{b}");
+        }
+        assert_eq!(f64::try_from(vars["ln0.weight"].min()).unwrap(), 1.0);
+        // Inputs of any size: the first features in (−1, 1), the next above −1.
+        let x = standard_normal(&[8, 16], &mut run_rng(2, 0), Device::Cpu) * 1000.0;
+        let mut tape = Tape::default();
+        let _ = mlp.forward_taped(&x, &mut tape);
+        let (h0, h1) = (flat(&tape.outputs[0]), flat(&tape.outputs[1]));
+        assert!(h0.iter().all(|v| v.abs() <= 1.0) && h1.iter().all(|v| *v >= -1.0));
+    }
+
     #[test]
     fn cpu_kernels_match_tensor_ops() {
         // The same passes through BLAS and the loops of `kernels`, and through
@@ -402,10 +726,13 @@ mod tests {
         // gradients (overwritten, then accumulated) and input gradients,
         // whole-batch and row-subset, for a vector and a scalar head (20 wide
         // before it: the fused head's sixteen lanes and a tail).
-        for outputs in [3, 1] {
+        for (outputs, torso) in [(3, Torso::Relu), (1, Torso::Relu), (3, Torso::LayerNorm), (1, Torso::LayerNorm)] {
             let run = || {
                 let mut vs = nn::VarStore::new(Device::Cpu);
-                let mlp = Mlp::new(&vs.root(), 5, &[8, 20], outputs, &mut run_rng(3, 0));
+                let mlp = match torso {
+                    Torso::Relu => Mlp::new(&vs.root(), 5, &[8, 20], outputs, &mut run_rng(3, 0)),
+                    Torso::LayerNorm => Mlp::layer_norm(&vs.root(), 5, &[8, 20], outputs, LastLayer::LikeTorso, &mut run_rng(3, 0)),
+                };
                 let params = FlatParams::adopt(&mut vs);
                 let mut rng = run_rng(4, 0);
                 let x = standard_normal(&[6, 5], &mut rng, Device::Cpu) * 2.0;
@@ -415,12 +742,15 @@ mod tests {
                 let dx = mlp.backward(&mut tape, &g, Some((&params, GradWrite::Overwrite)), Some(0)).unwrap().copy();
                 mlp.backward(&mut tape, &(&g * 0.5), Some((&params, GradWrite::Accumulate)), None);
                 let dx_tail = mlp.backward(&mut tape, &g, None, Some(2)).unwrap().copy();
+                // Column tails are the whole gradient's tails.
+                assert_close(&flat(&dx_tail), &flat(&dx.narrow(1, 2, 3)), 1e-6);
+                if torso == Torso::LayerNorm {
+                    return vec![y, dx, params.grads.copy()];
+                }
                 let rows = [4i64, 0, 2];
                 let dx_rows = mlp.backward_rows(&mut tape, &rows, &g.narrow(0, 0, 3), 0).copy();
                 let dx_rows_tail = mlp.backward_rows(&mut tape, &rows, &g.narrow(0, 0, 3), 3).copy();
-                // Column tails are the whole gradient's tails.
-                assert_close(&flat(&dx_tail), &flat(&dx.narrow(1, 2, 3)), 1e-6);
-                [y, dx, params.grads.copy(), dx_rows, dx_rows_tail]
+                vec![y, dx, params.grads.copy(), dx_rows, dx_rows_tail]
             };
             let ours = run();
             let reference = crate::nn::with_tensor_ops(run);

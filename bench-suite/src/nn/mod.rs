@@ -1,7 +1,8 @@
 //! Network pieces shared by every algorithm, one job per file:
 //!
 //! - `rng` — the run's random number generator ([`RunRng`]) and tensors drawn from it;
-//! - `mlp` — the [`Mlp`], its taped forward pass and hand-written backward pass;
+//! - `mlp` — the [`Mlp`] (a ReLU torso or Acme's LayerNorm torso, [`Torso`]),
+//!   its taped forward pass and hand-written backward pass;
 //! - `autograd` — the glue to libtorch's autograd for the maths after a network;
 //! - `optim` — [`FlatParams`], [`Adam`], clipping by the global norm;
 //! - `networks` — [`ActionScale`], [`DeterministicActor`], [`Critic`],
@@ -38,7 +39,7 @@ pub use autograd::{grad, leaf, tanh, vjp};
 /// so that tests can hold the CPU path to it.
 #[cfg(test)]
 pub(crate) use kernels::with_tensor_ops;
-pub use mlp::{GradWrite, Mlp, Tape, Taped};
+pub use mlp::{GradWrite, LastLayer, Mlp, Tape, Taped, Torso};
 pub use networks::{ActionScale, Critic, DeterministicActor, TwinCritic, WithTarget, init_like_pytorch, reinit_uniform};
 pub use optim::{Adam, FlatParams, clip_grad_norm};
 pub use rng::{RunRng, run_rng, standard_normal};

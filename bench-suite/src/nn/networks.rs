@@ -4,7 +4,7 @@
 use tch::{Device, Kind, Tensor, nn};
 
 use super::kernels::{self, Mat};
-use super::mlp::{GradWrite, Mlp, Tape, Taped};
+use super::mlp::{GradWrite, LastLayer, Mlp, Tape, Taped, Torso};
 use super::optim::{Adam, FlatParams};
 use super::rng::{RunRng, uniform};
 use super::tensors::{first_row, obs_tensor};
@@ -61,9 +61,19 @@ pub struct DeterministicActor {
 }
 
 impl DeterministicActor {
-    /// Builds the actor under `path`.
+    /// Builds the actor under `path`, a ReLU torso.
     pub fn new(path: &nn::Path<'_>, obs_dim: i64, hidden: &[i64], bounds: ActionScale, rng: &mut RunRng) -> Self {
         Self { net: Mlp::new(path, obs_dim, hidden, bounds.dim(), rng), bounds }
+    }
+
+    /// Builds the actor under `path` with `torso`; a LayerNorm torso is
+    /// Acme's D4PG policy (`LayerNormMLP`, `NearZeroInitializedLinear`,
+    /// `TanhToSpec`).
+    pub fn with_torso(path: &nn::Path<'_>, obs_dim: i64, hidden: &[i64], torso: Torso, bounds: ActionScale, rng: &mut RunRng) -> Self {
+        match torso {
+            Torso::Relu => Self::new(path, obs_dim, hidden, bounds, rng),
+            Torso::LayerNorm => Self { net: Mlp::layer_norm(path, obs_dim, hidden, bounds.dim(), LastLayer::NearZero, rng), bounds },
+        }
     }
 
     /// The action in environment units.
@@ -91,9 +101,19 @@ pub struct Critic {
 }
 
 impl Critic {
-    /// Builds the critic under `path`.
+    /// Builds the critic under `path`, a ReLU torso.
     pub fn new(path: &nn::Path<'_>, obs_dim: i64, act_dim: i64, hidden: &[i64], outputs: i64, rng: &mut RunRng) -> Self {
         Self { net: Mlp::new(path, obs_dim + act_dim, hidden, outputs, rng), obs_dim }
+    }
+
+    /// Builds the critic under `path` with `torso`; a LayerNorm torso is
+    /// Acme's D4PG critic (`LayerNormMLP` over `[s, a]`, its last layer the
+    /// logits).
+    pub fn with_torso(path: &nn::Path<'_>, obs_dim: i64, act_dim: i64, hidden: &[i64], torso: Torso, outputs: i64, rng: &mut RunRng) -> Self {
+        match torso {
+            Torso::Relu => Self::new(path, obs_dim, act_dim, hidden, outputs, rng),
+            Torso::LayerNorm => Self { net: Mlp::layer_norm(path, obs_dim + act_dim, hidden, outputs, LastLayer::LikeTorso, rng), obs_dim },
+        }
     }
 
     /// `Q(s, a)`, `[B, outputs]`.
@@ -269,6 +289,11 @@ impl<N> WithTarget<N> {
     /// before its target is next read, the same as updating the target later.
     pub fn step_and_soft_update(&mut self, opt: &mut Adam, tau: f64) {
         opt.step_and_track(&mut self.params, &mut self.target_params, tau);
+    }
+
+    /// The target network's values, as one flat buffer.
+    pub fn target_values(&self) -> &Tensor {
+        &self.target_params.values
     }
 
     /// The online network's values and gradients and the target's values, for a checkpoint.

@@ -48,15 +48,9 @@ enum DrawParts {
     Values(DrawValues),
 }
 
-/// `tanh x = sign(x)·(1 − 2/(e^{2|x|} + 1))`, with [`kernels::exp`]: libm's
-/// `tanhf` is a call per element (through `expm1f`), which keeps the draw's
-/// loop scalar. Taken on `|x|`, the subtraction
-/// rounds like a correctly rounded `tanh` near ±1, where `log(1 − y²)` is
-/// sensitive; near 0 it is within 10⁻⁷ absolute.
-#[inline(always)]
-fn tanh(x: f32) -> f32 {
-    (1.0 - 2.0 / (kernels::exp(2.0 * x.abs()) + 1.0)).copysign(x)
-}
+/// [`kernels::tanh`]: as accurate near ±1 as a correctly rounded `tanh`,
+/// where `log(1 − y²)` is sensitive.
+use kernels::tanh;
 
 /// `k = (LOG_STD_MAX − LOG_STD_MIN)/2`, the slope of `log σ` in `ℓ`.
 const LOG_STD_SLOPE: f64 = 0.5 * (LOG_STD_MAX - LOG_STD_MIN);
@@ -81,6 +75,11 @@ impl SquashedGaussianActor {
     fn split_output(&self, out: &Tensor) -> (Tensor, Tensor) {
         let parts = out.split(self.act_dim, -1);
         (parts[0].shallow_clone(), super::autograd::tanh(&parts[1]))
+    }
+
+    /// The mean `μ` of the Gaussian before the squashing `tanh`.
+    pub fn mean(&self, out: &Tensor) -> Tensor {
+        out.narrow(-1, 0, self.act_dim)
     }
 
     /// `log σ = LOG_STD_MIN + (ℓ + 1)·k`.

@@ -161,6 +161,10 @@ pub struct Samples {
     pub score_on_fresh_seeds: Vec<f64>,
     /// The last evaluation's return.
     pub final_score: Vec<f64>,
+    /// Per seed, whether the actor's `tanh` head was saturated in the
+    /// updates before its best evaluation ([`collapse::head_saturated`]);
+    /// `None` where the result predates the diagnostic or has no actor steps.
+    pub saturated: Vec<Option<bool>>,
 }
 
 /// The per-seed values of every key (what the intervals resample).
@@ -176,6 +180,7 @@ pub fn samples(results: &[RunResult]) -> HashMap<Key, Samples> {
         s.smoothness.push(r.best.smoothness);
         s.score_on_fresh_seeds.extend(r.best_on_fresh_seeds.as_ref().map(|p| p.return_mean));
         s.final_score.extend(r.curve.last().map(|p| p.return_mean));
+        s.saturated.push(super::collapse::head_saturated(r));
     }
     map
 }

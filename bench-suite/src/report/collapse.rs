@@ -18,7 +18,16 @@
 //! target moves as little) out of it. It applies where rewards are positive
 //! (DMControl's lie in `[0, 1000]`); on tasks whose best mean is not positive
 //! (the wave task's rewards are negative) no run is judged collapsed.
+//!
+//! Two causes hold an action, and the mark tells them apart where the result
+//! records the actor's `tanh` head ([`head_saturated`]): `‡k` counts the
+//! collapsed runs, `ˢj` the j of them whose head was saturated before the
+//! best evaluation — the critic still pulls, but `tanh′` passes none of it on
+//! to the weights (a flaw of the network and optimiser, which a bounded torso
+//! prevents); the other k − j hold it with a live head, by the regulariser's
+//! pull or the objective's.
 use super::aggregate::Samples;
+use crate::results::RunResult;
 
 /// Fluctuation below which a policy is taken to hold one action.
 pub const HELD_ACTION_FLUCTUATION: f64 = 5e-3;
@@ -26,10 +35,36 @@ pub const HELD_ACTION_FLUCTUATION: f64 = 5e-3;
 /// A collapsed run's reward is below this fraction of its column's best mean.
 pub const COLLAPSED_REWARD_FRACTION: f64 = 0.5;
 
+/// A head is saturated when more than this fraction of its inputs lie beyond
+/// `±SATURATED_PRE_TANH`.
+pub const SATURATED_FRACTION: f64 = 0.5;
+
 /// The legend's sentence for the mark.
 pub const LEGEND: &str = "‡k: k of the cell's runs collapsed (the policy holds one action: action fluctuation below 0.005 per step, \
      with a reward below half its column's best mean); a cell with a collapsed run takes no part in smoothness rankings, \
-     probabilities of improvement of smoothness or the claims audit's smoothness verdicts";
+     probabilities of improvement of smoothness or the claims audit's smoothness verdicts; ˢj: j of those k had a saturated tanh head \
+     (over half of its inputs beyond ±5 in the updates before the best evaluation), a held action the critic's pull cannot undo";
+
+/// Whether `r`'s actor head was saturated in the updates that made its best
+/// policy: the learner point of the stretch that ends at the best evaluation
+/// (the last one before it where that stretch has no actor step). `None`
+/// where the result predates the diagnostic.
+pub fn head_saturated(r: &RunResult) -> Option<bool> {
+    let point = r.learner.iter().rev().filter(|p| p.step <= r.best.step).find(|p| p.pre_tanh_saturated.is_some())?;
+    point.pre_tanh_saturated.map(|f| f > SATURATED_FRACTION)
+}
+
+/// How many of the runs [`collapsed_runs`] counts had a saturated head.
+pub fn saturated_collapsed_runs(s: &Samples, best_mean_reward: f64) -> usize {
+    if best_mean_reward <= 0.0 || !best_mean_reward.is_finite() {
+        return 0;
+    }
+    (0..s.score.len())
+        .filter(|&i| {
+            s.fluctuation[i] < HELD_ACTION_FLUCTUATION && s.score[i] < COLLAPSED_REWARD_FRACTION * best_mean_reward && s.saturated.get(i).copied().flatten() == Some(true)
+        })
+        .count()
+}
 
 /// How many of the runs of `s` collapsed, given the best mean reward among
 /// the cells of their column.
@@ -73,5 +108,15 @@ mod tests {
         assert_eq!(collapsed_runs(&cell(&[49.9], &[0.0]), 100.0), 1);
         // Negative rewards (the wave task): never judged.
         assert_eq!(collapsed_runs(&cell(&[-20.0], &[0.0]), -4.0), 0);
+    }
+
+    #[test]
+    fn a_collapsed_run_with_a_saturated_head_is_told_from_one_held_by_its_pull() {
+        // Three collapsed runs: one saturated, one with a live head, one without the diagnostic;
+        // a fourth, saturated but earning its reward, is not collapsed at all.
+        let mut s = cell(&[10.0, 12.0, 11.0, 800.0], &[0.0, 0.001, 0.0, 0.0]);
+        s.saturated = vec![Some(true), Some(false), None, Some(true)];
+        assert_eq!(collapsed_runs(&s, 800.0), 3);
+        assert_eq!(saturated_collapsed_runs(&s, 800.0), 1);
     }
 }

@@ -135,6 +135,7 @@ pub fn latex_escape(s: &str) -> String {
             '½' => o.push_str("$\\frac{1}{2}$"),
             '⁼' => o.push_str("$^{=}$"),
             '‡' => o.push_str("\\ddag{}"),
+            'ˢ' => o.push_str("$^{s}$"),
             '§' => o.push_str("\\S{}"),
             '^' => o.push_str("\\textasciicircum{}"),
             '~' => o.push_str("\\textasciitilde{}"),
@@ -319,6 +320,7 @@ mod tests {
         assert_eq!(latex_escape("in units of 10⁻² (λ_T = 1)"), "in units of 10$^{-2}$ ($\\lambda_T$ = 1)");
         assert_eq!(latex_escape("λ = 0.1, a^b, x_1"), "$\\lambda$ = 0.1, a\\textasciicircum{}b, x\\_1");
         assert_eq!(latex_escape("‡2 § 50 %"), "\\ddag{}2 \\S{} 50 \\%");
+        assert_eq!(latex_escape("‡2ˢ1"), "\\ddag{}2$^{s}$1");
     }
 
     #[test]

@@ -81,6 +81,9 @@ pub(super) fn our_text(cell: &CellData<'_>, spec: &TableSpec) -> String {
     if cell.collapsed > 0 {
         text += &format!(" ‡{}", cell.collapsed);
     }
+    if cell.saturated > 0 {
+        text += &format!("ˢ{}", cell.saturated);
+    }
     text
 }
 
@@ -97,11 +100,15 @@ pub(super) struct CellData<'a> {
     values: &'a [f64],
     /// How many of its runs collapsed ([`collapse`]).
     collapsed: usize,
+    /// How many of those had a saturated `tanh` head.
+    saturated: usize,
 }
 
 impl<'a> CellData<'a> {
     fn new(a: &Aggregate, s: &'a Samples, m: Metric, best_mean_reward: f64) -> Self {
-        Self { stat: metric_of(a, m), values: values_of(s, m), collapsed: collapse::collapsed_runs(s, best_mean_reward) }
+        Self { stat: metric_of(a, m), values: values_of(s, m), collapsed: collapse::collapsed_runs(s, best_mean_reward),
+            saturated: collapse::saturated_collapsed_runs(s, best_mean_reward),
+        }
     }
 }
 

@@ -26,8 +26,10 @@ use tch::{Device, Kind, Tensor};
 use crate::nn::isa::{self, Level};
 
 mod gemm;
+mod layer_norm;
 
 pub use gemm::gemm;
+pub use layer_norm::{LAYER_NORM_EPS, elu, elu_backward, layer_norm_tanh, tanh_layer_norm_backward};
 
 thread_local! {
     static TENSOR_OPS_ONLY: Cell<bool> = const { Cell::new(false) };
@@ -207,6 +209,15 @@ pub fn ln(x: f32) -> f32 {
     y += -2.121_944_4e-4 * e;
     y += -0.5 * z;
     f + y + 0.693_359_4 * e
+}
+
+/// `tanh x = sign(x)·(1 − 2/(e^{2|x|} + 1))`, with [`exp`]: libm's `tanhf`
+/// is a call per element (through `expm1f`), which keeps a loop scalar.
+/// Taken on `|x|`, the subtraction rounds like a correctly rounded `tanh`
+/// near ±1; near 0 it is within 10⁻⁷ absolute.
+#[inline(always)]
+pub fn tanh(x: f32) -> f32 {
+    (1.0 - 2.0 / (exp(2.0 * x.abs()) + 1.0)).copysign(x)
 }
 
 /// `x ← x + bias` on every row, then `max(x, 0)` when `relu`.
