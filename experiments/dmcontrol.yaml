@@ -149,6 +149,21 @@ groups:
     settings:
       d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, final_layer_init: 1.0e-4, dqda_clipping: null}
 
+  # The saturated head of the ReLU networks, recorded: grid100k's D4PG CAPS
+  # seed 0 on cartpole-swingup with the settings it had on the ReLU networks
+  # (reports/archive/grid100k-d4pg-relu/), 30k steps, its learner points
+  # holding the head's saturation (the d4pg_saturation profile). A
+  # diagnosis of one run, beside the same cell on Acme's networks.
+  d4pg_relu_saturation:
+    label: "D4PG, ReLU networks"
+    only_in: [d4pg_saturation]
+    tasks: [cartpole_swingup]
+    algorithms: [d4pg]
+    regularisers: [caps]
+    seeds: [0]
+    settings:
+      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, final_layer_init: 1.0e-4, dqda_clipping: null}
+
 profiles:
   # Runs on 2 cores in about 2.5 hours; see the head of this file.
   short:
@@ -180,6 +195,12 @@ profiles:
     steps: 20000
     eval_every: 5000
     eval_episodes: 5
+  # The ReLU networks' saturation (the group above), into the short folder:
+  #   bench-suite run experiments/dmcontrol.yaml --profile d4pg_saturation --results reports/results/short --jobs 1
+  d4pg_saturation:
+    groups: [d4pg_relu_saturation]
+    steps: 30000
+    eval_every: 10000
   # The loss-form experiment's 38 runs (the groups above), into the short folder.
   forms:
     groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]

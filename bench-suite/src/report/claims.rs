@@ -3,11 +3,12 @@
 //! numbers and against ours.
 //!
 //! Against the paper's numbers a claim is checked on the means it prints.
-//! Against ours it is checked with the intervals: a comparison holds only
-//! where the 95 % bootstrap interval of the difference excludes 0, fails
-//! where it excludes 0 the other way, and is "not told apart" otherwise —
-//! and always with fewer than `MIN_SEEDS_TO_SEPARATE` seeds on a side, the
-//! rule the tables' bold follows.
+//! Against ours it is checked with the intervals, one of four verdicts per
+//! cell: it *holds* where Welch's 95 % interval of the difference excludes 0,
+//! *does not hold* where it excludes 0 the other way, is *not told apart*
+//! where it includes 0 with `MIN_SEEDS_TO_SEPARATE` seeds or more on each
+//! side, and has *too few seeds* otherwise — the rule the tables' bold
+//! follows.
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -116,7 +117,7 @@ pub fn load(path: &Path) -> anyhow::Result<Vec<Claim>> {
 /// The verdict on one claim from one source.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
-    /// "holds", "does not hold", "not told apart", "no numbers".
+    /// "holds", "does not hold", "not told apart", "too few seeds", "no numbers".
     pub outcome: &'static str,
     /// The cells that decide it, as text.
     pub evidence: String,
@@ -131,20 +132,25 @@ fn verdict(outcome: &'static str, evidence: Vec<String>) -> Verdict {
 /// half or more failing fails, else not told apart. The evidence starts with
 /// the count, then the cells that decide it: the failing ones, else the
 /// ties, else one that holds.
+/// A cell's verdict where a side has fewer than `MIN_SEEDS_TO_SEPARATE` seeds.
+const TOO_FEW_SEEDS: &str = "too few seeds";
+
 fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<String>) -> Verdict {
     if outcomes.is_empty() {
         return verdict("no numbers", evidence);
     }
     let n = outcomes.len();
     let count = |o: &str| outcomes.iter().filter(|x| **x == o).count();
-    let (holds, fails) = (count("holds"), count("does not hold"));
+    let (holds, fails, apart) = (count("holds"), count("does not hold"), count("not told apart"));
+    // Undecided: "not told apart" where a cell with the seeds included 0, else "too few seeds".
+    let undecided = if apart > 0 { "not told apart" } else { TOO_FEW_SEEDS };
     let o = match quantifier {
         Quantifier::Every if fails > 0 => "does not hold",
-        Quantifier::Every if holds < n => "not told apart",
+        Quantifier::Every if holds < n => undecided,
         Quantifier::Every => "holds",
         Quantifier::Most if 2 * holds > n => "holds",
         Quantifier::Most if 2 * fails >= n => "does not hold",
-        Quantifier::Most => "not told apart",
+        Quantifier::Most => undecided,
     };
     const SHOWN: usize = 4;
     let deciding = if o == "holds" && quantifier == Quantifier::Most { "does not hold" } else { o };
@@ -161,6 +167,7 @@ fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<Stri
         ("holds", Quantifier::Most) if k == 0 => format!("{holds} of {n} cells hold"),
         ("holds", Quantifier::Most) => format!("{holds} of {n} cells hold; not: {listed}"),
         ("does not hold", _) => format!("{holds} of {n} cells hold; fail: {listed}"),
+        (TOO_FEW_SEEDS, _) => format!("{holds} of {n} cells hold; too few seeds: {listed}"),
         _ => format!("{holds} of {n} cells hold; not told apart: {listed}"),
     };
     Verdict { outcome: o, evidence }
@@ -286,7 +293,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     // a side, seeds that merely do not overlap decide nothing.
     let compare = |x: &[f64], y: &[f64]| -> &'static str {
         if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE {
-            return "not told apart";
+            return TOO_FEW_SEEDS;
         }
         let d = stats::difference_of_means(x, y);
         let (lo, hi) = if sign > 0.0 { (d.low, d.high) } else { (-d.high, -d.low) };
@@ -313,11 +320,13 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     outcomes.push(match (claim.kind, compare(&x, &y)) {
                         (ClaimKind::Better, o) => o,
                         // Comparable is "not worse": only an interval that excludes 0 against it fails it.
-                        _ if few => "not told apart",
+                        _ if few => TOO_FEW_SEEDS,
                         (_, "does not hold") => "does not hold",
                         _ => "holds",
                     });
-                    evidence.push(format!("{} vs {} {} (P = {:.2})", cell_text(task, regulariser, &x), labels::short_label(than), fmt(&y), poi(&x, &y, sign)));
+                    // A probability of improvement only where each side has the seeds for one.
+                    let p = if few { String::new() } else { format!(" (P = {:.2})", poi(&x, &y, sign)) };
+                    evidence.push(format!("{} vs {} {}{p}", cell_text(task, regulariser, &x), labels::short_label(than), fmt(&y)));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser) else { continue };
@@ -417,7 +426,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     // spread(than) − spread(regulariser), each λ_T's seeds resampled.
                     let e = stats::paired_estimate(&y, &x, |a, b| spread(a) - spread(b));
                     outcomes.push(if x.iter().chain(&y).any(|c| c.len() < stats::MIN_SEEDS_TO_SEPARATE) {
-                        "not told apart"
+                        TOO_FEW_SEEDS
                     } else if e.low > 0.0 {
                         "holds"
                     } else if e.high < 0.0 {
@@ -492,7 +501,7 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
         title: "Claims audit".into(),
         intro: format!(
             "Each of the paper's claims, checked against the numbers it prints (means) and against ours \
-             (95 % bootstrap intervals of the differences: *not told apart* where an interval includes 0, or where a side has fewer than {} seeds).",
+             (Welch's 95 % intervals of the differences: *not told apart* where an interval includes 0, *too few seeds* where a side has fewer than {} seeds).",
             stats::MIN_SEEDS_TO_SEPARATE
         ),
         header: ["§", "claim", "paper's numbers", "ours", "the cells that decide it (ours)"].map(String::from).to_vec(),
@@ -576,7 +585,7 @@ mod tests {
             ("caps", "wave_square", Some(1.0), &[9.0, 9.1]),
             ("vanilla", "wave_square", None, &[9.0, 9.1]),
         ]);
-        assert_eq!(check_ours(&c, &exp, spec, &tasks[..1], &two).outcome, "not told apart");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks[..1], &two).outcome, "too few seeds");
         // The paper's printed means: a tie in a column is not "best".
         let pv = |reg: &str, task: &str, mean: f64| PaperValue { std: None, ..paper_value(reg, task, mean) };
         let paper = [pv("grad_caps", "wave_square", -14.3), pv("vanilla", "wave_square", -14.3), pv("caps", "wave_square", -18.6)];

@@ -13,15 +13,16 @@ use super::{collapse, stats, table};
 /// each markup escapes it).
 pub(super) fn legend() -> String {
     format!(
-        "Each cell of ours is mean ± standard deviation over seeds (population std) and, in brackets, the 95 % bootstrap interval \
-         of the mean; a cell with fewer than {min} seeds shows no interval (one seed: its value alone) and takes no part in \
+        "Each cell of ours is mean ± standard deviation over seeds (population std) and, in brackets, the 95 % Student-t interval \
+         of the mean (x̄ ± t(n − 1)·s/√n; at three seeds a bootstrap interval would be the seeds' range, which covers far less \
+         than 95 %); a cell with fewer than {min} seeds shows no interval (one seed: its value alone) and takes no part in \
          bold, ⁼ or probabilities of improvement. Each table's caption says which score it shows, the training budget and the \
          seeds. *paper* are the numbers printed in the Grad-CAPS paper, at the paper's budget and on the paper's task constants, \
          which are not always ours: they stand beside ours for reading, not as a test. Bold: the best mean of one algorithm's \
-         rows in a column, told apart from every other such row (the 95 % bootstrap interval of the difference excludes 0); \
+         rows in a column, told apart from every other such row (Welch's 95 % interval of the difference excludes 0); \
          ⁼: not told apart from the best. {collapse}. Rows marked (reference) are policies computed from the task itself. \
-         Probability-of-improvement tables follow rliable (Mann–Whitney form, stratified bootstrap, 2,000 replicates); bold \
-         where the interval excludes ½.",
+         Probability-of-improvement tables and aggregates over tasks follow rliable (Mann–Whitney form, stratified bootstrap, \
+         2,000 replicates); bold where the interval excludes ½.",
         min = stats::MIN_SEEDS_TO_SEPARATE,
         collapse = collapse::LEGEND
     )
@@ -40,7 +41,11 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
     let mut steps: Vec<u64> = runs.iter().map(|r| r.spec.steps).collect();
     steps.sort_unstable();
     steps.dedup();
-    let band = if seeds.len() > 1 { "mean and 95 % bootstrap band over seeds" } else { "one seed, so no band" };
+    let band = if seeds.len() > 1 {
+        "mean over seeds, with its 95 % Student-t band where a point has 3 seeds or more"
+    } else {
+        "one seed, so no band"
+    };
     let what = match fig.kind {
         FigureKind::Tracking => "The recorded evaluation episode against the target, for each method the seed with the best score".to_string(),
         FigureKind::LambdaAblation => {

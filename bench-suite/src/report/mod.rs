@@ -240,9 +240,9 @@ mod tests {
             (RegulariserKind::Caps, TaskId::WalkerRun, &[(37.8, 1e-5), (37.7, 8.7e-4), (41.2, 1.04e-3)]),
             (RegulariserKind::GradCaps, TaskId::WalkerRun, &[(300.0, 0.5)]),
             // reacher-easy: all three move; CAPS is the smoothest, told apart.
-            (RegulariserKind::Vanilla, TaskId::ReacherEasy, &[(788.0, 0.0061), (672.1, 0.0076), (870.9, 0.0056)]),
-            (RegulariserKind::Caps, TaskId::ReacherEasy, &[(977.2, 0.0045), (786.8, 0.0040), (877.2, 0.0051)]),
-            (RegulariserKind::GradCaps, TaskId::ReacherEasy, &[(879.4, 0.0055), (886.0, 0.0050), (784.8, 0.0063)]),
+            (RegulariserKind::Vanilla, TaskId::ReacherEasy, &[(788.0, 0.0061), (672.1, 0.0064), (870.9, 0.0067)]),
+            (RegulariserKind::Caps, TaskId::ReacherEasy, &[(977.2, 0.0040), (786.8, 0.0041), (877.2, 0.0042)]),
+            (RegulariserKind::GradCaps, TaskId::ReacherEasy, &[(879.4, 0.0055), (886.0, 0.0056), (784.8, 0.0057)]),
         ]);
         let data = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
         let cells = |t: &Table| -> Vec<Vec<(String, bool, bool)>> {
@@ -369,10 +369,10 @@ mod tests {
         assert_eq!(
             rows,
             vec![
-                ("CAPS λ_T = 0.5".into(), "-7.10 ± 0.08 [-7.20, -7.00]".into(), true, false),
-                ("CAPS λ_T = 2".into(), "-9.10 ± 0.08 [-9.20, -9.00]".into(), false, false),
-                ("Grad-CAPS λ_T = 0.5".into(), "-7.50 ± 0.41 [-8.00, -7.00]".into(), false, true),
-                ("Grad-CAPS λ_T = 2".into(), "-7.40 ± 0.08 [-7.50, -7.30]".into(), false, true),
+                ("CAPS λ_T = 0.5".into(), "-7.10 ± 0.08 [-7.35, -6.85]".into(), true, false),
+                ("CAPS λ_T = 2".into(), "-9.10 ± 0.08 [-9.35, -8.85]".into(), false, false),
+                ("Grad-CAPS λ_T = 0.5".into(), "-7.50 ± 0.41 [-8.74, -6.26]".into(), false, true),
+                ("Grad-CAPS λ_T = 2".into(), "-7.40 ± 0.08 [-7.65, -7.15]".into(), false, true),
             ]
         );
     }

@@ -212,7 +212,7 @@ pub fn table(comparisons: &[Comparison<'_>]) -> Table {
         })
         .collect();
     Table {
-        caption: "Our Vanilla runs against published scores: our evaluation return at the same step (mean over seeds, 95 % bootstrap interval); \
+        caption: "Our Vanilla runs against published scores: our evaluation return at the same step (mean over seeds, 95 % Student-t interval); \
                   within: our mean lies within two of the source's standard deviations of its mean"
             .into(),
         label: "tab:published_references".into(),
@@ -331,7 +331,8 @@ mod tests {
         assert_eq!(ours, vec![800.0, 801.0]);
         let t = table(&c);
         let row = &t.sections[0][0].1;
-        assert_eq!(row[3].text, "800.5 [800.0, 801.0]");
+        // Two seeds: Student's t with one degree of freedom, 800.5 ± 12.706·0.5.
+        assert_eq!(row[3].text, "800.5 [794.1, 806.9]");
         assert_eq!(row[5].text, "-34.5");
         assert_eq!(row[6].text, "within");
         // A step nobody reached: one row without runs.

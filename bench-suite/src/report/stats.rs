@@ -1,9 +1,17 @@
-//! The statistics every table uses, rliable's way (Agarwal et al. 2021,
-//! google-research/rliable v1.2.0): a score matrix is `runs × tasks`;
-//! intervals are 95 % percentile intervals of a stratified bootstrap that
-//! resamples each task's runs independently (numpy's linear interpolation
-//! for the percentiles). The bootstrap draws from a fixed PCG-64 stream, so
-//! a report is the same every time it is made from the same results.
+//! The statistics every table uses.
+//!
+//! Over tasks, rliable's way (Agarwal et al. 2021, google-research/rliable
+//! v1.2.0): a score matrix is `runs × tasks`; intervals are 95 % percentile
+//! intervals of a stratified bootstrap that resamples each task's runs
+//! independently (numpy's linear interpolation for the percentiles). The
+//! bootstrap draws from a fixed PCG-64 stream, so a report is the same every
+//! time it is made from the same results.
+//!
+//! Within one cell, by Student's t: at three seeds the percentile bootstrap
+//! interval of a mean is the range of the seeds, which covers the true mean
+//! far less often than 95 % (`tests::coverage_at_few_seeds`); the t interval
+//! of a mean and Welch's interval of a difference of two means are what a
+//! handful of seeds can honestly give.
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -174,8 +182,32 @@ pub fn estimates(input: &StatsInput) -> anyhow::Result<StatsOutput> {
     Ok(out)
 }
 
-/// The mean of one cell's seeds with its bootstrap interval.
+/// The sample variance (`n − 1` in the denominator).
+fn sample_variance(xs: &[f64]) -> f64 {
+    let m = mean(xs);
+    xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (xs.len() as f64 - 1.0)
+}
+
+/// The 97.5th percentile of Student's t with `df` degrees of freedom.
+fn t_975(df: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    StudentsT::new(0.0, 1.0, df).map_or(f64::NAN, |t| t.inverse_cdf(0.975))
+}
+
+/// The mean of one cell's seeds with its 95 % Student-t interval,
+/// `x̄ ± t₀.₉₇₅(n − 1)·s/√n` (one seed: the value, no width).
 pub fn mean_estimate(xs: &[f64]) -> Estimate {
+    let (n, m) = (xs.len(), mean(xs));
+    if n < 2 {
+        return Estimate { point: m, low: m, high: m };
+    }
+    let half = t_975(n as f64 - 1.0) * (sample_variance(xs) / n as f64).sqrt();
+    Estimate { point: m, low: m - half, high: m + half }
+}
+
+/// The mean of one cell's seeds with its percentile-bootstrap interval (the
+/// range of the seeds at n = 3; for comparison in the coverage test).
+pub fn mean_bootstrap_estimate(xs: &[f64]) -> Estimate {
     estimate(&[xs.to_vec()], aggregate_mean)
 }
 
@@ -190,9 +222,22 @@ pub fn paired_estimate(x: &[Vec<f64>], y: &[Vec<f64>], statistic: PairedStatisti
     })
 }
 
-/// `mean(x) − mean(y)` of two cells with its interval.
+/// `mean(x) − mean(y)` of two cells with Welch's 95 % interval:
+/// `d ± t₀.₉₇₅(ν)·√(s²ₓ/n + s²ᵧ/m)`, `ν` by Welch–Satterthwaite. Each side
+/// needs two seeds; two cells without spread have an interval of no width.
 pub fn difference_of_means(x: &[f64], y: &[f64]) -> Estimate {
-    paired_estimate(&[x.to_vec()], &[y.to_vec()], |a, b| mean(&a[0]) - mean(&b[0]))
+    let d = mean(x) - mean(y);
+    if x.len() < 2 || y.len() < 2 {
+        return Estimate { point: d, low: f64::NEG_INFINITY, high: f64::INFINITY };
+    }
+    let (vx, vy) = (sample_variance(x) / x.len() as f64, sample_variance(y) / y.len() as f64);
+    let se2 = vx + vy;
+    if se2 == 0.0 {
+        return Estimate { point: d, low: d, high: d };
+    }
+    let df = se2 * se2 / (vx * vx / (x.len() as f64 - 1.0) + vy * vy / (y.len() as f64 - 1.0));
+    let half = t_975(df) * se2.sqrt();
+    Estimate { point: d, low: d - half, high: d + half }
 }
 
 /// How one cell of a column compares with the others.
@@ -206,13 +251,11 @@ pub enum Rank {
     Other,
 }
 
-/// The fewest seeds a cell needs on each side before a bootstrap interval may
-/// tell two cells apart. With n and m seeds, every resample of two cells whose
-/// seeds do not overlap shows the same sign, so the interval excludes 0
-/// whenever they do not overlap; if the seeds were exchangeable that happens
-/// with probability 2/C(n+m, n): 1/3 for 2 against 2, 1/10 for 3 against 3,
-/// 1/35 for 4 against 4. Three seeds is the least that keeps a one-sided
-/// separation at the 5 % of the intervals (1/C(6, 3) = 1/20).
+/// The fewest seeds a cell needs on each side before two cells are told
+/// apart, and before a probability of improvement is given: with two, a
+/// sample variance has one degree of freedom and is no estimate of a seed's
+/// spread, and two seeds against two that merely do not overlap happen one
+/// time in three by chance (2/C(4, 2)).
 pub const MIN_SEEDS_TO_SEPARATE: usize = 3;
 
 /// Ranks the cells of a column (`None`: no data, or left out of the
@@ -250,6 +293,65 @@ pub fn rank_column(cells: &[Option<&[f64]>], higher_is_better: bool) -> Vec<Rank
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand_distr::{Distribution, Exp, Normal};
+
+    /// How often the 95 % interval of `interval` covers the true mean of
+    /// `draw`, over `samples` samples of `n`.
+    fn coverage(n: usize, samples: usize, true_mean: f64, draw: &dyn Fn(&mut Pcg64) -> f64, interval: fn(&[f64]) -> Estimate) -> f64 {
+        let mut rng = Pcg64::seed_from_u64(n as u64);
+        let hits = (0..samples)
+            .filter(|_| {
+                let xs: Vec<f64> = (0..n).map(|_| draw(&mut rng)).collect();
+                let e = interval(&xs);
+                e.low <= true_mean && true_mean <= e.high
+            })
+            .count();
+        hits as f64 / samples as f64
+    }
+
+    #[test]
+    fn coverage_at_few_seeds() {
+        let normal = Normal::new(10.0, 3.0).unwrap();
+        let exponential = Exp::new(1.0).unwrap();
+        for n in [3, 5, 10] {
+            // Normal seeds: the t interval covers 95 % within 2 points.
+            let t = coverage(n, 10_000, 10.0, &|r| normal.sample(r), mean_estimate);
+            assert!((t - 0.95).abs() <= 0.02, "t interval, normal, n = {n}: {t}");
+            // Skewed seeds (exponential): t undercovers at few seeds (88–90 % here).
+            let t_skewed = coverage(n, 10_000, 1.0, &|r| exponential.sample(r), mean_estimate);
+            eprintln!("t interval at n = {n}: normal {t}, exponential {t_skewed}");
+            assert!(t_skewed >= 0.87, "exponential, n = {n}: t {t_skewed}");
+        }
+        // The percentile bootstrap at three seeds (the seeds' range) covers far less, on both.
+        let boot = coverage(3, 1000, 10.0, &|r| normal.sample(r), mean_bootstrap_estimate);
+        let boot_skewed = coverage(3, 1000, 1.0, &|r| exponential.sample(r), mean_bootstrap_estimate);
+        eprintln!("percentile bootstrap at n = 3: normal {boot}, exponential {boot_skewed}");
+        assert!(boot < 0.80 && boot_skewed < 0.80, "bootstrap at n = 3: normal {boot}, exponential {boot_skewed}");
+        // Welch: two normal cells of unequal spread, the same mean: 0 lies in 95 % of the intervals.
+        let (a, b) = (Normal::new(5.0, 1.0).unwrap(), Normal::new(5.0, 4.0).unwrap());
+        let mut rng = Pcg64::seed_from_u64(9);
+        let covered = (0..10_000)
+            .filter(|_| {
+                let x: Vec<f64> = (0..3).map(|_| a.sample(&mut rng)).collect();
+                let y: Vec<f64> = (0..3).map(|_| b.sample(&mut rng)).collect();
+                let d = difference_of_means(&x, &y);
+                d.low <= 0.0 && 0.0 <= d.high
+            })
+            .count() as f64
+            / 10_000.0;
+        assert!((covered - 0.95).abs() <= 0.02, "Welch, 3 against 3: {covered}");
+    }
+
+    #[test]
+    fn t_and_welch_intervals_by_hand() {
+        // 1, 2, 3: mean 2, s = 1, t₀.₉₇₅(2) = 4.302653: 2 ± 4.302653/√3.
+        let e = mean_estimate(&[1.0, 2.0, 3.0]);
+        assert!((e.high - 2.0 - 4.302_653 / 3f64.sqrt()).abs() < 1e-5, "{e:?}");
+        // Equal variances and sizes: Welch's ν = 2(n − 1) = 4, t₀.₉₇₅(4) = 2.776445, se = √(2/3).
+        let d = difference_of_means(&[4.0, 5.0, 6.0], &[1.0, 2.0, 3.0]);
+        assert!((d.point - 3.0).abs() < 1e-12 && (d.low - (3.0 - 2.776_445 * (2.0f64 / 3.0).sqrt())).abs() < 1e-5, "{d:?}");
+        assert_eq!(mean_estimate(&[7.0]), Estimate { point: 7.0, low: 7.0, high: 7.0 });
+    }
 
     /// rliable's `metrics_test.py` arrays, as `[task][run]`.
     fn x() -> Vec<Vec<f64>> {

@@ -65,7 +65,7 @@ pub(super) fn with_failures(mut cell: Cell, failed: usize) -> Cell {
     cell
 }
 
-/// One cell of ours: `mean ± std [low, high]` (the 95 % bootstrap interval of
+/// One cell of ours: `mean ± std [low, high]` (the 95 % Student-t interval of
 /// the mean); with fewer than [`stats::MIN_SEEDS_TO_SEPARATE`] seeds no
 /// interval (one seed: the value alone); `‡k` where k of its runs collapsed.
 pub(super) fn our_text(cell: &CellData<'_>, spec: &TableSpec) -> String {

@@ -41,8 +41,13 @@ where
                     let pts = c
                         .iter()
                         .map(|(s, v)| {
+                            // A band only where the seeds can give one (as the tables' intervals).
                             let e = crate::report::stats::mean_estimate(v);
-                            (*s as f64, e.point, e.low, e.high)
+                            if v.len() < crate::report::stats::MIN_SEEDS_TO_SEPARATE {
+                                (*s as f64, e.point, e.point, e.point)
+                            } else {
+                                (*s as f64, e.point, e.low, e.high)
+                            }
                         })
                         .collect();
                     (*reg, pts)
