@@ -103,7 +103,7 @@ report-pdf:
 
 # Debian's texlive for report-pdf (Debian 12: 2022.20230122-3, ≈ 40 s); root or sudo.
 tex-setup:
-	@command -v pdflatex >/dev/null || $(if $(filter 0,$(shell id -u)),,sudo) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends texlive-latex-base texlive-latex-recommended >/dev/null
+	@{ command -v pdflatex >/dev/null && kpsewhich lmodern.sty >/dev/null; } || $(if $(filter 0,$(shell id -u)),,sudo) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends texlive-latex-base texlive-latex-recommended lmodern >/dev/null
 	@pdflatex --version | head -1
 
 # The PyTorch reference of the learner benchmark: torch 2.13.0 (the libtorch

@@ -21,5 +21,12 @@ for f in tables/*.tex figures/*.png; do
   case "$log" in *"$f"*) ;; *) echo "report-pdf: $f is not in the document" >&2; missing=$((missing + 1)) ;; esac
 done
 [ "$missing" = 0 ] || exit 1
+# Nothing past the margins: no box overfull by more than 1 pt.
+overfull=$(sed -n 's/^Overfull \\hbox (\([0-9.]*\)pt too wide).*/\1/p' report.log | awk '$1 > 1' | wc -l)
+if [ "$overfull" != 0 ]; then
+  grep -A1 '^Overfull \\hbox' report.log >&2
+  echo "report-pdf: $overfull boxes run past the margin by more than 1 pt" >&2
+  exit 1
+fi
 pages=$(sed -n 's/^Output written on report.pdf (\([0-9]*\) pages.*/\1/p' report.log)
 echo "report-pdf: $dir/report.pdf, $pages pages, $(ls tables/*.tex | wc -l) tables and $(ls figures/*.png | wc -l) figures"

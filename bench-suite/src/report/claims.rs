@@ -505,7 +505,7 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
             stats::MIN_SEEDS_TO_SEPARATE
         ),
         header: ["§", "claim", "paper's numbers", "ours", "the cells that decide it (ours)"].map(String::from).to_vec(),
-        widths_cm: vec![1.6, 6.0, 6.2, 1.9, 7.4],
+        widths_cm: vec![1.4, 5.6, 5.8, 1.9, 7.0],
         bold_column: Some(3),
         rows,
     })

@@ -121,6 +121,8 @@ pub fn latex_escape(s: &str) -> String {
                 o.push(ch);
             }
             '±' => o.push_str("$\\pm$"),
+            '√' => o.push_str("$\\surd$"),
+            '·' => o.push_str("$\\cdot$"),
             '−' => o.push('-'),
             '↑' => o.push_str("$\\uparrow$"),
             '↓' => o.push_str("$\\downarrow$"),
