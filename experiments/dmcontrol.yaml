@@ -232,6 +232,13 @@ tables:
     higher_is_better: false
     scale: 100.0
     decimals: 2
+  - name: dmc_smoothness
+    caption: "Smoothness on DMControl: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (lower is smoother), beside the fluctuation table"
+    group: main
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
+    decimals: 2
   - name: dmc_short_reward
     caption: "The average reward on DMControl at 100k steps (the short profile; higher is better), the paper's Table III beside ours"
     paper_table: dmc_reward
@@ -263,6 +270,14 @@ tables:
     metric: fluctuation
     higher_is_better: false
     scale: 100.0
+    decimals: 2
+  - name: dmc_short_smoothness
+    caption: "Smoothness on DMControl at 100k steps: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (the short profile; lower is smoother)"
+    group: short_sac
+    more_groups: [short_baselines]
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
     decimals: 2
 
   # The loss-form experiment: the short SAC rows (the paper's norm forms, λ_T = 1) beside

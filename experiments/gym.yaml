@@ -127,6 +127,13 @@ tables:
     higher_is_better: false
     scale: 100.0
     decimals: 2
+  - name: gym_smoothness
+    caption: "Smoothness on OpenAI Gym environments, SAC: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (lower is smoother)"
+    group: main
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
+    decimals: 2
   - name: gym_short_reward
     caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better), the paper's Table V beside ours"
     paper_table: gym_reward
@@ -153,6 +160,13 @@ tables:
     metric: fluctuation
     higher_is_better: false
     scale: 100.0
+    decimals: 2
+  - name: gym_short_smoothness
+    caption: "Smoothness on HalfCheetah at 100k steps, SAC: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (the short profile; lower is smoother)"
+    group: short_half_cheetah
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
     decimals: 2
 
 # SAC's evaluation return against training steps, mean and 95 % band over seeds.

@@ -167,6 +167,13 @@ tables:
     metric: fluctuation
     higher_is_better: false
     decimals: 4
+  - name: wave_smoothness
+    caption: "Trajectory tracking, smoothness: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (lower is smoother)"
+    group: main
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
+    decimals: 3
   - name: wave_100k_reward
     caption: "Trajectory tracking at 100k steps (the long profile), average reward (higher is better), the paper's Table II beside ours for reading only: the paper gives no amplitude, period or episode length, so its task's constants are not ours"
     group: main_100k
@@ -181,6 +188,13 @@ tables:
     metric: fluctuation
     higher_is_better: false
     decimals: 4
+  - name: wave_100k_smoothness
+    caption: "Trajectory tracking at 100k steps (the long profile), smoothness: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (lower is smoother)"
+    group: main_100k
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
+    decimals: 3
   - name: wave_forms_reward
     caption: "Trajectory tracking at 100k steps by the smoothness loss's form, average reward (higher is better): first the paper's norm forms, then the squared forms (CAPS's code's; the paper's Grad-CAPS form squared), λ_T = 1"
     group: main_100k
