@@ -119,21 +119,26 @@ pub fn load(path: &Path) -> anyhow::Result<Vec<Claim>> {
 pub struct Verdict {
     /// "holds", "does not hold", "not told apart", "too few seeds", "no numbers".
     pub outcome: &'static str,
-    /// The cells that decide it, as text.
+    /// The counts of the cells' verdicts and the cell that decides it, as text.
     pub evidence: String,
+    /// Every cell: its verdict and its numbers (the audit's appendix).
+    pub cells: Vec<(&'static str, String)>,
 }
 
 fn verdict(outcome: &'static str, evidence: Vec<String>) -> Verdict {
-    Verdict { outcome, evidence: evidence.join("; ") }
+    Verdict { outcome, evidence: evidence.join("; "), cells: Vec::new() }
 }
 
-/// Combines per-cell outcomes by the claim's quantifier. `Every`: any
-/// failure fails, else any tie ties. `Most`: more than half holding holds,
-/// half or more failing fails, else not told apart. The evidence starts with
-/// the count, then the cells that decide it: the failing ones, else the
-/// ties, else one that holds.
 /// A cell's verdict where a side has fewer than `MIN_SEEDS_TO_SEPARATE` seeds.
 const TOO_FEW_SEEDS: &str = "too few seeds";
+
+/// Combines per-cell outcomes by the claim's quantifier. `Every`: any
+/// failure fails, else any undecided cell leaves it undecided. `Most`: more
+/// than half holding holds, half or more failing fails, else undecided.
+/// Undecided is *not told apart* where a cell with the seeds for it
+/// included 0, else *too few seeds*. The evidence gives the count of each
+/// verdict, then the first cell of the kind that decides it; every cell goes
+/// to the appendix ([`Verdict::cells`]).
 
 fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<String>) -> Verdict {
     if outcomes.is_empty() {
@@ -152,25 +157,26 @@ fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<Stri
         Quantifier::Most if 2 * fails >= n => "does not hold",
         Quantifier::Most => undecided,
     };
-    const SHOWN: usize = 4;
     let deciding = if o == "holds" && quantifier == Quantifier::Most { "does not hold" } else { o };
-    let decided: Vec<String> = outcomes.iter().zip(evidence).filter(|(x, _)| **x == deciding).map(|(_, e)| e).collect();
-    let k = decided.len();
-    let mut shown: Vec<String> = decided.into_iter().take(SHOWN).collect();
-    if k > SHOWN {
-        shown.push(format!("and {} more", k - SHOWN));
+    let cells: Vec<(&'static str, String)> = outcomes.iter().copied().zip(evidence).collect();
+    // The counts, then the first cell of the deciding kind; every cell is in the appendix.
+    let mut counts = format!("{holds} of {n} cells hold");
+    for (k, what) in [(fails, "fail"), (apart, "not told apart"), (count(TOO_FEW_SEEDS), TOO_FEW_SEEDS)] {
+        if k > 0 {
+            counts += &format!(", {k} {what}");
+        }
     }
-    let listed = shown.join("; ");
-    let evidence = match (o, quantifier) {
-        ("holds", Quantifier::Every) if n > 1 => format!("all {n} cells, e.g. {}", shown[0]),
-        ("holds", Quantifier::Every) => listed,
-        ("holds", Quantifier::Most) if k == 0 => format!("{holds} of {n} cells hold"),
-        ("holds", Quantifier::Most) => format!("{holds} of {n} cells hold; not: {listed}"),
-        ("does not hold", _) => format!("{holds} of {n} cells hold; fail: {listed}"),
-        (TOO_FEW_SEEDS, _) => format!("{holds} of {n} cells hold; too few seeds: {listed}"),
-        _ => format!("{holds} of {n} cells hold; not told apart: {listed}"),
+    let first = cells.iter().find(|(x, _)| *x == deciding).map(|(_, e)| e.clone());
+    let evidence = match (o, quantifier, first) {
+        ("holds", Quantifier::Most, Some(cell)) => format!("{counts}; not: {cell}"),
+        ("holds", Quantifier::Most, None) => counts,
+        ("holds", _, _) if n == 1 => cells[0].1.clone(),
+        ("holds", _, _) => format!("{counts}; e.g. {}", cells[0].1),
+        ("does not hold", _, Some(cell)) => format!("{counts}; fail: {cell}"),
+        (_, _, Some(cell)) => format!("{counts}; {o}: {cell}"),
+        (_, _, None) => counts,
     };
-    Verdict { outcome: o, evidence }
+    Verdict { outcome: o, evidence, cells }
 }
 
 fn better_sign(spec: &TableSpec) -> f64 {
@@ -471,8 +477,9 @@ fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
 
 /// The audit: each claim checked against the paper's printed means and against our runs.
 /// A claim whose `regularised_group` its table's experiment lacks is an error.
-pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> anyhow::Result<TextTable> {
+pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> anyhow::Result<(TextTable, TextTable)> {
     let mut rows = Vec::new();
+    let mut cell_rows = Vec::new();
     for c in claims {
         let Some((exp, spec)) = specs.iter().find(|(_, s)| s.name == c.table) else { continue };
         if let Some(g) = c.regularised_group.as_deref().filter(|g| !exp.file.groups.contains_key(*g)) {
@@ -495,9 +502,21 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
         let p = check_paper(c, spec, &tasks, paper);
         let o = check_ours(c, exp, spec, &tasks, samples);
         let paper_text = if p.evidence.is_empty() { p.outcome.to_owned() } else { format!("{} ({})", p.outcome, p.evidence) };
+        for (k, (outcome, cell)) in o.cells.iter().enumerate() {
+            let (section, sentence) = if k == 0 { (c.section.clone(), c.sentence.clone()) } else { (String::new(), String::new()) };
+            cell_rows.push(vec![section, sentence, (*outcome).to_owned(), cell.clone()]);
+        }
         rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), o.evidence]);
     }
-    Ok(TextTable {
+    let appendix = TextTable {
+        title: "Claims audit, every cell".into(),
+        intro: "Every cell of ours behind each verdict of the claims audit, with its verdict.".into(),
+        header: ["§", "claim", "cell's verdict", "the cell (ours)"].map(String::from).to_vec(),
+        widths_cm: vec![1.4, 7.0, 2.4, 10.9],
+        bold_column: None,
+        rows: cell_rows,
+    };
+    let table = TextTable {
         title: "Claims audit".into(),
         intro: format!(
             "Each of the paper's claims, checked against the numbers it prints (means) and against ours \
@@ -508,7 +527,8 @@ pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&Pa
         widths_cm: vec![1.4, 5.6, 5.8, 1.9, 7.0],
         bold_column: Some(3),
         rows,
-    })
+    };
+    Ok((table, appendix))
 }
 
 #[cfg(test)]
@@ -609,13 +629,13 @@ mod tests {
         let every = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps}");
         let most = claim("{sentence: s, section: x, table: t, kind: best, quantifier: most, regulariser: grad_caps}");
         let v = check_paper(&every, spec, &tasks, &refs);
-        assert_eq!((v.outcome, v.evidence.starts_with("1 of 2 cells hold; fail: Cosine Wave")), ("does not hold", true), "{v:?}");
+        assert_eq!((v.outcome, v.evidence.starts_with("1 of 2 cells hold, 1 fail; fail: Cosine Wave")), ("does not hold", true), "{v:?}");
         // One of two is not more than half.
         assert_eq!(check_paper(&most, spec, &tasks, &refs).outcome, "does not hold");
         let three = [&paper[..], &[pv("grad_caps", "wave_x", 9.0), pv("caps", "wave_x", 1.0)]].concat();
         let tasks3 = vec!["wave_square".to_owned(), "wave_cosine".to_owned(), "wave_x".to_owned()];
         let v = check_paper(&most, spec, &tasks3, &three.iter().collect::<Vec<_>>());
-        assert_eq!((v.outcome, v.evidence.as_str()), ("holds", "2 of 3 cells hold; not: Cosine Wave: Grad-CAPS 1, CAPS 4"), "{v:?}");
+        assert_eq!((v.outcome, v.evidence.as_str()), ("holds", "2 of 3 cells hold, 1 fail; not: Cosine Wave: Grad-CAPS 1, CAPS 4"), "{v:?}");
         // Comparable: within the larger printed spread, or better.
         let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: caps, than: grad_caps}");
         let v = check_paper(&c, spec, &tasks, &refs);
@@ -631,7 +651,7 @@ mod tests {
         .concat();
         let c = claim("{sentence: s, section: x, table: t, kind: algorithm_better, algorithm: sac}");
         let v = check_paper(&c, spec, &tasks, &both.iter().collect::<Vec<_>>());
-        assert_eq!((v.outcome, v.evidence.as_str()), ("does not hold", "3 of 4 cells hold; fail: Cosine Wave CAPS: SAC 4, TD3 4.5"), "{v:?}");
+        assert_eq!((v.outcome, v.evidence.as_str()), ("does not hold", "3 of 4 cells hold, 1 fail; fail: Cosine Wave CAPS: SAC 4, TD3 4.5"), "{v:?}");
     }
 
     #[test]
@@ -686,7 +706,7 @@ mod tests {
         let v = check_ours(&squared, &exp, spec, &tasks, &s);
         assert_eq!(
             (v.outcome, v.evidence.as_str()),
-            ("does not hold", "0 of 1 cells hold; fail: Square Wave: Grad-CAPS 3.10 vs Vanilla 2.10, CAPS 4.10"),
+            ("does not hold", "0 of 1 cells hold, 1 fail; fail: Square Wave: Grad-CAPS 3.10 vs Vanilla 2.10, CAPS 4.10"),
             "{v:?}"
         );
         // A group the experiment lacks is an error, not an empty row.

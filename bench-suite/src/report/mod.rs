@@ -100,10 +100,12 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let claims = claims::load(&claims_path)?;
     let specs: Vec<(&Experiment, &TableSpec)> = experiments.iter().flat_map(|e| e.file.tables.iter().map(move |t| (e, t))).collect();
     let mut doc = Document::default();
+    let mut audit_cells = None;
     if !claims.is_empty() {
-        let audit = claims::audit(&claims, &specs, &paper, &samples).with_context(|| claims_path.display().to_string())?;
+        let (audit, cells) = claims::audit(&claims, &specs, &paper, &samples).with_context(|| claims_path.display().to_string())?;
         md += &audit.markdown();
         doc.text_table(&audit);
+        audit_cells = Some(cells);
     }
     if paper.iter().any(|v| v.bold) {
         let ranking = |table: &str| specs.iter().find(|(_, s)| s.name == table).map(|(_, s)| (s.higher_is_better, s.metric));
@@ -162,6 +164,11 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
         doc.section(title, "Our Vanilla runs beside other papers' numbers for the same algorithm and task (reports/reference/).");
         doc.table(&tables_dir, "published_references", &references::table(&comparisons), &mut md, &mut summary.written)?;
         md += &references::markdown(&reference_files, &comparisons);
+    }
+    // The appendix: every cell behind the audit's verdicts.
+    if let Some(cells) = &audit_cells {
+        md += &cells.markdown();
+        doc.text_table(cells);
     }
     if !failures.is_empty() {
         md +=
