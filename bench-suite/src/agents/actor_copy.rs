@@ -46,7 +46,14 @@ impl ActorCopy {
     pub fn new(p: &ActorParams) -> Self {
         let mut vs = nn::VarStore::new(Device::Cpu);
         // The initial values are overwritten by `load` at once.
-        let actor = DeterministicActor::with_torso(&vs.root(), p.obs_dim, &p.hidden, p.torso, ActionScale::new(&p.low, &p.high, Device::Cpu), &mut crate::nn::run_rng(0, 0));
+        let actor = DeterministicActor::with_torso(
+            &vs.root(),
+            p.obs_dim,
+            &p.hidden,
+            p.torso,
+            ActionScale::new(&p.low, &p.high, Device::Cpu),
+            &mut crate::nn::run_rng(0, 0),
+        );
         // Frozen, as the learner's networks are: no gradient is recorded, so
         // acting takes the suite's own kernels (`Mlp::forward`).
         vs.freeze();

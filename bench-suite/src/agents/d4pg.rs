@@ -135,7 +135,9 @@ impl D4pgConfig {
         })?;
         for (key, widths) in [("hidden", Some(&self.hidden)), ("critic_hidden", self.critic_hidden.as_ref())] {
             if let Some(w) = widths {
-                setting::require(!w.is_empty() || self.torso == Torso::Relu, key, || format!("`{key}` is empty: the layer_norm torso begins with a hidden layer"))?;
+                setting::require(!w.is_empty() || self.torso == Torso::Relu, key, || {
+                    format!("`{key}` is empty: the layer_norm torso begins with a hidden layer")
+                })?;
             }
         }
         setting::require(self.target_update_period >= 1, "target_update_period", || {

@@ -54,6 +54,10 @@ pub fn verify(args: VerifyArgs) -> anyhow::Result<ExitCode> {
     })?;
     let count = |f: &dyn Fn(&Verdict) -> bool| verdicts.iter().filter(|v| f(v)).count();
     let (same, differ) = (count(&|v| matches!(v, Verdict::Reproduced | Verdict::ReproducedWithNewFields(_))), count(&|v| matches!(v, Verdict::Differs(_))));
-    outln!("verify: {same} of {} reproduced (every value the file holds), {differ} differ, {} not rerun (other numerics)", verdicts.len(), verdicts.len() - same - differ);
+    outln!(
+        "verify: {same} of {} reproduced (every value the file holds), {differ} differ, {} not rerun (other numerics)",
+        verdicts.len(),
+        verdicts.len() - same - differ
+    );
     Ok(if differ == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }

@@ -391,10 +391,12 @@ fn truncated_normal(shape: &[i64], stddev: f64, rng: &mut RunRng) -> Tensor {
     use rand::Rng;
     let n: i64 = shape.iter().product();
     let v: Vec<f32> = (0..n)
-        .map(|_| loop {
-            let z: f64 = rng.sample(rand_distr::StandardNormal);
-            if z.abs() <= 2.0 {
-                break (z * stddev) as f32;
+        .map(|_| {
+            loop {
+                let z: f64 = rng.sample(rand_distr::StandardNormal);
+                if z.abs() <= 2.0 {
+                    break (z * stddev) as f32;
+                }
             }
         })
         .collect();
@@ -464,10 +466,10 @@ mod ops {
         let centred = x - &mean;
         let rstd = (centred.square().mean_dim(-1, true, Kind::Float) + kernels::LAYER_NORM_EPS).rsqrt();
         let norm = &centred * &rstd;
-        let _ = x.shallow_clone().copy_(&super::super::autograd::tanh(&(&norm * scale + offset)));
+        x.shallow_clone().copy_(&super::super::autograd::tanh(&(&norm * scale + offset)));
         if let Some((n, r)) = saved {
-            let _ = n.shallow_clone().copy_(&norm);
-            let _ = r.shallow_clone().copy_(&rstd);
+            n.shallow_clone().copy_(&norm);
+            r.shallow_clone().copy_(&rstd);
         }
     }
 
@@ -477,7 +479,7 @@ mod ops {
     pub(super) fn tanh_layer_norm_backward(delta: &Tensor, h: &Tensor, norm: &Tensor, rstd: &Tensor, scale: &Tensor, grads: Option<(&Tensor, &Tensor, bool)>) {
         if kernels::applies(delta) {
             let slots = grads.map(|(gs, go, a)| (Mat::slot(gs, 0, 1, gs.numel()), Mat::slot(go, 0, 1, go.numel()), a));
-            return kernels::tanh_layer_norm_backward(Mat::of(delta), Mat::of(h), Mat::of(norm), Mat::of(rstd), &kernels::values(scale).to_vec(), slots);
+            return kernels::tanh_layer_norm_backward(Mat::of(delta), Mat::of(h), Mat::of(norm), Mat::of(rstd), kernels::values(scale), slots);
         }
         let g = delta * (1.0 - h.square());
         if let Some((gs, go, accumulate)) = grads {
@@ -493,7 +495,7 @@ mod ops {
         }
         let d = &g * scale;
         let dx = rstd * (&d - d.mean_dim(-1, true, Kind::Float) - norm * (&d * norm).mean_dim(-1, true, Kind::Float));
-        let _ = delta.shallow_clone().copy_(&dx);
+        delta.shallow_clone().copy_(&dx);
     }
 
     /// [`linear`] with ReLU into `out`, then the scalar head `q ← out·wᵀ + b`

@@ -139,7 +139,6 @@ const TOO_FEW_SEEDS: &str = "too few seeds";
 /// included 0, else *too few seeds*. The evidence gives the count of each
 /// verdict, then the first cell of the kind that decides it; every cell goes
 /// to the appendix ([`Verdict::cells`]).
-
 fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<String>) -> Verdict {
     if outcomes.is_empty() {
         return verdict("no numbers", evidence);
@@ -477,7 +476,12 @@ fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
 
 /// The audit: each claim checked against the paper's printed means and against our runs.
 /// A claim whose `regularised_group` its table's experiment lacks is an error.
-pub fn audit(claims: &[Claim], specs: &[(&Experiment, &TableSpec)], paper: &[&PaperValue], samples: &HashMap<Key, Samples>) -> anyhow::Result<(TextTable, TextTable)> {
+pub fn audit(
+    claims: &[Claim],
+    specs: &[(&Experiment, &TableSpec)],
+    paper: &[&PaperValue],
+    samples: &HashMap<Key, Samples>,
+) -> anyhow::Result<(TextTable, TextTable)> {
     let mut rows = Vec::new();
     let mut cell_rows = Vec::new();
     for c in claims {

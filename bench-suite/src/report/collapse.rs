@@ -61,7 +61,9 @@ pub fn saturated_collapsed_runs(s: &Samples, best_mean_reward: f64) -> usize {
     }
     (0..s.score.len())
         .filter(|&i| {
-            s.fluctuation[i] < HELD_ACTION_FLUCTUATION && s.score[i] < COLLAPSED_REWARD_FRACTION * best_mean_reward && s.saturated.get(i).copied().flatten() == Some(true)
+            s.fluctuation[i] < HELD_ACTION_FLUCTUATION
+                && s.score[i] < COLLAPSED_REWARD_FRACTION * best_mean_reward
+                && s.saturated.get(i).copied().flatten() == Some(true)
         })
         .count()
 }

@@ -41,11 +41,7 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
     let mut steps: Vec<u64> = runs.iter().map(|r| r.spec.steps).collect();
     steps.sort_unstable();
     steps.dedup();
-    let band = if seeds.len() > 1 {
-        "mean over seeds, with its 95 % Student-t band where a point has 3 seeds or more"
-    } else {
-        "one seed, so no band"
-    };
+    let band = if seeds.len() > 1 { "mean over seeds, with its 95 % Student-t band where a point has 3 seeds or more" } else { "one seed, so no band" };
     let what = match fig.kind {
         FigureKind::Tracking => "The recorded evaluation episode against the target, for each method the seed with the best score".to_string(),
         FigureKind::LambdaAblation => {

@@ -106,7 +106,10 @@ pub(super) struct CellData<'a> {
 
 impl<'a> CellData<'a> {
     fn new(a: &Aggregate, s: &'a Samples, m: Metric, best_mean_reward: f64) -> Self {
-        Self { stat: metric_of(a, m), values: values_of(s, m), collapsed: collapse::collapsed_runs(s, best_mean_reward),
+        Self {
+            stat: metric_of(a, m),
+            values: values_of(s, m),
+            collapsed: collapse::collapsed_runs(s, best_mean_reward),
             saturated: collapse::saturated_collapsed_runs(s, best_mean_reward),
         }
     }
