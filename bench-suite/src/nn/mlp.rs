@@ -66,27 +66,20 @@ impl Mlp {
     /// `nn.Linear` (`U(−1/√fan_in, 1/√fan_in)` for weights and biases), but
     /// from `rng`.
     pub fn new(path: &nn::Path<'_>, input: i64, hidden: &[i64], output: i64, rng: &mut RunRng) -> Self {
-        let mut sizes = vec![input];
-        sizes.extend_from_slice(hidden);
-        sizes.push(output);
-        let layers = sizes
-            .windows(2)
-            .enumerate()
-            .map(|(i, w)| {
-                let cfg = nn::LinearConfig { ws_init: nn::Init::Const(0.0), bs_init: Some(nn::Init::Const(0.0)), bias: true };
-                let lin = nn::linear(path / format!("l{i}"), w[0], w[1], cfg);
-                let bound = 1.0 / (w[0] as f64).sqrt();
-                tch::no_grad(|| {
-                    let mut ws = lin.ws.shallow_clone();
-                    ws.copy_(&uniform(&[w[1], w[0]], bound, rng));
-                    if let Some(bs) = &lin.bs {
-                        let mut bs = bs.shallow_clone();
-                        bs.copy_(&uniform(&[w[1]], bound, rng));
-                    }
-                });
-                lin
-            })
-            .collect();
+        let layers = linear_layers(
+            path,
+            input,
+            hidden,
+            output,
+            |_, lin, rng| {
+                let bound = 1.0 / (lin.ws.size()[1] as f64).sqrt();
+                lin.ws.shallow_clone().copy_(&uniform(&lin.ws.size(), bound, rng));
+                if let Some(bs) = &lin.bs {
+                    bs.shallow_clone().copy_(&uniform(&bs.size(), bound, rng));
+                }
+            },
+            rng,
+        );
         Self { layers, torso: Torso::Relu, layer_norm: None }
     }
 
@@ -94,28 +87,24 @@ impl Mlp {
     /// the last layer started as `last` says; at least one hidden layer.
     pub fn layer_norm(path: &nn::Path<'_>, input: i64, hidden: &[i64], output: i64, last: LastLayer, rng: &mut RunRng) -> Self {
         assert!(!hidden.is_empty(), "a LayerNorm torso has a first hidden layer");
-        let mut sizes = vec![input];
-        sizes.extend_from_slice(hidden);
-        sizes.push(output);
-        let n = sizes.len() - 1;
-        let layers = sizes
-            .windows(2)
-            .enumerate()
-            .map(|(i, w)| {
-                let cfg = nn::LinearConfig { ws_init: nn::Init::Const(0.0), bs_init: Some(nn::Init::Const(0.0)), bias: true };
-                let lin = nn::linear(path / format!("l{i}"), w[0], w[1], cfg);
-                let fan_in = w[0] as f64;
+        let n = hidden.len() + 1;
+        let layers = linear_layers(
+            path,
+            input,
+            hidden,
+            output,
+            |i, lin, rng| {
+                let (shape, fan_in) = (lin.ws.size(), lin.ws.size()[1] as f64);
                 let ws = if i + 1 == n && last == LastLayer::NearZero {
                     // Haiku's truncated normal: N(0, 1) cut at ±2, scaled so that its variance is 1e-4/fan_in.
-                    let stddev = (1e-4 / fan_in).sqrt() / 0.879_625_661_034_239_8;
-                    truncated_normal(&[w[1], w[0]], stddev, rng)
+                    truncated_normal(&shape, (1e-4 / fan_in).sqrt() / 0.879_625_661_034_239_8, rng)
                 } else {
-                    uniform(&[w[1], w[0]], 0.333 * (3.0 / fan_in).sqrt(), rng)
+                    uniform(&shape, 0.333 * (3.0 / fan_in).sqrt(), rng)
                 };
-                tch::no_grad(|| lin.ws.shallow_clone().copy_(&ws));
-                lin
-            })
-            .collect();
+                lin.ws.shallow_clone().copy_(&ws);
+            },
+            rng,
+        );
         let norm = path / "ln0";
         let layer_norm = Some((norm.ones("weight", &[hidden[0]]), norm.zeros("bias", &[hidden[0]])));
         Self { layers, torso: Torso::LayerNorm, layer_norm }
@@ -383,6 +372,26 @@ impl Default for Tape {
     fn default() -> Self {
         Self { input: Tensor::new(), outputs: Vec::new(), deltas: Vec::new(), norm: Tensor::new(), rstd: Tensor::new() }
     }
+}
+
+/// The linear layers `l0, l1, …` of `input → hidden… → output` under
+/// `path`, weights and biases zero, each then set by `init(i, layer, rng)`
+/// in layer order, without gradient.
+fn linear_layers(
+    path: &nn::Path<'_>,
+    input: i64,
+    hidden: &[i64],
+    output: i64,
+    mut init: impl FnMut(usize, &nn::Linear, &mut RunRng),
+    rng: &mut RunRng,
+) -> Vec<nn::Linear> {
+    let mut sizes = vec![input];
+    sizes.extend_from_slice(hidden);
+    sizes.push(output);
+    let zero = nn::LinearConfig { ws_init: nn::Init::Const(0.0), bs_init: Some(nn::Init::Const(0.0)), bias: true };
+    let layers: Vec<nn::Linear> = sizes.windows(2).enumerate().map(|(i, w)| nn::linear(path / format!("l{i}"), w[0], w[1], zero)).collect();
+    tch::no_grad(|| layers.iter().enumerate().for_each(|(i, l)| init(i, l, rng)));
+    layers
 }
 
 /// `N(0, 1)` draws cut at ±2 (redrawn beyond), times `stddev`: Haiku's
