@@ -55,6 +55,7 @@ where
             })
             .collect();
         let several_seeds = curves.values().flat_map(|c| c.values()).any(|v| v.len() > 1);
+        let banded = curves.values().flat_map(|c| c.values()).any(|v| v.len() >= crate::report::stats::MIN_SEEDS_TO_SEPARATE);
         let references = runs.iter().find(|r| r.spec.task == *task).map(|r| wave_references(*task, &r.spec.task_params)).unwrap_or_default();
         let xmax = bands.iter().flat_map(|(_, v)| v.iter()).fold(1.0f64, |x, p| x.max(p.0));
         let algorithms: Vec<_> = runs.iter().filter(|r| r.spec.task == *task).map(|r| r.spec.algorithm.kind()).collect();
@@ -88,8 +89,10 @@ where
             let (lo, hi) = padded(lo, hi, 0.05);
             let title = if zoomed {
                 format!("{}: the last half of training", task.paper_label())
+            } else if banded {
+                format!("{}: evaluation return (mean; 95 % t band with 3 seeds or more)", task.paper_label())
             } else if several_seeds {
-                format!("{}: evaluation return (mean, 95 % band over seeds)", task.paper_label())
+                format!("{}: evaluation return (mean over seeds, too few for a band)", task.paper_label())
             } else {
                 format!("{}: evaluation return (one seed)", task.paper_label())
             };
