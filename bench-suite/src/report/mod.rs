@@ -10,6 +10,7 @@ pub mod collapse;
 mod comparisons;
 mod document;
 pub mod figures;
+mod fluctuation_scale;
 pub mod inputs;
 pub mod labels;
 pub mod paper;
@@ -156,6 +157,10 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             md += &format!("![{0}](figures/{0}.png)\n\n`figures/{0}.png`, `figures/{0}.svg`\n\n", fig.name);
             doc.figure(&fig.name, &figure_caption(exp, fig, &group_runs));
         }
+    }
+    if let Some(scale) = fluctuation_scale::table(&experiments, &paper, &all_runs) {
+        md += &scale.markdown();
+        doc.text_table(&scale);
     }
     if !published.is_empty() {
         let comparisons = references::compare(&published, &all_runs);
