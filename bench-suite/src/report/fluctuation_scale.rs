@@ -4,7 +4,7 @@
 //!
 //! The paper calls its metric "action fluctuation" and gives no formula. The
 //! readings: the mean `‖a_t − a_{t−1}‖₂` per step (ours), its square, and the
-//! mean `|a_t − a_{t−1}|` per action dimension. Each is computed on the best
+//! mean `‖a_t − a_{t−1}‖₁` over the action's dimensions. Each is computed on the best
 //! evaluation's recorded episodes of every Vanilla run of a fluctuation
 //! table's group, in the table's units, and set beside the paper's number as
 //! a ratio. A reading explains the scale only if it comes within a factor of
@@ -30,7 +30,7 @@ fn mean_step(actions: &[Vec<f64>], f: fn(&[f64]) -> f64) -> Option<f64> {
 const READINGS: [Reading; 3] = [
     Reading { name: "mean ‖Δa‖₂ (ours)", of: |a| mean_step(a, |d| d.iter().map(|x| x * x).sum::<f64>().sqrt()) },
     Reading { name: "mean ‖Δa‖₂²", of: |a| mean_step(a, |d| d.iter().map(|x| x * x).sum::<f64>()) },
-    Reading { name: "mean |Δa| per dimension", of: |a| mean_step(a, |d| d.iter().map(|x| x.abs()).sum::<f64>() / d.len().max(1) as f64) },
+    Reading { name: "mean ‖Δa‖₁ per dimension", of: |a| mean_step(a, |d| d.iter().map(|x| x.abs()).sum::<f64>() / d.len().max(1) as f64) },
 ];
 
 /// The section: one row per Vanilla cell with a paper number, one column per reading.
@@ -73,7 +73,7 @@ pub fn table(experiments: &[Experiment], paper: &[&PaperValue], runs: &[&RunResu
              ratio ours ÷ paper. {conclusion}"
         ),
         header,
-        widths_cm: vec![3.2, 4.0, 2.0, 4.5, 4.5, 4.5],
+        widths_cm: vec![3.0, 3.8, 1.6, 4.0, 4.0, 4.0],
         bold_column: None,
         rows,
     })
@@ -97,7 +97,11 @@ fn cells(exp: &Experiment, spec: &TableSpec, paper: &[&PaperValue], runs: &[&Run
         if ours.is_empty() {
             continue;
         }
-        let mut row = vec![spec.name.clone(), format!("{} {} ({} {})", p.task, p.algorithm, ours.len(), if ours.len() == 1 { "seed" } else { "seeds" }), format!("{:.4}", p.mean)];
+        let mut row = vec![
+            spec.name.clone(),
+            format!("{} {} ({} {})", p.task, p.algorithm, ours.len(), if ours.len() == 1 { "seed" } else { "seeds" }),
+            format!("{:.4}", p.mean),
+        ];
         for (k, reading) in READINGS.iter().enumerate() {
             let values: Vec<f64> = ours.iter().flat_map(|r| r.trajectories.iter().filter_map(|t| (reading.of)(&t.actions))).collect();
             if values.is_empty() {

@@ -122,6 +122,10 @@ pub fn latex_escape(s: &str) -> String {
             }
             '±' => o.push_str("$\\pm$"),
             '√' => o.push_str("$\\surd$"),
+            'Δ' => o.push_str("$\\Delta$"),
+            '÷' => o.push_str("$\\div$"),
+            '₁' => o.push_str("$_1$"),
+            '₂' => o.push_str("$_2$"),
             '·' => o.push_str("$\\cdot$"),
             '−' => o.push('-'),
             '↑' => o.push_str("$\\uparrow$"),
