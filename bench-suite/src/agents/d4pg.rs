@@ -299,34 +299,28 @@ impl D4pg {
         let objective = |logits: &Tensor| -support.mean(&logits.softmax(-1, Kind::Float)).mean(Kind::Float);
         self.actor_step.run(&mut self.actor, &self.critic.online, &objective, policy_states, &self.regulariser, &window, rng)
     }
+}
 
-    /// The policy that acts and is evaluated ([`ActingPolicy`]).
-    fn acting(&self) -> (&DeterministicActor, &tch::nn::VarStore) {
-        match self.config.act_with {
-            ActingPolicy::Online => (&self.actor.online, &self.actor.vs),
-            ActingPolicy::Target => (&self.actor.target, &self.actor.target_vs),
-        }
+/// The copy of `actor` that acts and is evaluated ([`ActingPolicy`]): the
+/// network, its variables and its flat values.
+fn acting(actor: &WithTarget<DeterministicActor>, how: ActingPolicy) -> (&DeterministicActor, &tch::nn::VarStore, &Tensor) {
+    match how {
+        ActingPolicy::Online => (&actor.online, &actor.vs, &actor.params.values),
+        ActingPolicy::Target => (&actor.target, &actor.target_vs, actor.target_values()),
     }
 }
 
 impl Agent for D4pg {
     fn policy_parameters(&self) -> &Tensor {
-        match self.config.act_with {
-            ActingPolicy::Online => &self.actor.params.values,
-            ActingPolicy::Target => self.actor.target_values(),
-        }
+        acting(&self.actor, self.config.act_with).2
     }
 
     fn explore(&mut self, obs: &[f64], rng: &mut RunRng) -> Vec<f64> {
-        let policy = match self.config.act_with {
-            ActingPolicy::Online => &self.actor.online,
-            ActingPolicy::Target => &self.actor.target,
-        };
-        self.exploring.explore(policy, obs, self.device, rng)
+        self.exploring.explore(acting(&self.actor, self.config.act_with).0, obs, self.device, rng)
     }
 
     fn exploit(&self, obs: &[f64]) -> Vec<f64> {
-        self.acting().0.act(obs, self.device)
+        acting(&self.actor, self.config.act_with).0.act(obs, self.device)
     }
 
     fn episode_start(&mut self) {
@@ -349,7 +343,15 @@ impl Agent for D4pg {
     }
 
     fn actor_params(&self) -> Option<ActorParams> {
-        Some(ActorParams::of(self.acting().1, self.obs_dim, &self.config.hidden, self.config.torso, &self.low, &self.high, &self.config.exploration))
+        Some(ActorParams::of(
+            acting(&self.actor, self.config.act_with).1,
+            self.obs_dim,
+            &self.config.hidden,
+            self.config.torso,
+            &self.low,
+            &self.high,
+            &self.config.exploration,
+        ))
     }
 
     fn update(&mut self, replay: &mut ReplayBuffer, rng: &mut RunRng) -> UpdateStats {

@@ -468,8 +468,7 @@ mod ops {
     /// `1/√(σ² + ε)` kept in `saved` when given.
     pub(super) fn layer_norm_tanh(x: &Tensor, scale: &Tensor, offset: &Tensor, saved: Option<(&Tensor, &Tensor)>) {
         if kernels::applies(x) {
-            let row = |t: &Tensor| kernels::values(t).to_vec();
-            return kernels::layer_norm_tanh(Mat::of(x), &row(scale), &row(offset), saved.map(|(n, r)| (Mat::of(n), Mat::of(r))));
+            return kernels::layer_norm_tanh(Mat::of(x), kernels::values(scale), kernels::values(offset), saved.map(|(n, r)| (Mat::of(n), Mat::of(r))));
         }
         let mean = x.mean_dim(-1, true, Kind::Float);
         let centred = x - &mean;
