@@ -78,6 +78,7 @@ parity-if-present: build
 # Our rliable statistics against rliable 1.2.0 itself (makes .venv-rliable/ from PyPI, ≈ 0.5 GB).
 rliable-check: build
 	python3 scripts/rliable_check.py --bin $(BIN)
+	python3 scripts/export_check.py --bin $(BIN)
 
 # .venv-rliable/ alone (CI makes it beside the build).
 rliable-setup:
@@ -92,10 +93,13 @@ reproduce: build
 	  echo "== reproduce: $$f $(PROFILE_FLAG)"; \
 	  $(BIN) run $$f $(PROFILE_FLAG) --jobs $(JOBS) || exit 1; \
 	done
-	$(BIN) report $(PROFILE_FLAG)
+	$(MAKE) --no-print-directory report
 
+# The report, and the results as tidy tables (reports/data/: the Parquet files are
+# committed, the CSV files ignored).
 report: build
 	$(BIN) report $(PROFILE_FLAG)
+	$(if $(PROFILE),,$(BIN) export reports/results --out reports/data)
 
 # reports/report.pdf from reports/report.tex (every table and figure), checked complete.
 report-pdf:

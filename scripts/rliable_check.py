@@ -24,7 +24,7 @@ import sys
 import tempfile
 import venv
 
-PINS = ["rliable==1.2.0", "arch==7.2.0", "numpy==2.4.6", "scipy==1.17.1", "pandas==2.3.3", "seaborn==0.13.2", "matplotlib==3.11.2"]
+PINS = ["rliable==1.2.0", "arch==7.2.0", "numpy==2.4.6", "scipy==1.17.1", "pandas==2.3.3", "seaborn==0.13.2", "matplotlib==3.11.2", "pyarrow==23.0.1"]
 VENV = ".venv-rliable"
 RELIABLE_REPS = 5_000
 

@@ -29,6 +29,10 @@ pub enum Command {
     /// reproduce, which differ (and at which evaluation the curves part), and which cannot be
     /// rerun by this build (made by other numerics, named by their timing sidecar).
     Verify(VerifyArgs),
+    /// Write every result file below a folder as two tidy tables (Parquet, and CSV unless
+    /// `--no-csv`): `evaluations` (one row per run × step × metric) and `runs` (one row per
+    /// run: spec, scores, machine, wall time). Columns: bench-suite/RESULTS.md.
+    Export(ExportArgs),
     /// rliable's interval estimates (mean, median, IQM, probability of improvement, performance
     /// profiles; stratified bootstrap, 95 % percentile intervals) of score matrices given as JSON:
     /// `{"scores": {"name": [[run 0's task scores], …]}, "comparisons": [["x", "y"]], "taus": [0.5]}`.
@@ -125,6 +129,18 @@ pub struct VerifyArgs {
     /// Reruns in parallel (one thread each).
     #[arg(long, default_value_t = default_jobs())]
     pub jobs: usize,
+}
+
+#[derive(Args)]
+pub struct ExportArgs {
+    /// A results folder (every result file below it is exported).
+    pub results: PathBuf,
+    /// Where the tables go.
+    #[arg(long, default_value = "reports/data")]
+    pub out: PathBuf,
+    /// Parquet only.
+    #[arg(long)]
+    pub no_csv: bool,
 }
 
 #[derive(Args)]

@@ -28,6 +28,7 @@ pub mod agents;
 pub mod checkpoint;
 pub mod config;
 pub mod cost;
+pub mod export;
 pub mod harness;
 pub mod metrics;
 pub mod names;

@@ -48,6 +48,9 @@ pub enum RegulariserKind {
 }
 
 impl RegulariserKind {
+    /// Every regulariser.
+    pub const ALL: [RegulariserKind; 3] = [RegulariserKind::Vanilla, RegulariserKind::Caps, RegulariserKind::GradCaps];
+
     /// Name in YAML and result files.
     pub fn name(self) -> &'static str {
         match self {

@@ -48,6 +48,9 @@ pub enum AlgorithmKind {
 }
 
 impl AlgorithmKind {
+    /// Every algorithm.
+    pub const ALL: [AlgorithmKind; 4] = [AlgorithmKind::Sac, AlgorithmKind::Td3, AlgorithmKind::Ddpg, AlgorithmKind::D4pg];
+
     /// Name in YAML and result files.
     pub fn name(self) -> &'static str {
         match self {

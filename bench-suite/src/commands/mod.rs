@@ -19,6 +19,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Status(args) => experiment::status(args),
         Command::Report(args) => report::report(args),
         Command::Verify(args) => report::verify(args),
+        Command::Export(args) => report::export(args),
         Command::Stats(args) => report::stats(args),
         Command::Rollout(args) => parity::rollout(args),
         Command::InitStates(args) => parity::init_states(args),

@@ -1,5 +1,6 @@
 //! `report` and `stats`: tables, figures and the document from result files;
-//! rliable's estimates of a score matrix; `verify`: committed results rerun and compared.
+//! rliable's estimates of a score matrix; `verify`: committed results rerun and compared;
+//! `export`: the results as tidy tables.
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -7,7 +8,7 @@ use anyhow::Context;
 use bench_suite::report;
 
 use super::results_dir;
-use crate::cli::{ReportArgs, StatsArgs, VerifyArgs};
+use crate::cli::{ExportArgs, ReportArgs, StatsArgs, VerifyArgs};
 
 /// Writes the report from the results.
 pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
@@ -60,4 +61,15 @@ pub fn verify(args: VerifyArgs) -> anyhow::Result<ExitCode> {
         verdicts.len() - same - differ
     );
     Ok(if differ == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// Writes the results below a folder as the two tidy tables.
+pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
+    let ExportArgs { results, out, no_csv } = args;
+    let done = bench_suite::export::export(&results, &out, !no_csv).with_context(|| format!("exporting {}", results.display()))?;
+    outln!("export: {} runs, {} evaluation rows, from {}", done.runs, done.evaluation_rows, results.display());
+    for (path, bytes) in &done.files {
+        outln!("  {} ({:.1} MiB)", path.display(), *bytes as f64 / (1024.0 * 1024.0));
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -83,8 +83,7 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let paper: Vec<&PaperValue> = paper_files.iter().flat_map(|f| &f.values).collect();
     let reference_files = references::load(&paths.references)?;
     let published = references::all(&reference_files);
-    let aggs = aggregate::aggregate(&runs)?;
-    let samples = aggregate::samples(&runs);
+    let (aggs, samples) = aggregate::cells(&runs)?;
     let all_runs: Vec<&RunResult> = runs.iter().collect();
     let failures = results::load_failures(&paths.results);
     let data = TableData { aggregates: &aggs, samples: &samples, runs: &all_runs, failures: &failures };
