@@ -2,11 +2,11 @@
 //! cell's runs are seeds of one configuration, each run is read once, and
 //! results whose experiment file has since changed are named.
 use std::collections::{BTreeMap, HashMap};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use super::aggregate::Key;
 use crate::config::{Experiment, RunSpec};
-use crate::results::RunResult;
+use crate::results::{RunResult, RunTiming};
 
 /// The spec with what tells seeds apart (the seed, and the id made of it) cleared.
 fn without_seed(spec: &RunSpec) -> RunSpec {
@@ -113,4 +113,91 @@ pub fn check_experiment_names(experiments: &[Experiment]) -> anyhow::Result<()> 
         }
     }
     Ok(())
+}
+
+/// The numerics a result was made with, as its timing sidecar records them:
+/// results of one label give the same bits for the same spec; results of two
+/// labels may not.
+pub fn numerics(result: &RunResult, timing: Option<&RunTiming>) -> String {
+    match timing.and_then(|t| t.machine.as_ref()) {
+        None => "MKL's products (no machine fingerprint)".into(),
+        Some(m) if result.spec.task == envs::TaskId::CarRacing => format!("libtorch's CPU-dependent convolutions on {}", m.cpu),
+        Some(m) => format!("the fixed-order kernels with libtorch {} ({} build) and MuJoCo {}", m.libtorch, m.libtorch_kernels, m.mujoco),
+    }
+}
+
+/// A line for each table whose runs were made by different numerics, naming
+/// a file of each (relative to `results`): such a table sets side by side
+/// numbers that no single build reproduces together.
+pub fn mixed_numerics(located: &[(PathBuf, RunResult)], experiments: &[Experiment], results: &Path) -> Vec<String> {
+    let labelled: Vec<(&PathBuf, &RunResult, String)> = located
+        .iter()
+        .map(|(path, r)| {
+            let timing: Option<RunTiming> = std::fs::read(path.with_extension("timing.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
+            (path, r, numerics(r, timing.as_ref()))
+        })
+        .collect();
+    let mut out = Vec::new();
+    for exp in experiments {
+        for table in &exp.file.tables {
+            let groups: Vec<&str> = std::iter::once(&table.group).chain(&table.more_groups).chain(&table.column_groups).map(String::as_str).collect();
+            let mut kinds: BTreeMap<&str, (usize, &PathBuf)> = BTreeMap::new();
+            for (path, r, label) in &labelled {
+                if r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str()) {
+                    kinds.entry(label.as_str()).or_insert((0, path)).0 += 1;
+                }
+            }
+            if kinds.len() > 1 {
+                let each: Vec<String> = kinds
+                    .iter()
+                    .map(|(label, (n, path))| format!("{n} runs by {label} (e.g. `{}`)", path.strip_prefix(results).unwrap_or(path).display()))
+                    .collect();
+                out.push(format!("table `{}` mixes numerics: {}", table.name, each.join("; ")));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nn::isa::Fingerprint;
+    use crate::results::EvalPoint;
+
+    #[test]
+    fn a_table_of_runs_made_by_two_numerics_is_named_with_a_file_of_each() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [reacher_easy]\n    algorithms: [sac]\n    regularisers: [vanilla]\n    seeds: [0, 1, 2]\n\
+                    tables:\n  - {name: t, caption: c, group: g, metric: score, higher_is_better: true}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let eval = EvalPoint { step: 1, return_mean: 1.0, return_std: 0.0, fluctuation: 0.0, smoothness: 0.0, returns: vec![1.0] };
+        let located = |fingerprints: [bool; 3]| -> Vec<(PathBuf, RunResult)> {
+            exp.expand(None)
+                .unwrap()
+                .into_iter()
+                .zip(fingerprints)
+                .map(|(spec, fingerprinted)| {
+                    let r = RunResult {
+                        format: 1,
+                        spec,
+                        curve: vec![eval.clone()],
+                        best: eval.clone(),
+                        best_on_fresh_seeds: None,
+                        trajectories: vec![],
+                        train_returns: vec![],
+                        learner: vec![],
+                    };
+                    let timing = RunTiming { wall_seconds: 1.0, steps_per_second: 1.0, machine: fingerprinted.then(Fingerprint::here), phases: None };
+                    (crate::results::save(dir.path(), &r, &timing).unwrap(), r)
+                })
+                .collect()
+        };
+        assert!(mixed_numerics(&located([true, true, true]), std::slice::from_ref(&exp), dir.path()).is_empty());
+        let lines = mixed_numerics(&located([true, false, true]), std::slice::from_ref(&exp), dir.path());
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert!(lines[0].starts_with("table `t` mixes numerics:"), "{}", lines[0]);
+        assert!(lines[0].contains("1 runs by MKL's products (no machine fingerprint) (e.g. `e/g-reacher_easy-sac-vanilla-s1.json`)"), "{}", lines[0]);
+        assert!(lines[0].contains("2 runs by the fixed-order kernels with libtorch"), "{}", lines[0]);
+    }
 }
