@@ -56,25 +56,20 @@ pub fn head_saturated(r: &RunResult) -> Option<bool> {
 
 /// How many of the runs [`collapsed_runs`] counts had a saturated head.
 pub fn saturated_collapsed_runs(s: &Samples, best_mean_reward: f64) -> usize {
-    if best_mean_reward <= 0.0 || !best_mean_reward.is_finite() {
-        return 0;
-    }
-    (0..s.score.len())
-        .filter(|&i| {
-            s.fluctuation[i] < HELD_ACTION_FLUCTUATION
-                && s.score[i] < COLLAPSED_REWARD_FRACTION * best_mean_reward
-                && s.saturated.get(i).copied().flatten() == Some(true)
-        })
-        .count()
+    (0..s.score.len()).filter(|&i| is_collapsed(s.score[i], s.fluctuation[i], best_mean_reward) && s.saturated.get(i).copied().flatten() == Some(true)).count()
+}
+
+/// Whether a run whose best evaluation scored `reward` with `fluctuation`
+/// collapsed, given the best mean reward among the cells of its column: the
+/// one rule the tables and the figures apply.
+pub fn is_collapsed(reward: f64, fluctuation: f64, best_mean_reward: f64) -> bool {
+    best_mean_reward > 0.0 && best_mean_reward.is_finite() && fluctuation < HELD_ACTION_FLUCTUATION && reward < COLLAPSED_REWARD_FRACTION * best_mean_reward
 }
 
 /// How many of the runs of `s` collapsed, given the best mean reward among
 /// the cells of their column.
 pub fn collapsed_runs(s: &Samples, best_mean_reward: f64) -> usize {
-    if best_mean_reward <= 0.0 || !best_mean_reward.is_finite() {
-        return 0;
-    }
-    s.score.iter().zip(&s.fluctuation).filter(|(r, f)| **f < HELD_ACTION_FLUCTUATION && **r < COLLAPSED_REWARD_FRACTION * best_mean_reward).count()
+    s.score.iter().zip(&s.fluctuation).filter(|(r, f)| is_collapsed(**r, **f, best_mean_reward)).count()
 }
 
 /// The best mean reward among `cells` (none: `-∞`).

@@ -41,14 +41,16 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
     let mut steps: Vec<u64> = runs.iter().map(|r| r.spec.steps).collect();
     steps.sort_unstable();
     steps.dedup();
-    let band = if seeds.len() > 1 { "mean over seeds, with its 95 % Student-t band where a point has 3 seeds or more" } else { "one seed, so no band" };
     let what = match fig.kind {
         FigureKind::Tracking => "The recorded evaluation episode against the target, for each method the seed with the best score".to_string(),
         FigureKind::LambdaAblation => {
             "The recorded evaluation episode for each λ_T (the seed with the best score), as the paper draws its ablation".to_string()
         }
         FigureKind::LambdaSweep => "Average reward and action fluctuation against λ_T (mean and 95 % bootstrap interval over seeds)".to_string(),
-        FigureKind::LearningCurves => format!("Evaluation return against environment steps ({band}); the lower row zooms into the last half of training"),
+        FigureKind::LearningCurves => "Evaluation return against environment steps: per method the mean over the runs that did not collapse, with its 95 % \
+             Student-t band where 3 or more give one, and each collapsed run (the tables' ‡) dashed on its own; the lower row zooms into \
+             the last half of training; each legend line gives the seeds its curve is made of"
+            .to_string(),
         FigureKind::PerformanceProfile => "Performance profiles: the fraction of runs whose normalised score exceeds τ, with 95 % bands".to_string(),
         FigureKind::ActorForces => format!(
             "The actor's force balance ({}): gradient norms of the policy objective and of the regulariser, and the critic's pull on the action",
@@ -64,7 +66,10 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
     };
     let steps = in_words(&steps.into_iter().map(steps_text).collect::<Vec<_>>());
     let n = seeds.len();
-    format!("{what}{of}. {steps} training steps; {n} seed{}.", if n == 1 { "" } else { "s" })
+    match fig.kind {
+        FigureKind::LearningCurves => format!("{what}{of}. {steps} training steps."),
+        _ => format!("{what}{of}. {steps} training steps; {n} seed{}.", if n == 1 { "" } else { "s" }),
+    }
 }
 
 /// The LaTeX document being assembled beside the Markdown: one `\\input` per

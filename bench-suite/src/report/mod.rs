@@ -162,8 +162,9 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             for w in &written {
                 summary.written.push(w.clone());
             }
-            md += &format!("![{0}](figures/{0}.png)\n\n`figures/{0}.png`, `figures/{0}.svg`\n\n", fig.name);
-            doc.figure(&fig.name, &figure_caption(exp, fig, &group_runs));
+            let caption = figure_caption(exp, fig, &group_runs);
+            md += &format!("![{0}](figures/{0}.png)\n\n*{1}* (`figures/{0}.png`, `figures/{0}.svg`)\n\n", fig.name, caption);
+            doc.figure(&fig.name, &caption);
         }
     }
     if let Some(scale) = fluctuation_scale::table(&experiments, &paper, &all_runs) {

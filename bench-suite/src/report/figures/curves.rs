@@ -7,143 +7,184 @@ use plotters::prelude::*;
 use super::wave::wave_references;
 use super::{DrawResult, colour, padded, regs_of, steps_tick, tasks_of, tick};
 use crate::regularisers::RegulariserKind;
+use crate::report::collapse::is_collapsed;
 use crate::report::references::Reference;
+use crate::report::stats;
 use crate::results::RunResult;
 
-/// Evaluation return against training steps: per method the mean over seeds
-/// with its 95 % bootstrap band (`report::stats`; no band with one seed), a
-/// block per task — the whole curve above its last half, whose y range is that
-/// half's own, so that the final differences the tables test can be seen — and
-/// on the wave task its reference policies' returns as grey lines, published
-/// scores of the runs' algorithms within the steps drawn as black points with
-/// ± one standard deviation; the legend sits in a strip above each chart,
-/// clear of the curves.
+/// The text size of the learning curves, in pixels: at least 7 pt where the
+/// report's PDF prints the figure (four tasks across the landscape page).
+pub(super) const CURVE_TEXT: u32 = 20;
+
+/// The learning-curve figure's size: a column per task, the whole curve above
+/// its last half, a legend block on top of each column.
+pub(super) fn learning_curves_size(tasks: usize) -> (u32, u32) {
+    (480 * tasks.max(1) as u32, LEGEND_HEIGHT + 2 * 330)
+}
+
+const LEGEND_HEIGHT: u32 = 5 * 27 + 12;
+
+/// One regulariser's runs on one task: the mean (with its 95 % t band where
+/// 3 or more seeds give one) over the runs that did not collapse, and each
+/// collapsed run on its own (`collapse::is_collapsed`, the tables' rule).
+struct Cell {
+    reg: RegulariserKind,
+    band: Vec<BandPoint>,
+    seeds: usize,
+    collapsed: Vec<Vec<(f64, f64)>>,
+}
+
+/// Evaluation return against training steps: a column per task, the whole
+/// curve above its last half, whose y range is that half's own, so that the
+/// final differences the tables test can be seen. Per regulariser the mean
+/// over the seeds that did not collapse, with its 95 % Student-t band where
+/// 3 or more give one; a collapsed run (the tables' `‡`) is drawn dashed on
+/// its own and counted in the legend, never averaged in. On the wave task
+/// its reference policies' returns are grey lines; published scores of the
+/// runs' algorithms within the steps drawn are black points with ± one
+/// standard deviation. Every label is in the legend block above its column,
+/// with the seed counts of the runs drawn, so no text lies over a curve.
 pub(super) fn learning_curves<DB: DrawingBackend>(runs: &[&RunResult], published: &[Reference<'_>], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
     let tasks = tasks_of(runs);
     let regs = regs_of(runs);
-    let columns = tasks.len().clamp(1, 2);
-    let blocks = root.split_evenly((tasks.len().div_ceil(2).max(1), columns));
-    for (j, task) in tasks.iter().enumerate() {
-        // (regulariser) -> step -> returns over seeds
-        let mut curves: BTreeMap<RegulariserKind, BTreeMap<u64, Vec<f64>>> = BTreeMap::new();
-        for r in runs.iter().filter(|r| r.spec.task == *task) {
-            for p in &r.curve {
-                curves.entry(r.spec.regulariser.kind()).or_default().entry(p.step).or_default().push(p.return_mean);
-            }
-        }
-        let bands: Vec<(RegulariserKind, Vec<BandPoint>)> = regs
+    let text = |px: u32| ("sans-serif", px);
+    let columns = root.split_evenly((1, tasks.len().max(1)));
+    for (column, task) in columns.iter().zip(&tasks) {
+        let here: Vec<&&RunResult> = runs.iter().filter(|r| r.spec.task == *task).collect();
+        let cell_means = regs.iter().filter_map(|reg| {
+            let scores: Vec<f64> = here.iter().filter(|r| r.spec.regulariser.kind() == *reg).map(|r| r.best.return_mean).collect();
+            (!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64)
+        });
+        let best_mean = cell_means.fold(f64::NEG_INFINITY, f64::max);
+        let cells: Vec<Cell> = regs
             .iter()
             .filter_map(|reg| {
-                curves.get(reg).map(|c| {
-                    let pts = c
-                        .iter()
-                        .map(|(s, v)| {
-                            // A band only where the seeds can give one (as the tables' intervals).
-                            let e = crate::report::stats::mean_estimate(v);
-                            if v.len() < crate::report::stats::MIN_SEEDS_TO_SEPARATE {
-                                (*s as f64, e.point, e.point, e.point)
-                            } else {
-                                (*s as f64, e.point, e.low, e.high)
-                            }
-                        })
-                        .collect();
-                    (*reg, pts)
-                })
+                let mine: Vec<&RunResult> = here.iter().filter(|r| r.spec.regulariser.kind() == *reg).map(|r| **r).collect();
+                if mine.is_empty() {
+                    return None;
+                }
+                let (down, up): (Vec<&RunResult>, Vec<&RunResult>) =
+                    mine.into_iter().partition(|r| is_collapsed(r.best.return_mean, r.best.fluctuation, best_mean));
+                let mut by_step: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
+                for r in &up {
+                    for p in &r.curve {
+                        by_step.entry(p.step).or_default().push(p.return_mean);
+                    }
+                }
+                let band = by_step
+                    .iter()
+                    .map(|(s, v)| {
+                        let e = stats::mean_estimate(v);
+                        if v.len() < stats::MIN_SEEDS_TO_SEPARATE { (*s as f64, e.point, e.point, e.point) } else { (*s as f64, e.point, e.low, e.high) }
+                    })
+                    .collect();
+                let collapsed = down.iter().map(|r| r.curve.iter().map(|p| (p.step as f64, p.return_mean)).collect()).collect();
+                Some(Cell { reg: *reg, band, seeds: up.len(), collapsed })
             })
             .collect();
-        let several_seeds = curves.values().flat_map(|c| c.values()).any(|v| v.len() > 1);
-        let banded = curves.values().flat_map(|c| c.values()).any(|v| v.len() >= crate::report::stats::MIN_SEEDS_TO_SEPARATE);
-        let references = runs.iter().find(|r| r.spec.task == *task).map(|r| wave_references(*task, &r.spec.task_params)).unwrap_or_default();
-        let xmax = bands.iter().flat_map(|(_, v)| v.iter()).fold(1.0f64, |x, p| x.max(p.0));
-        let algorithms: Vec<_> = runs.iter().filter(|r| r.spec.task == *task).map(|r| r.spec.algorithm.kind()).collect();
+        let references = here.first().map(|r| wave_references(*task, &r.spec.task_params)).unwrap_or_default();
+        let xmax = here.iter().flat_map(|r| r.curve.iter()).fold(1.0f64, |x, p| x.max(p.step as f64));
+        let algorithms: Vec<_> = here.iter().map(|r| r.spec.algorithm.kind()).collect();
         let points: Vec<&Reference<'_>> =
             published.iter().filter(|r| r.point.task == *task && algorithms.contains(&r.point.algorithm) && r.point.step as f64 <= xmax).collect();
-        let (whole, last_half) = blocks[j].split_vertically(blocks[j].dim_in_pixel().1 / 2);
+
+        // The legend block: a line per regulariser, then the reference lines and published points.
+        let (legend, charts) = column.split_vertically(LEGEND_HEIGHT);
+        legend.draw(&Text::new(task.paper_label().to_string(), (62, 8), text(CURVE_TEXT + 2).into_font().style(FontStyle::Bold)))?;
+        let mut y = 8 + 29;
+        let mut line = |sample: &dyn Fn(i32, i32) -> DrawResult, words: String| -> DrawResult {
+            sample(62, y + 10)?;
+            legend.draw(&Text::new(words, (62 + 34, y), text(CURVE_TEXT)))?;
+            y += 27;
+            Ok(())
+        };
+        for c in &cells {
+            let colour = colour(c.reg);
+            let seeds = match (c.seeds, c.collapsed.len()) {
+                (n, 0) => format!("{}: {n} seed{}", c.reg.paper_label(), if n == 1 { "" } else { "s" }),
+                (0, k) => format!("{}: {k} collapsed (dashed)", c.reg.paper_label()),
+                (n, k) => format!("{}: {n} + {k} collapsed (dashed)", c.reg.paper_label()),
+            };
+            let sample = |x: i32, y: i32| -> DrawResult {
+                if c.seeds > 0 {
+                    legend.draw(&PathElement::new(vec![(x, y), (x + 26, y)], colour.stroke_width(3)))?;
+                } else {
+                    legend.draw(&PathElement::new(vec![(x, y), (x + 10, y)], colour.stroke_width(3)))?;
+                    legend.draw(&PathElement::new(vec![(x + 16, y), (x + 26, y)], colour.stroke_width(3)))?;
+                }
+                Ok(())
+            };
+            line(&sample, seeds)?;
+        }
+        let mut notes: Vec<String> = references.iter().map(|(name, v)| format!("{name} {v:.2}")).collect();
+        notes.extend(points.iter().map(|r| format!("● {} {}{}", r.source.label, r.point.mean, r.point.std.map(|s| format!(" ± {s}")).unwrap_or_default())));
+        if !notes.is_empty() {
+            let grey = RGBColor(120, 120, 120);
+            let sample = |x: i32, y: i32| -> DrawResult {
+                if references.is_empty() { Ok(()) } else { Ok(legend.draw(&PathElement::new(vec![(x, y), (x + 26, y)], grey.stroke_width(2)))?) }
+            };
+            line(&sample, notes.join(", "))?;
+        }
+
+        let (whole, last_half) = charts.split_vertically(charts.dim_in_pixel().1 / 2);
         for (area, from, zoomed) in [(whole, 0.0, false), (last_half, xmax / 2.0, true)] {
-            let inside = |p: &&BandPoint| p.0 >= from;
-            let (lo, hi) = bands
-                .iter()
-                .flat_map(|(_, v)| v.iter().filter(inside))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| if several_seeds { (lo.min(p.2), hi.max(p.3)) } else { (lo.min(p.1), hi.max(p.1)) });
+            let inside = |x: f64| x >= from;
+            let lines = cells.iter().flat_map(|c| c.band.iter().filter(|p| inside(p.0)).flat_map(|p| [p.2, p.3]));
+            let dashed = cells.iter().flat_map(|c| c.collapsed.iter().flatten().filter(|p| inside(p.0)).map(|p| p.1));
             let shown: Vec<&&Reference<'_>> = points.iter().filter(|r| r.point.step as f64 >= from).collect();
-            let (lo, hi) = shown.iter().fold((lo, hi), |(lo, hi), r| {
+            let spread = shown.iter().flat_map(|r| {
                 let s = r.point.std.unwrap_or(0.0);
-                (lo.min(r.point.mean - s), hi.max(r.point.mean + s))
+                [r.point.mean - s, r.point.mean + s]
             });
+            let (lo, hi) = lines.chain(dashed).chain(spread).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
             // The wave task's reference policies, where they fall near the curves (so that they do not squash them).
             let (lo, hi) =
                 references.iter().filter(|(_, v)| *v >= lo - (hi - lo) && *v <= hi + (hi - lo)).fold((lo, hi), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
             if !lo.is_finite() {
                 continue;
             }
-            let (legend, plot) = area.split_vertically(28);
-            for (k, (reg, _)) in bands.iter().enumerate() {
-                let (x, y) = (60 + 120 * k as i32, 14);
-                let c = colour(*reg);
-                legend.draw(&PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)))?;
-                legend.draw(&Text::new(reg.paper_label(), (x + 28, y - 7), ("sans-serif", 13)))?;
-            }
             let (lo, hi) = padded(lo, hi, 0.05);
-            let title = if zoomed {
-                format!("{}: the last half of training", task.paper_label())
-            } else if banded {
-                format!("{}: evaluation return (mean; 95 % t band with 3 seeds or more)", task.paper_label())
-            } else if several_seeds {
-                format!("{}: evaluation return (mean over seeds, too few for a band)", task.paper_label())
-            } else {
-                format!("{}: evaluation return (one seed)", task.paper_label())
-            };
-            let mut chart = ChartBuilder::on(&plot)
-                .caption(title, ("sans-serif", 15))
+            let title = if zoomed { "the last half of training" } else { "evaluation return" };
+            let mut chart = ChartBuilder::on(&area)
+                .caption(title, text(CURVE_TEXT))
                 .margin(8)
-                .margin_right(24)
-                .x_label_area_size(38)
-                .y_label_area_size(62)
+                .margin_right(20)
+                .x_label_area_size(50)
+                .y_label_area_size(70)
                 .build_cartesian_2d(from..xmax, lo..hi)?;
             chart
                 .configure_mesh()
+                .x_labels(5)
+                .y_labels(6)
+                .label_style(text(CURVE_TEXT))
+                .axis_desc_style(text(CURVE_TEXT))
                 .x_desc("environment steps")
-                .y_desc("evaluation return")
                 .x_label_formatter(&|x| steps_tick(*x, xmax))
                 .y_label_formatter(&|y| tick(*y, hi - lo))
                 .draw()?;
-            let drawn: Vec<&(&str, f64)> = references.iter().filter(|(_, v)| (lo..=hi).contains(v)).collect();
-            for (_, v) in &drawn {
-                chart.draw_series(LineSeries::new([(from, *v), (xmax, *v)], RGBColor(120, 120, 120).stroke_width(1)))?;
+            for (_, v) in references.iter().filter(|(_, v)| (lo..=hi).contains(v)) {
+                chart.draw_series(LineSeries::new([(from, *v), (xmax, *v)], RGBColor(120, 120, 120).stroke_width(2)))?;
             }
             for r in &shown {
                 let (x, m, s) = (r.point.step as f64, r.point.mean, r.point.std.unwrap_or(0.0));
                 chart.draw_series(std::iter::once(PathElement::new(vec![(x, m - s), (x, m + s)], BLACK.stroke_width(2))))?;
-                chart.draw_series(std::iter::once(Circle::new((x, m), 4, BLACK.filled())))?;
+                chart.draw_series(std::iter::once(Circle::new((x, m), 5, BLACK.filled())))?;
             }
-            for (reg, pts) in &bands {
-                let c = colour(*reg);
-                let pts: Vec<&BandPoint> = pts.iter().filter(inside).collect();
-                if several_seeds {
-                    let outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.3)).chain(pts.iter().rev().map(|p| (p.0, p.2))).collect();
-                    chart.draw_series(std::iter::once(Polygon::new(outline, c.mix(0.18).filled())))?;
+            for c in &cells {
+                let colour = colour(c.reg);
+                for run in &c.collapsed {
+                    let pts: Vec<(f64, f64)> = run.iter().copied().filter(|p| inside(p.0)).collect();
+                    chart.draw_series(DashedLineSeries::new(pts, 8, 6, colour.stroke_width(2)))?;
                 }
-                chart.draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), c.stroke_width(2)))?;
-            }
-            // Labels last, on a white ground, so that no curve strikes them through.
-            // Above its point, or below it near the top of the chart.
-            let label = |text: String, at: (f64, f64), right_aligned: bool| {
-                let width = 7 * text.chars().count() as i32 + 6;
-                let dx = if right_aligned { -width } else { 0 };
-                let dy = if at.1 > hi - 0.12 * (hi - lo) { 17 } else { 0 };
-                EmptyElement::at(at)
-                    + Rectangle::new([(dx, dy - 16), (dx + width, dy - 1)], WHITE.mix(0.85).filled())
-                    + Text::new(text, (dx + 3, dy - 15), ("sans-serif", 12))
-            };
-            for (name, v) in &drawn {
-                chart.draw_series(std::iter::once(label(format!("{name} {v:.2}"), (from + (xmax - from) * 0.02, *v), false)))?;
-            }
-            for r in &shown {
-                let text = format!("{} {}", r.source.label, r.point.mean);
-                chart.draw_series(std::iter::once(label(text, (r.point.step as f64, r.point.mean), true)))?;
+                let pts: Vec<&BandPoint> = c.band.iter().filter(|p| inside(p.0)).collect();
+                if pts.iter().any(|p| p.2 < p.3) {
+                    let outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.3)).chain(pts.iter().rev().map(|p| (p.0, p.2))).collect();
+                    chart.draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.18).filled())))?;
+                }
+                chart.draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), colour.stroke_width(3)))?;
             }
         }
     }

@@ -19,7 +19,7 @@ mod forces;
 mod profiles;
 mod wave;
 
-use curves::{lambda_sweep, learning_curves};
+use curves::{lambda_sweep, learning_curves, learning_curves_size};
 use forces::{actor_forces, force_series};
 use profiles::performance_profiles;
 use wave::{lambda_ablation, tracking};
@@ -117,8 +117,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
         FigureKind::Tracking => (560 * t.max(1), 220 * r.max(1)),
         FigureKind::LambdaAblation => (600 * r.max(1), 480 * t.max(1)),
         FigureKind::LambdaSweep => (560 * t.max(1), 2 * 340),
-        // Tasks two to a row of blocks, each block the whole curve above its last half.
-        FigureKind::LearningCurves => (600 * t.clamp(1, 2), 2 * 320 * t.div_ceil(2).max(1)),
+        FigureKind::LearningCurves => learning_curves_size(t as usize),
         FigureKind::PerformanceProfile => (520 * algorithms_of(runs).len().max(1) as u32, 420),
         FigureKind::ActorForces => {
             let n = force_series(runs).len() as u32;
