@@ -22,7 +22,10 @@ pub(super) fn learning_curves_size(tasks: usize) -> (u32, u32) {
     (480 * tasks.max(1) as u32, LEGEND_HEIGHT + 2 * 330)
 }
 
-const LEGEND_HEIGHT: u32 = 5 * 27 + 12;
+const LEGEND_HEIGHT: u32 = 6 * 27 + 12;
+
+/// The characters of a legend note line that fit a column at [`CURVE_TEXT`].
+const NOTE_LINE_CHARS: usize = 34;
 
 /// One regulariser's runs on one task: the mean (with its 95 % t band where
 /// 3 or more seeds give one) over the runs that did not collapse, and each
@@ -126,7 +129,20 @@ where
             let sample = |x: i32, y: i32| -> DrawResult {
                 if references.is_empty() { Ok(()) } else { Ok(legend.draw(&PathElement::new(vec![(x, y), (x + 26, y)], grey.stroke_width(2)))?) }
             };
-            line(&sample, notes.join(", "))?;
+            // Wrapped to the column's width, the sample on the first line only.
+            let mut wrapped: Vec<String> = vec![String::new()];
+            for note in &notes {
+                let last = wrapped.last_mut().expect("one line at least");
+                if !last.is_empty() && last.chars().count() + note.chars().count() > NOTE_LINE_CHARS {
+                    last.push(',');
+                    wrapped.push(note.clone());
+                } else {
+                    *last = if last.is_empty() { note.clone() } else { format!("{last}, {note}") };
+                }
+            }
+            for (i, words) in wrapped.into_iter().enumerate() {
+                if i == 0 { line(&sample, words)? } else { line(&|_, _| Ok(()), words)? }
+            }
         }
 
         let (whole, last_half) = charts.split_vertically(charts.dim_in_pixel().1 / 2);
