@@ -42,7 +42,9 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
     steps.sort_unstable();
     steps.dedup();
     let what = match fig.kind {
-        FigureKind::Tracking => "The recorded evaluation episode against the target, for each method the seed with the best score".to_string(),
+        FigureKind::Tracking => "Every seed's recorded evaluation episode (its best policy's) folded onto one period of the wave and lined up on its \
+             phase: each seed faint, the mean over seeds bold, the reference in black on top"
+            .to_string(),
         FigureKind::LambdaAblation => {
             "The recorded evaluation episode for each λ_T (the seed with the best score), as the paper draws its ablation".to_string()
         }

@@ -17,6 +17,20 @@ fn trace_of<'a>(runs: &[&'a RunResult], pick: impl Fn(&RunResult) -> bool) -> Op
     Some((r, target, pred))
 }
 
+/// The offset `k` that lines `target` up with one period of the wave,
+/// `reference[(t + k) mod P] ≈ target[t]` (least squares over the episode).
+fn phase_offset(target: &[f64], reference: &[f64]) -> usize {
+    let period = reference.len();
+    let misfit = |k: usize| target.iter().enumerate().map(|(t, y)| (y - reference[(t + k) % period]).powi(2)).sum::<f64>();
+    (0..period).min_by(|a, b| misfit(*a).total_cmp(&misfit(*b))).unwrap_or(0)
+}
+
+/// Every seed's recorded evaluation episode (its best policy's), folded onto
+/// one period of the wave: each seed faint, the mean over seeds and periods
+/// bold, the reference in black on top; one panel per method and task. The
+/// episodes start at random phases, so each is lined up with the first
+/// seed's by [`phase_offset`]. With a period longer than the episode (no
+/// whole period to fold onto), the best seed's episode alone.
 pub(super) fn tracking<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -27,38 +41,75 @@ where
     for (i, reg) in regs.iter().enumerate() {
         for (j, task) in tasks.iter().enumerate() {
             let area = &panels[i * tasks.len() + j];
-            let Some((r, target, pred)) = trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg) else { continue };
-            let n = target.len() as f64;
-            let lo = target.iter().chain(&pred).cloned().fold(f64::INFINITY, f64::min) - 0.1;
-            let hi = target.iter().chain(&pred).cloned().fold(f64::NEG_INFINITY, f64::max) + 0.1;
-            // The reference in black, the agent in its method's colour: said in
-            // the title, so that no legend covers the curves.
-            let seeds = runs.iter().filter(|x| x.spec.task == *task && x.spec.regulariser.kind() == *reg).count();
-            let which = if seeds > 1 { format!("best of {seeds} seeds: seed {}", r.spec.seed) } else { format!("seed {}", r.spec.seed) };
-            let title = format!(
-                "{} — {} ({which}, return {:.1}; black: reference)",
-                task.paper_label(),
-                reg.paper_label(),
-                r.trajectories[0].rewards.iter().sum::<f64>()
-            );
+            let mut mine: Vec<&RunResult> = runs.iter().copied().filter(|r| r.spec.task == *task && r.spec.regulariser.kind() == *reg).collect();
+            mine.sort_by_key(|r| r.spec.seed);
+            let traces: Vec<(Vec<f64>, Vec<f64>)> = mine
+                .iter()
+                .filter_map(|r| {
+                    let tr = r.trajectories.first()?;
+                    Some((tr.info.get("target")?.clone(), tr.actions.iter().map(|a| a[0]).collect()))
+                })
+                .collect();
+            let Some((first_target, _)) = traces.first() else { continue };
+            let period = mine[0].spec.task_params.wave.period.min(first_target.len()).max(1);
+            let folded = first_target.len() >= mine[0].spec.task_params.wave.period;
+            let reference: Vec<f64> = first_target[..period].to_vec();
+            // Each seed's actions by phase, one line per period it covers.
+            let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
+            let (mut sum, mut count) = (vec![0.0; period], vec![0usize; period]);
+            for (target, pred) in if folded { &traces[..] } else { &traces[..1] } {
+                let k = if folded { phase_offset(target, &reference) } else { 0 };
+                let mut line = Vec::new();
+                for (t, a) in pred.iter().enumerate() {
+                    let p = (t + k) % period;
+                    if p == 0 && !line.is_empty() {
+                        lines.push(std::mem::take(&mut line));
+                    }
+                    line.push((p as f64, *a));
+                    sum[p] += a;
+                    count[p] += 1;
+                }
+                lines.push(line);
+            }
+            let mean: Vec<(f64, f64)> = (0..period).filter(|p| count[*p] > 0).map(|p| (p as f64, sum[p] / count[p] as f64)).collect();
+            let (lo, hi) = lines
+                .iter()
+                .flatten()
+                .map(|p| p.1)
+                .chain(reference.iter().copied())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            let (lo, hi) = (lo - 0.1, hi + 0.1);
+            let title = if folded {
+                format!("{} — {}: {} seeds", task.paper_label(), reg.paper_label(), traces.len())
+            } else {
+                format!("{} — {}: seed {}", task.paper_label(), reg.paper_label(), mine[0].spec.seed)
+            };
             let mut chart = ChartBuilder::on(area)
-                .caption(title, ("sans-serif", 15))
+                .caption(title, ("sans-serif", 14))
                 .margin(8)
-                .x_label_area_size(38)
+                .x_label_area_size(40)
                 .y_label_area_size(58)
                 .margin_right(16)
-                .build_cartesian_2d(0f64..n, lo..hi)?;
+                .build_cartesian_2d(0f64..period as f64, lo..hi)?;
             chart
                 .configure_mesh()
                 .light_line_style(WHITE.mix(0.0))
-                .x_desc("step")
+                .y_labels(6)
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 13))
+                .x_desc(if folded { "step within the period" } else { "step" })
                 .y_desc("action")
                 .x_label_formatter(&|x| format!("{x:.0}"))
                 .y_label_formatter(&|y| tick(*y, hi - lo))
                 .draw()?;
-            chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, *y)), BLACK.stroke_width(1)))?;
             let c = colour(*reg);
-            chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, *y)), c.stroke_width(2)))?;
+            for line in &lines {
+                chart.draw_series(LineSeries::new(line.iter().copied(), c.mix(0.25).stroke_width(1)))?;
+            }
+            if folded {
+                chart.draw_series(LineSeries::new(mean, c.stroke_width(3)))?;
+            }
+            chart.draw_series(LineSeries::new(reference.iter().enumerate().map(|(t, y)| (t as f64, *y)), BLACK.stroke_width(2)))?;
         }
     }
     Ok(())
