@@ -54,10 +54,10 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
              the last half of training; each legend line gives the seeds its curve is made of"
             .to_string(),
         FigureKind::PerformanceProfile => "Performance profiles: the fraction of runs whose normalised score exceeds τ, with 95 % bands".to_string(),
-        FigureKind::ActorForces => format!(
-            "The actor's force balance ({}): gradient norms of the policy objective and of the regulariser, and the critic's pull on the action",
-            if seeds.len() > 1 { "means over seeds" } else { "one seed" }
-        ),
+        FigureKind::ActorForces => "The actor's force balance, means over each panel's seeds: gradient norms of the policy objective and of the \
+             regulariser and the critic's pull on the action (one log scale per row), with the evaluation return (dashed, right axis); a row \
+             per regulariser, the loss forms and λ_T rising left to right"
+            .to_string(),
     };
     let labels: Vec<String> =
         std::iter::once(&fig.group).chain(&fig.more_groups).filter_map(|g| exp.file.groups.get(g).and_then(|g| g.label.clone())).collect();

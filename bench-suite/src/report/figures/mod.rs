@@ -20,7 +20,7 @@ mod profiles;
 mod wave;
 
 use curves::{lambda_sweep, learning_curves, learning_curves_size};
-use forces::{actor_forces, force_series};
+use forces::{actor_forces, actor_forces_size};
 use profiles::performance_profiles;
 use wave::{lambda_ablation, tracking};
 
@@ -119,10 +119,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
         FigureKind::LambdaSweep => (560 * t.max(1), 2 * 340),
         FigureKind::LearningCurves => learning_curves_size(t as usize),
         FigureKind::PerformanceProfile => (520 * algorithms_of(runs).len().max(1) as u32, 420),
-        FigureKind::ActorForces => {
-            let n = force_series(runs).len() as u32;
-            (480 * n.clamp(1, 4), 360 * n.div_ceil(4).max(1))
-        }
+        FigureKind::ActorForces => actor_forces_size(runs),
     }
 }
 
