@@ -19,8 +19,14 @@ struct Column {
 
 type Row = (envs::TaskId, RegulariserKind);
 
+/// A panel's mean curves, one per force.
+type Curves = Vec<Vec<(f64, f64)>>;
+
+/// The figure's rows, its columns, and each panel's runs.
+type Grid<'a> = (Vec<Row>, Vec<Column>, BTreeMap<(Row, usize), Vec<&'a RunResult>>);
+
 /// The runs that recorded forces, by row (task and regulariser) and column.
-fn grid<'a>(runs: &[&'a RunResult]) -> (Vec<Row>, Vec<Column>, BTreeMap<(Row, usize), Vec<&'a RunResult>>) {
+fn grid<'a>(runs: &[&'a RunResult]) -> Grid<'a> {
     let recorded: Vec<&RunResult> = runs.iter().copied().filter(|r| r.learner.iter().any(|p| p.objective_grad_norm.is_some())).collect();
     let column_of =
         |r: &RunResult| Column { form: r.spec.regulariser.form_label().unwrap_or("").to_string(), lambda_t: r.spec.regulariser.lambda_t().unwrap_or(0.0) };
@@ -98,7 +104,7 @@ where
     };
     for (i, row) in rows.iter().enumerate() {
         let (task, reg) = row;
-        let forces: Vec<(usize, Vec<Vec<(f64, f64)>>)> = (0..columns.len())
+        let forces: Vec<(usize, Curves)> = (0..columns.len())
             .filter_map(|j| {
                 cells.get(&(*row, j)).map(|rs| {
                     (
