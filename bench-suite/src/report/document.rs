@@ -53,7 +53,11 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
              Student-t band where 3 or more give one, and each collapsed run (the tables' ‡) dashed on its own; the lower row zooms into \
              the last half of training; each legend line gives the seeds its curve is made of"
             .to_string(),
-        FigureKind::PerformanceProfile => "Performance profiles: the fraction of runs whose normalised score exceeds τ, with 95 % bands".to_string(),
+        FigureKind::PerformanceProfile => format!(
+            "Performance profiles (rliable): the fraction of runs whose best return × {} exceeds τ, with 95 % stratified-bootstrap bands; \
+             each legend line gives the tasks and runs its curve is made of",
+            fig.normaliser
+        ),
         FigureKind::ActorForces => "The actor's force balance, means over each panel's seeds: gradient norms of the policy objective and of the \
              regulariser and the critic's pull on the action (one log scale per row), with the evaluation return (dashed, right axis); a row \
              per regulariser, the loss forms and λ_T rising left to right"

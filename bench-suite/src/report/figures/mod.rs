@@ -21,7 +21,7 @@ mod wave;
 
 use curves::{lambda_sweep, learning_curves, learning_curves_size};
 use forces::{actor_forces, actor_forces_size};
-use profiles::performance_profiles;
+use profiles::{performance_profiles, performance_profiles_size};
 use wave::{lambda_ablation, tracking};
 
 /// The font file: `$GRADCAPS_FONT` at run time, else the path baked in at build time.
@@ -118,7 +118,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
         FigureKind::LambdaAblation => (600 * r.max(1), 480 * t.max(1)),
         FigureKind::LambdaSweep => (560 * t.max(1), 2 * 340),
         FigureKind::LearningCurves => learning_curves_size(t as usize),
-        FigureKind::PerformanceProfile => (520 * algorithms_of(runs).len().max(1) as u32, 420),
+        FigureKind::PerformanceProfile => performance_profiles_size(algorithms_of(runs).len()),
         FigureKind::ActorForces => actor_forces_size(runs),
     }
 }
