@@ -45,9 +45,9 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
         FigureKind::Tracking => "Every seed's recorded evaluation episode (its best policy's) folded onto one period of the wave and lined up on its \
              phase: each seed faint, the mean over seeds bold, the reference in black on top"
             .to_string(),
-        FigureKind::LambdaAblation => {
-            "The recorded evaluation episode for each λ_T (the seed with the best score), as the paper draws its ablation".to_string()
-        }
+        FigureKind::LambdaAblation => "One wave per λ_T, rising upward, as the paper stacks its ablation: the best seed's recorded evaluation episode \
+             folded onto one period and lined up on the lowest λ_T's phase, its reference in grey behind it"
+            .to_string(),
         FigureKind::LambdaSweep => "Average reward and action fluctuation against λ_T (mean and 95 % bootstrap interval over seeds)".to_string(),
         FigureKind::LearningCurves => "Evaluation return against environment steps: per method the mean over the runs that did not collapse, with its 95 % \
              Student-t band where 3 or more give one, and each collapsed run (the tables' ‡) dashed on its own; the lower row zooms into \

@@ -1,5 +1,6 @@
-//! The wave task's figures: the tracked waves (`tracking`) and the λ_T
-//! ablation's stacked waves (`lambda_ablation`), and its reference policies' returns.
+//! The wave task's figures: the tracked waves (`tracking`), the λ_T
+//! ablation's stacked waves (`lambda_ablation`), both folded onto one period
+//! of the wave, and its reference policies' returns.
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -115,9 +116,11 @@ where
     Ok(())
 }
 
-/// The λ_T ablation as the paper draws it: the predicted waves stacked over
-/// λ_T in 3D (step, λ_T rank, action), the reference in grey behind each, one
-/// panel per task and method (Grad-CAPS left, CAPS right).
+/// The λ_T ablation as a stack, as the paper draws it but flat: per task
+/// and method (Grad-CAPS left, CAPS right) one wave per λ_T, rising upward,
+/// each the best seed's recorded episode folded onto one period and lined up
+/// on the first one's phase (the mean of the periods it covers), its
+/// reference in grey behind it.
 pub(super) fn lambda_ablation<DB: DrawingBackend>(runs: &[&RunResult], root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -139,39 +142,50 @@ where
                     trace_of(runs, |r| r.spec.task == *task && r.spec.regulariser.kind() == *reg && r.spec.regulariser.lambda_t() == Some(l)).map(|t| (l, t))
                 })
                 .collect();
-            if traces.is_empty() {
-                continue;
-            }
-            let n = traces.iter().map(|(_, t)| t.1.len()).max().unwrap_or(1) as f64;
+            let Some((_, (first, first_target, _))) = traces.first() else { continue };
+            let period = first.spec.task_params.wave.period.clamp(1, first_target.len().max(1));
+            let reference = &first_target[..period];
             let (lo, hi) =
                 traces.iter().flat_map(|(_, t)| t.1.iter().chain(&t.2)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
-            let depth = traces.len() as f64;
+            let gap = (hi - lo) * 1.5;
+            let top = gap * traces.len() as f64;
+            let labels: Vec<String> = traces.iter().map(|(l, _)| format!("λ_T = {l}")).collect();
             let mut chart = ChartBuilder::on(area)
                 .caption(format!("{} — {}", task.paper_label(), reg.paper_label()), ("sans-serif", 16))
                 .margin(8)
-                .build_cartesian_3d(0f64..n, lo - 0.1..hi + 0.1, -0.5..depth - 0.5)?;
-            chart.with_projection(|mut p| {
-                p.pitch = 0.35;
-                p.yaw = 0.6;
-                p.scale = 0.85;
-                p.into_matrix()
-            });
-            let labels: Vec<String> = traces.iter().map(|(l, _)| format!("λT = {l}")).collect();
+                .margin_right(16)
+                .x_label_area_size(40)
+                .y_label_area_size(40)
+                .build_cartesian_2d(0f64..period as f64, lo - 0.1 * gap..lo + top)?;
             chart
-                .configure_axes()
-                .light_grid_style(BLACK.mix(0.08))
-                .max_light_lines(2)
-                .x_labels(5)
-                .z_labels(traces.len())
-                .x_formatter(&|x| format!("{x:.0}"))
-                .z_formatter(&|z| labels.get(z.round().max(0.0) as usize).cloned().unwrap_or_default())
-                .label_style(("sans-serif", 11))
+                .configure_mesh()
+                .disable_y_mesh()
+                .light_line_style(WHITE.mix(0.0))
+                .y_labels(0)
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 13))
+                .x_desc("step within the period")
+                .y_desc("action, one wave per λ_T (λ_T rising upward)")
+                .x_label_formatter(&|x| format!("{x:.0}"))
                 .draw()?;
+            // Each λ_T's label in the space above its wave.
+            for (k, label) in labels.iter().enumerate() {
+                let at = (period as f64 * 0.01, lo + k as f64 * gap + (hi - lo) + 0.45 * (gap - (hi - lo)));
+                chart.draw_series(std::iter::once(Text::new(label.clone(), at, ("sans-serif", 13))))?;
+            }
             let c = colour(*reg);
             for (k, (_, (_, target, pred))) in traces.iter().enumerate() {
-                let z = k as f64;
-                chart.draw_series(LineSeries::new(target.iter().enumerate().map(|(t, y)| (t as f64, *y, z)), RGBColor(160, 160, 160).stroke_width(1)))?;
-                chart.draw_series(LineSeries::new(pred.iter().enumerate().map(|(t, y)| (t as f64, *y, z)), c.stroke_width(2)))?;
+                let offset = k as f64 * gap;
+                let shift = phase_offset(target, reference);
+                let (mut sum, mut count) = (vec![0.0; period], vec![0usize; period]);
+                for (t, a) in pred.iter().enumerate() {
+                    sum[(t + shift) % period] += a;
+                    count[(t + shift) % period] += 1;
+                }
+                let folded = (0..period).filter(|p| count[*p] > 0).map(|p| (p as f64, sum[p] / count[p] as f64 + offset));
+                chart
+                    .draw_series(LineSeries::new(reference.iter().enumerate().map(|(t, y)| (t as f64, y + offset)), RGBColor(150, 150, 150).stroke_width(3)))?;
+                chart.draw_series(LineSeries::new(folded, c.stroke_width(2)))?;
             }
         }
     }
