@@ -57,11 +57,13 @@ defaults:
 
 groups:
   main:
+    label: "the grid of Tables III–IV"
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac, td3, ddpg, d4pg]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
   short_sac:
+    label: "SAC rows of the short profile"
     only_in: [short, short_seed2]
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac]

@@ -36,6 +36,7 @@ defaults:
 
 groups:
   main:
+    label: "the grid of Table V"
     tasks: [half_cheetah, humanoid]
     algorithms: [sac]
     regularisers: [vanilla, caps, grad_caps]
@@ -82,6 +83,7 @@ groups:
       tasks: {car_racing: {map_seed: 0, action_repeat: 2, frame_stack: 3}}
   # What a 2-core machine can run beside the DMControl short profile.
   short_half_cheetah:
+    label: "HalfCheetah SAC rows of the short profile"
     only_in: [short]
     tasks: [half_cheetah]
     algorithms: [sac]

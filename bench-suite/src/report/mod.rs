@@ -176,8 +176,12 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
         let title = "Against published references";
         md += &format!("## {title}\n\n");
         doc.section(title, "Our Vanilla runs beside other papers' numbers for the same algorithm and task (reports/reference/).");
-        doc.table(&tables_dir, "published_references", &references::table(&comparisons), &mut md, &mut summary.written)?;
-        md += &references::markdown(&reference_files, &comparisons);
+        let group_label = |experiment: &str, group: &str| {
+            let defined = experiments.iter().find(|e| e.file.experiment == experiment).and_then(|e| e.file.groups.get(group));
+            defined.and_then(|g| g.label.clone()).unwrap_or_else(|| group.to_string())
+        };
+        doc.table(&tables_dir, "published_references", &references::table(&comparisons, &group_label), &mut md, &mut summary.written)?;
+        md += &references::markdown(&reference_files, &comparisons, &group_label);
     }
     // The appendix: every cell behind the audit's verdicts.
     if let Some(cells) = &audit_cells {

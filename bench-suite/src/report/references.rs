@@ -188,8 +188,11 @@ fn published_text(p: &ReferencePoint) -> String {
     }
 }
 
+/// How a reader knows a group: its `label:` in the experiment file, else its name.
+pub type GroupLabel<'a> = &'a dyn Fn(&str, &str) -> String;
+
 /// The comparison table: one row per reference and group.
-pub fn table(comparisons: &[Comparison<'_>]) -> Table {
+pub fn table(comparisons: &[Comparison<'_>], group_label: GroupLabel<'_>) -> Table {
     let rows = comparisons
         .iter()
         .map(|c| {
@@ -199,10 +202,10 @@ pub fn table(comparisons: &[Comparison<'_>]) -> Table {
                 ("–".to_string(), "no run at this budget".to_string(), "–".to_string(), "–".to_string())
             } else {
                 let e = stats::mean_estimate(&c.ours);
-                let (_, g) = c.group.expect("runs have a group");
+                let (x, g) = c.group.expect("runs have a group");
                 (
                     format!("{:.1} [{:.1}, {:.1}]", e.point, e.low, e.high),
-                    format!("{g} ({})", seeds_text(c.ours.len())),
+                    format!("{} ({})", group_label(x, g), seeds_text(c.ours.len())),
                     format!("{:+.1}", e.point - p.mean),
                     Standing::of(e.point, p).text().to_string(),
                 )
@@ -227,12 +230,13 @@ pub fn table(comparisons: &[Comparison<'_>]) -> Table {
 
 /// One sentence per task on where we stand, then each source's citation and
 /// protocol, then what is missing (Markdown).
-pub fn markdown(files: &[ReferenceFile], comparisons: &[Comparison<'_>]) -> String {
+pub fn markdown(files: &[ReferenceFile], comparisons: &[Comparison<'_>], group_label: GroupLabel<'_>) -> String {
     let mut by_task: BTreeMap<TaskId, Vec<String>> = BTreeMap::new();
     for c in comparisons.iter().filter(|c| !c.ours.is_empty()) {
         let p = c.reference.point;
         let mean = stats::mean_estimate(&c.ours).point;
-        let (_, g) = c.group.expect("runs have a group");
+        let (x, g) = c.group.expect("runs have a group");
+        let g = group_label(x, g);
         let how = match Standing::of(mean, p) {
             Standing::NoSpread => format!("{:+.1} from", mean - p.mean),
             s => format!("{} the range (± 2 std) of", s.text()),
@@ -329,7 +333,7 @@ mod tests {
         let mut ours = c[0].ours.clone();
         ours.sort_by(f64::total_cmp);
         assert_eq!(ours, vec![800.0, 801.0]);
-        let t = table(&c);
+        let t = table(&c, &|_, g| g.to_string());
         let row = &t.sections[0][0].1;
         // Two seeds: Student's t with one degree of freedom, 800.5 ± 12.706·0.5.
         assert_eq!(row[3].text, "800.5 [794.1, 806.9]");
