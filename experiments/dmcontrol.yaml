@@ -127,6 +127,33 @@ groups:
     seeds: [0, 1, 2]
     lambda_t: [0.01]
 
+  # The walker question at the field's budget (the walker500k profile): does any reading
+  # of Grad-CAPS reach the paper's walker-run numbers (SAC Vanilla 559.1, CAPS 498.4,
+  # Grad-CAPS 561.2) at 500k steps, the standard budget of state-based DMControl (the
+  # paper states none), and does a run that holds one action at 100k ever recover?
+  # Constants fixed before the first run: the grid's SAC (256×256, batch 256, 5000
+  # random steps, one update per step), λ_T = 1 as the paper says; only the budget is
+  # the field's. CAPS's norm form at λ_T = 1 is in, since it freezes the walker as
+  # Grad-CAPS's does: `plan --profile walker500k` puts the 15 runs at 28.4 core-hours
+  # (the 12 without it at 22.7).
+  walker500k_norm:
+    label: "the paper's norm forms, 500k steps"
+    only_in: [walker500k]
+    tasks: [walker_run]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps]
+    seeds: [0, 1, 2]
+  walker500k_squared:
+    label: "squared forms, 500k steps"
+    only_in: [walker500k]
+    tasks: [walker_run]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2]
+    settings:
+      caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
+      grad_caps: {lambda_t: 1.0, reduction: squared}
+
   # The ReLU networks' last-layer initialisation on cartpole-swingup, D4PG
   # Vanilla seed 0 for 20k steps (the d4pg_init profile): with PyTorch's last
   # layer the output tanh saturates and the policy holds one action within
@@ -208,6 +235,13 @@ profiles:
     groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     steps: 100000
     eval_every: 10000
+  # The walker question at 500k steps (the groups above), into its own folder:
+  #   bench-suite run experiments/dmcontrol.yaml --profile walker500k --results reports/results/walker500k --jobs 2
+  walker500k:
+    groups: [walker500k_norm, walker500k_squared]
+    steps: 500000
+    eval_every: 10000
+    eval_episodes: 10
   # Every combination once, with 64×64 networks, for 3000 steps (2000
   # updates, three evaluations): it checks that each runs and reports, not
   # that it learns (tests/learning.rs does).
@@ -284,6 +318,23 @@ tables:
 
   # The loss-form experiment: the short SAC rows (the paper's norm forms, λ_T = 1) beside
   # the squared forms and the norm forms at smaller λ_T (walker-run).
+  - name: dmc_walker500k_reward
+    caption: "SAC on walker-run at 500k steps, average reward (higher is better): the paper's norm forms at λ_T = 1, then the squared forms (CAPS's code's, and the paper's Grad-CAPS form squared) at λ_T = 1; the paper's walker-run column beside it"
+    group: walker500k_norm
+    more_groups: [walker500k_squared]
+    paper_table: dmc_reward
+    metric: score
+    higher_is_better: true
+    decimals: 1
+  - name: dmc_walker500k_fluctuation
+    caption: "SAC on walker-run at 500k steps, action fluctuation in units of 10⁻² (lower is smoother; a constant action scores 0), rows as in the reward table"
+    group: walker500k_norm
+    more_groups: [walker500k_squared]
+    paper_table: dmc_fluctuation
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100
+    decimals: 2
   - name: dmc_forms_reward
     caption: "SAC at 100k steps by the smoothness loss's form and weight, average reward (higher is better): first the paper's norm forms at λ_T = 1 (the short profile's SAC rows), then CAPS's code's squared form and the paper's Grad-CAPS form squared (λ_T = 1), and on walker-run the norm forms at λ_T = 0.1 and 0.01"
     group: short_sac
@@ -303,6 +354,11 @@ tables:
 # Performance profiles (rliable's score distributions): the fraction of runs of every
 # task whose best evaluation, ÷ 1000, is above τ; one panel per algorithm.
 figures:
+  - {name: dmc_walker500k_learning_curves, kind: learning_curves, group: walker500k_norm}
+  - name: dmc_walker500k_forces
+    kind: actor_forces
+    group: walker500k_norm
+    more_groups: [walker500k_squared]
   - {name: dmc_profiles, kind: performance_profile, group: main, normaliser: 0.001}
   # Each algorithm's evaluation return against training steps per task, mean and 95 % band over seeds.
   - {name: dmc_learning_curves_sac, kind: learning_curves, group: main, algorithms: [sac]}
