@@ -474,6 +474,13 @@ fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
     stats::probability_of_improvement(&s(x), &s(y))
 }
 
+/// Whether two tables are made of the same runs: the same group and further
+/// sections (a column group of one, as the Gym table's Car Racing, may be
+/// missing from the other, whose cells the claim then lacks).
+fn same_runs(a: &TableSpec, b: &TableSpec) -> bool {
+    a.group == b.group && a.more_groups == b.more_groups
+}
+
 /// The audit: each claim checked against the paper's printed means and against our runs.
 /// A claim whose `regularised_group` its table's experiment lacks is an error.
 pub fn audit(
@@ -505,12 +512,25 @@ pub fn audit(
         };
         let p = check_paper(c, spec, &tasks, paper);
         let o = check_ours(c, exp, spec, &tasks, samples);
+        // A claim on the fluctuation is also read by the CAPS paper's Sm, on
+        // the experiment's Sm table of the same runs, where it has one.
+        let by_sm = (spec.metric == Metric::Fluctuation)
+            .then(|| specs.iter().find(|(e, t)| std::ptr::eq(*e, *exp) && t.metric == Metric::Smoothness && same_runs(t, spec)))
+            .flatten()
+            .map(|(_, sm)| check_ours(c, exp, sm, &tasks, samples));
         let paper_text = if p.evidence.is_empty() { p.outcome.to_owned() } else { format!("{} ({})", p.outcome, p.evidence) };
         for (k, (outcome, cell)) in o.cells.iter().enumerate() {
             let (section, sentence) = if k == 0 { (c.section.clone(), c.sentence.clone()) } else { (String::new(), String::new()) };
             cell_rows.push(vec![section, sentence, (*outcome).to_owned(), cell.clone()]);
         }
-        rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), o.evidence]);
+        if let Some(sm) = &by_sm {
+            for (k, (outcome, cell)) in sm.cells.iter().enumerate() {
+                let sentence = if k == 0 { format!("{} [by Sm]", c.sentence) } else { String::new() };
+                cell_rows.push(vec![if k == 0 { c.section.clone() } else { String::new() }, sentence, (*outcome).to_owned(), cell.clone()]);
+            }
+        }
+        let sm_outcome = by_sm.as_ref().map_or("–".to_owned(), |v| v.outcome.to_owned());
+        rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), sm_outcome, o.evidence]);
     }
     let appendix = TextTable {
         title: "Claims audit, every cell".into(),
@@ -524,11 +544,12 @@ pub fn audit(
         title: "Claims audit".into(),
         intro: format!(
             "Each of the paper's claims, checked against the numbers it prints (means) and against ours \
-             (Welch's 95 % intervals of the differences: *not told apart* where an interval includes 0, *too few seeds* where a side has fewer than {} seeds).",
+             (Welch's 95 % intervals of the differences: *not told apart* where an interval includes 0, *too few seeds* where a side has fewer than {} seeds). \
+             A claim on the action fluctuation is also read by the CAPS paper's Sm on the same runs (*ours, by Sm*; its cells in the appendix).",
             stats::MIN_SEEDS_TO_SEPARATE
         ),
-        header: ["§", "claim", "paper's numbers", "ours", "the cells that decide it (ours)"].map(String::from).to_vec(),
-        widths_cm: vec![1.4, 5.6, 5.8, 1.9, 7.0],
+        header: ["§", "claim", "paper's numbers", "ours", "ours, by Sm", "the cells that decide it (ours)"].map(String::from).to_vec(),
+        widths_cm: vec![1.4, 5.0, 5.0, 1.9, 1.9, 6.5],
         bold_column: Some(3),
         rows,
     };
@@ -734,5 +755,29 @@ mod tests {
         let v = check_ours(&c, &exp, spec, &tasks, &s);
         assert_eq!(v.outcome, "holds", "{v:?}");
         assert!(v.evidence.contains("spread over λ_T Grad-CAPS 0.100 vs CAPS 4.000"), "{}", v.evidence);
+    }
+
+    #[test]
+    fn a_fluctuation_claim_is_also_read_by_sm_on_the_same_runs() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [wave_square]\n    algorithms: [sac]\n    regularisers: [vanilla, caps, grad_caps]\n    seeds: [0]\n\
+                    tables:\n  - {name: f, caption: c, group: g, metric: fluctuation, higher_is_better: false}\n  - {name: sm, caption: c, group: g, metric: smoothness, higher_is_better: false}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        let specs: Vec<(&Experiment, &TableSpec)> = exp.file.tables.iter().map(|t| (&exp, t)).collect();
+        // CAPS fluctuates least, told apart; by Sm it is the roughest, told apart.
+        let mut s = samples(&[
+            ("caps", "wave_square", Some(1.0), &[1.0, 1.1, 1.2]),
+            ("grad_caps", "wave_square", Some(1.0), &[5.0, 5.1, 5.2]),
+            ("vanilla", "wave_square", None, &[6.0, 6.1, 6.2]),
+        ]);
+        for (k, v) in s.iter_mut() {
+            v.smoothness = if k.regulariser == crate::regularisers::RegulariserKind::Caps { vec![9.0, 9.1, 9.2] } else { vec![1.0, 1.1, 1.2] };
+        }
+        let on_fluctuation = claim("{sentence: s, section: x, table: f, kind: best, regulariser: caps}");
+        let on_reward_table = claim("{sentence: s, section: x, table: sm, kind: best, regulariser: caps}");
+        let (table, appendix) = audit(&[on_fluctuation, on_reward_table], &specs, &[], &s).unwrap();
+        assert_eq!(table.header[4], "ours, by Sm");
+        assert_eq!((table.rows[0][3].as_str(), table.rows[0][4].as_str()), ("holds", "does not hold"));
+        assert_eq!(table.rows[1][4], "–", "a claim on Sm itself has no second reading");
+        assert!(appendix.rows.iter().any(|r| r[1] == "s [by Sm]"), "the Sm cells are in the appendix");
     }
 }
