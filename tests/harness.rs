@@ -505,7 +505,11 @@ fn the_committed_report_document_prints_maths_as_maths_and_no_internal_names_in_
     // The groups' names (those a reader could not take for words) appear in no caption and no section title.
     let mut ids = Vec::new();
     for e in std::fs::read_dir(root.join("experiments")).unwrap() {
-        let exp = bench_suite::config::Experiment::load(&e.unwrap().path()).unwrap();
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "yaml") {
+            continue; // experiments/README.md
+        }
+        let exp = bench_suite::config::Experiment::load(&path).unwrap();
         ids.extend(exp.file.groups.keys().filter(|g| g.contains('_')).map(|g| g.replace('_', "\\_")));
         ids.push(exp.file.experiment.replace('_', "\\_"));
     }
