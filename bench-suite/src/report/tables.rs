@@ -410,7 +410,10 @@ pub(super) fn table_caption(exp: &Experiment, spec: &TableSpec, data: &TableData
     };
     let full = exp.file.defaults.steps;
     let budget = if beside_paper && distinct(&|r| r.spec.steps).iter().any(|&s| s < full) {
-        format!(" Ours at {steps} steps, the paper's at its own budget (this experiment's full profile: {}): the budgets differ.", steps_text(full))
+        format!(
+            " Ours at {steps} steps; the paper states no budget (this experiment's full profile assumes {}, the field's usual one): the budgets may differ.",
+            steps_text(full)
+        )
     } else {
         String::new()
     };
