@@ -34,7 +34,7 @@ pub fn locate(dir: &Path) -> anyhow::Result<Vec<Located>> {
     let mut out = Vec::new();
     for (path, result) in results::load_all_located(dir)? {
         let bytes = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
-        let timing = std::fs::read(path.with_extension("timing.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
+        let timing = results::load_timing(&path);
         let relative = path.strip_prefix(dir).unwrap_or(&path);
         let path = relative.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/");
         out.push(Located { path, sha256: format!("{:x}", Sha256::digest(&bytes)), result, timing });

@@ -217,6 +217,12 @@ pub fn remove_stale_temporaries(results: &Path, specs: &[RunSpec]) -> usize {
     removed
 }
 
+/// The timing sidecar beside the result file at `result`, where there is a
+/// readable one (results made before it was written have none).
+pub fn load_timing(result: &Path) -> Option<RunTiming> {
+    std::fs::read(result.with_extension("timing.json")).ok().and_then(|b| serde_json::from_slice(&b).ok())
+}
+
 /// The lock file that claims `spec` while it trains.
 pub fn claim_path(results: &Path, spec: &RunSpec) -> PathBuf {
     results.join(&spec.experiment).join(format!("{}.lock", spec.id))

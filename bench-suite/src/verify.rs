@@ -101,7 +101,7 @@ pub fn choose(dir: &Path, sample: Option<usize>, seed: u64) -> anyhow::Result<Ve
 
 /// Reruns the result at `path` and compares the bytes.
 pub fn verify_one(path: &Path, result: &RunResult, here: &Fingerprint) -> Verdict {
-    let timing: Option<RunTiming> = std::fs::read(path.with_extension("timing.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
+    let timing = crate::results::load_timing(path);
     if let Some(why) = refusal(result, timing.as_ref(), here) {
         return Verdict::Refused(why);
     }

@@ -130,13 +130,8 @@ pub fn numerics(result: &RunResult, timing: Option<&RunTiming>) -> String {
 /// a file of each (relative to `results`): such a table sets side by side
 /// numbers that no single build reproduces together.
 pub fn mixed_numerics(located: &[(PathBuf, RunResult)], experiments: &[Experiment], results: &Path) -> Vec<String> {
-    let labelled: Vec<(&PathBuf, &RunResult, String)> = located
-        .iter()
-        .map(|(path, r)| {
-            let timing: Option<RunTiming> = std::fs::read(path.with_extension("timing.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
-            (path, r, numerics(r, timing.as_ref()))
-        })
-        .collect();
+    let labelled: Vec<(&PathBuf, &RunResult, String)> =
+        located.iter().map(|(path, r)| (path, r, numerics(r, crate::results::load_timing(path).as_ref()))).collect();
     let mut out = Vec::new();
     for exp in experiments {
         for table in &exp.file.tables {
