@@ -44,7 +44,7 @@ smoke: build
 	  $(TIMED) "smoke $$f" $(BIN) run $$f --profile smoke --jobs $(JOBS) --results $(SMOKE_DIR)/results --quiet || exit 1; \
 	done
 	$(TIMED) smoke-report $(BIN) report --results $(SMOKE_DIR)/results --out $(SMOKE_DIR)/reports
-	@for f in tables/wave_reward.tex figures/wave_tracking.png tables/dmc_reward.tex tables/dmc_fluctuation.tex tables/gym_reward.tex figures/dmc_profiles.png figures/dmc_learning_curves_d4pg.png; do \
+	@for f in tables/wave_reward.tex figures/wave_tracking.png tables/dmc_reward.tex tables/dmc_fluctuation.tex tables/gym_reward.tex figures/dmc_profiles.png figures/dmc_aggregates.png figures/dmc_learning_curves_d4pg.png; do \
 	  test -s $(SMOKE_DIR)/reports/$$f || { echo "smoke: $$f was not written"; exit 1; }; done
 	@echo "smoke: tables and figures written under $(SMOKE_DIR)/reports"
 	@if command -v pdflatex >/dev/null; then $(TIMED) smoke-report-pdf bash scripts/report-pdf.sh $(SMOKE_DIR)/reports; else echo "report-pdf: skipped (no pdflatex; 'make tex-setup' installs it)"; fi

@@ -360,6 +360,8 @@ figures:
     group: walker500k_norm
     more_groups: [walker500k_squared]
   - {name: dmc_profiles, kind: performance_profile, group: main, normaliser: 0.001}
+  # rliable's interval estimates (IQM, mean, optimality gap) of the best returns ÷ 1000.
+  - {name: dmc_aggregates, kind: aggregate_intervals, group: main, normaliser: 0.001}
   # Each algorithm's evaluation return against training steps per task, mean and 95 % band over seeds.
   - {name: dmc_learning_curves_sac, kind: learning_curves, group: main, algorithms: [sac]}
   - {name: dmc_learning_curves_td3, kind: learning_curves, group: main, algorithms: [td3]}

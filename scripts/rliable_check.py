@@ -2,7 +2,7 @@
 
 The check makes `.venv-rliable/` with rliable and its dependencies from PyPI
 (pinned below), draws fixed score matrices, estimates mean, median, IQM,
-probability of improvement and performance profiles with rliable, and asks
+optimality gap, probability of improvement and performance profiles with rliable, and asks
 `bench-suite stats` for the same. Point estimates must agree to 1e-9. The
 intervals come from different random streams (rliable draws from numpy's
 global MT19937, we from PCG-64), so their ends must agree within Monte-Carlo
@@ -49,11 +49,11 @@ def reference(inputs):
 
     scores = {k: np.array(v, dtype=float) for k, v in inputs["scores"].items()}
     out = {"aggregates": {}, "probability_of_improvement": {}, "performance_profiles": {}}
-    aggs = lambda s: np.array([metrics.aggregate_mean(s), metrics.aggregate_median(s), metrics.aggregate_iqm(s)])
+    aggs = lambda s: np.array([metrics.aggregate_mean(s), metrics.aggregate_median(s), metrics.aggregate_iqm(s), metrics.aggregate_optimality_gap(s)])
     np.random.seed(0)
     point, ci = rly.get_interval_estimates(scores, aggs, reps=RELIABLE_REPS)
     for k in scores:
-        out["aggregates"][k] = {n: [float(point[k][i]), float(ci[k][0][i]), float(ci[k][1][i])] for i, n in enumerate(["mean", "median", "iqm"])}
+        out["aggregates"][k] = {n: [float(point[k][i]), float(ci[k][0][i]), float(ci[k][1][i])] for i, n in enumerate(["mean", "median", "iqm", "optimality_gap"])}
     pairs = {f"{x}>{y}": [scores[x], scores[y]] for x, y in inputs["comparisons"]}
     point, ci = rly.get_interval_estimates(pairs, metrics.probability_of_improvement, reps=RELIABLE_REPS)
     for k in pairs:

@@ -24,6 +24,10 @@ pub enum FigureKind {
     /// (of every task) whose score × `normaliser` exceeds τ, with its 95 %
     /// band; one panel per algorithm.
     PerformanceProfile,
+    /// rliable's interval estimates of the IQM, the mean and the optimality
+    /// gap of the best returns × `normaliser`, per algorithm and regulariser
+    /// and over every algorithm × task cell.
+    AggregateIntervals,
     /// The actor's force balance against training steps (means over seeds):
     /// the policy objective's gradient norm, the regulariser's, and the
     /// critic's pull on the action; one panel per task, group and regulariser.
@@ -50,7 +54,8 @@ pub struct FigureSpec {
     /// learning-curve figure per algorithm of a grid names one each).
     #[serde(default)]
     pub algorithms: Option<Vec<AlgorithmKind>>,
-    /// Scores are multiplied by this before a performance profile (DMControl: 0.001).
+    /// Scores are multiplied by this before a performance profile or an
+    /// aggregate (DMControl: 0.001, so that 1 is the best possible episode).
     #[serde(default = "one")]
     pub normaliser: f64,
 }

@@ -123,10 +123,15 @@ pub struct Verdict {
     pub evidence: String,
     /// Every cell: its verdict and its numbers (the audit's appendix).
     pub cells: Vec<(&'static str, String)>,
+    /// The cell the evidence names, by its index in `cells`.
+    pub deciding: Option<usize>,
+    /// The deciding cell's effect: the difference the claim is about, with
+    /// its 95 % interval where each side has the seeds for one (ours only).
+    pub effect: Option<String>,
 }
 
 fn verdict(outcome: &'static str, evidence: Vec<String>) -> Verdict {
-    Verdict { outcome, evidence: evidence.join("; "), cells: Vec::new() }
+    Verdict { outcome, evidence: evidence.join("; "), cells: Vec::new(), deciding: None, effect: None }
 }
 
 /// A cell's verdict where a side has fewer than `MIN_SEEDS_TO_SEPARATE` seeds.
@@ -165,17 +170,18 @@ fn combine(quantifier: Quantifier, outcomes: &[&'static str], evidence: Vec<Stri
             counts += &format!(", {k} {what}");
         }
     }
-    let first = cells.iter().find(|(x, _)| *x == deciding).map(|(_, e)| e.clone());
-    let evidence = match (o, quantifier, first) {
-        ("holds", Quantifier::Most, Some(cell)) => format!("{counts}; not: {cell}"),
-        ("holds", Quantifier::Most, None) => counts,
-        ("holds", _, _) if n == 1 => cells[0].1.clone(),
-        ("holds", _, _) => format!("{counts}; e.g. {}", cells[0].1),
-        ("does not hold", _, Some(cell)) => format!("{counts}; fail: {cell}"),
-        (_, _, Some(cell)) => format!("{counts}; {o}: {cell}"),
-        (_, _, None) => counts,
+    let first_at = cells.iter().position(|(x, _)| *x == deciding);
+    let first = first_at.map(|k| cells[k].1.clone());
+    let (evidence, named) = match (o, quantifier, first) {
+        ("holds", Quantifier::Most, Some(cell)) => (format!("{counts}; not: {cell}"), first_at),
+        ("holds", Quantifier::Most, None) => (counts, Some(0)),
+        ("holds", _, _) if n == 1 => (cells[0].1.clone(), Some(0)),
+        ("holds", _, _) => (format!("{counts}; e.g. {}", cells[0].1), Some(0)),
+        ("does not hold", _, Some(cell)) => (format!("{counts}; fail: {cell}"), first_at),
+        (_, _, Some(cell)) => (format!("{counts}; {o}: {cell}"), first_at),
+        (_, _, None) => (counts, None),
     };
-    Verdict { outcome: o, evidence, cells }
+    Verdict { outcome: o, evidence, cells, deciding: named, effect: None }
 }
 
 fn better_sign(spec: &TableSpec) -> f64 {
@@ -252,6 +258,36 @@ fn alg_prefix(alg: &str) -> String {
     if alg == "sac" { String::new() } else { format!("{} ", alg.to_uppercase()) }
 }
 
+/// A claim in a few words, from what it is checked as: "Grad-CAPS best in
+/// reward, every cell".
+fn statement(claim: &Claim, spec: &TableSpec) -> String {
+    let who = labels::short_label(&claim.regulariser);
+    let than = claim.than.as_deref().map(labels::short_label).unwrap_or_default();
+    let what = match claim.kind {
+        ClaimKind::Best => format!("{who} best"),
+        ClaimKind::Worst => format!("{who} worst"),
+        ClaimKind::Better => format!("{who} better than {than}"),
+        ClaimKind::Comparable => format!("{who} not worse than {than}"),
+        ClaimKind::AlgorithmBetter => {
+            let alg = claim.algorithm.as_deref().unwrap_or_default().to_uppercase();
+            if claim.regulariser.is_empty() { format!("{alg} better than the other algorithms") } else { format!("{alg} better than the other algorithms, {who}") }
+        }
+        ClaimKind::LessSensitiveToLambda => format!("{who} less sensitive to λ_T than {than}"),
+        ClaimKind::LowerLambdaBetter => format!("{who} better at the smallest λ_T than at the largest"),
+        ClaimKind::LowerLambdaWorse => format!("{who} worse at the smallest λ_T than at the largest"),
+    };
+    let measure = match spec.metric {
+        Metric::Fluctuation | Metric::Smoothness => "smoothness",
+        _ => "reward",
+    };
+    let cells = match claim.quantifier {
+        Quantifier::Every => "every cell",
+        Quantifier::Most => "most cells",
+    };
+    let tasks = if claim.tasks.is_empty() { String::new() } else { format!(", {}", claim.tasks.iter().map(|t| labels::task_label(t)).collect::<Vec<_>>().join(", ")) };
+    format!("{what} in {measure}, {cells}{tasks}")
+}
+
 /// The claim against our runs, with intervals.
 pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[String], samples: &HashMap<Key, Samples>) -> Verdict {
     let name = &exp.file.experiment;
@@ -293,6 +329,8 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let Some(group) = exp.file.groups.get(&spec.group) else { return verdict("no numbers", vec![]) };
     let mut outcomes = Vec::new();
     let mut evidence = Vec::new();
+    // Per cell, the difference the claim is about (`x − y`, in the table's units).
+    let mut effects: Vec<String> = Vec::new();
     // `x` better than `y`, by the interval of the difference of means.
     // As the tables bold: with fewer than `MIN_SEEDS_TO_SEPARATE` seeds on
     // a side, seeds that merely do not overlap decide nothing.
@@ -312,6 +350,24 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     };
     let d = spec.decimals;
     let fmt = |v: &[f64]| format!("{:.d$}", stats::mean(v) * spec.scale);
+    // "Grad-CAPS − Vanilla: −0.80 [−1.41, −0.19]": Welch's interval where each side has the seeds.
+    let effect = |what: String, x: &[f64], y: &[f64]| -> String {
+        let e = stats::difference_of_means(x, y);
+        // Never "-0.00": a difference that rounds to zero has no sign.
+        let v = |z: f64| {
+            let t = format!("{:.d$}", z * spec.scale);
+            if t.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { t.trim_start_matches('-').to_owned() } else { t }
+        };
+        if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE {
+            format!("{what}: {} (no interval: fewer than {} seeds a side)", v(e.point), stats::MIN_SEEDS_TO_SEPARATE)
+        } else {
+            format!("{what}: {} [{}, {}]", v(e.point), v(e.low), v(e.high))
+        }
+    };
+    // Of the other cells, the one closest to `x` in the claim's direction (the runner-up of a "best").
+    let closest = |x: &[f64], others: &[(String, Vec<f64>)]| -> Option<(String, Vec<f64>)> {
+        others.iter().min_by(|a, b| (sign * (stats::mean(x) - stats::mean(&a.1))).total_cmp(&(sign * (stats::mean(x) - stats::mean(&b.1))))).cloned()
+    };
     for alg in &group.algorithms {
         let alg = alg.name();
         // "TD3 Walker: CAPS 31.20": one cell of ours.
@@ -332,6 +388,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     // A probability of improvement only where each side has the seeds for one.
                     let p = if few { String::new() } else { format!(" (P = {:.2})", poi(&x, &y, sign)) };
                     evidence.push(format!("{} vs {} {}{p}", cell_text(task, regulariser, &x), labels::short_label(than), fmt(&y)));
+                    effects.push(effect(format!("{}{}, {} − {}", alg_prefix(alg), labels::task_label(task), labels::short_label(regulariser), labels::short_label(than)), &x, &y));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser) else { continue };
@@ -339,16 +396,26 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     // One outcome per cell: better (or worse) than every other row.
                     let mut column = Vec::new();
                     let mut against = Vec::new();
+                    let mut others = Vec::new();
                     for other in group.regularisers.iter().map(|r| r.name()).filter(|r| *r != regulariser.as_str()) {
                         let Some(y) = cell(task, alg, other) else { continue };
                         column.push(if best { compare(&x, &y) } else { compare(&y, &x) });
                         against.push(format!("{} {}", labels::short_label(other), fmt(&y)));
+                        others.push((labels::short_label(other).to_owned(), y));
                     }
                     if column.is_empty() {
                         continue;
                     }
                     outcomes.push(combine(Quantifier::Every, &column, vec![String::new(); column.len()]).outcome);
                     evidence.push(format!("{} vs {}", cell_text(task, regulariser, &x), against.join(", ")));
+                    // Best: against the runner-up; worst: against the next-worst.
+                    let near = if best {
+                        closest(&x, &others)
+                    } else {
+                        others.iter().min_by(|a, b| (sign * stats::mean(&a.1)).total_cmp(&(sign * stats::mean(&b.1)))).cloned()
+                    };
+                    let (name, y) = near.expect("a cell to compare with");
+                    effects.push(effect(format!("{}{}, {} − {name}", alg_prefix(alg), labels::task_label(task), labels::short_label(regulariser)), &x, &y));
                 }
                 ClaimKind::AlgorithmBetter => {
                     let Some(me) = claim.algorithm.as_deref() else { continue };
@@ -359,14 +426,18 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                         let Some(x) = cell(task, me, r) else { continue };
                         let mut row = Vec::new();
                         let mut against = Vec::new();
+                        let mut others = Vec::new();
                         for other in group.algorithms.iter().map(|a| a.name()).filter(|a| *a != me) {
                             let Some(y) = cell(task, other, r) else { continue };
                             row.push(compare(&x, &y));
                             against.push(format!("{} {}", other.to_uppercase(), fmt(&y)));
+                            others.push((other.to_uppercase(), y));
                         }
                         if row.is_empty() {
                             continue;
                         }
+                        let (name, y) = closest(&x, &others).expect("a cell to compare with");
+                        effects.push(effect(format!("{} {}, {} − {name}", labels::task_label(task), labels::short_label(r), me.to_uppercase()), &x, &y));
                         outcomes.push(combine(Quantifier::Every, &row, vec![String::new(); row.len()]).outcome);
                         evidence.push(format!(
                             "{} {}: {} {} vs {}",
@@ -397,6 +468,11 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     }
                     let lower_better = claim.kind == ClaimKind::LowerLambdaBetter;
                     outcomes.push(if lower_better { compare(&low.1, &high.1) } else { compare(&high.1, &low.1) });
+                    effects.push(effect(
+                        format!("{}{}, {} at λ_T {} − at {}", alg_prefix(alg), labels::task_label(task), labels::short_label(regulariser), low.0, high.0),
+                        &low.1,
+                        &high.1,
+                    ));
                     evidence.push(format!(
                         "{}{}: {} at λ_T {} {} vs at {} {}",
                         alg_prefix(alg),
@@ -439,6 +515,16 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     } else {
                         "not told apart"
                     });
+                    effects.push(format!(
+                        "{}{}, spread over λ_T {} − {}: {:.3} [{:.3}, {:.3}] (bootstrap)",
+                        alg_prefix(alg),
+                        labels::task_label(task),
+                        labels::short_label(than),
+                        labels::short_label(regulariser),
+                        e.point * spec.scale,
+                        e.low * spec.scale,
+                        e.high * spec.scale
+                    ));
                     evidence.push(format!(
                         "{}{}: spread over λ_T {} {:.3} vs {} {:.3} (the second minus the first: [{:.3}, {:.3}])",
                         alg_prefix(alg),
@@ -455,6 +541,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
         }
     }
     let mut v = combine(claim.quantifier, &outcomes, evidence);
+    v.effect = v.deciding.and_then(|k| effects.get(k).cloned());
     let left = left_out.into_inner();
     if !left.is_empty() {
         let sep = if v.evidence.is_empty() { "" } else { "; " };
@@ -481,16 +568,25 @@ fn same_runs(a: &TableSpec, b: &TableSpec) -> bool {
     a.group == b.group && a.more_groups == b.more_groups
 }
 
-/// The audit: each claim checked against the paper's printed means and against our runs.
-/// A claim whose `regularised_group` its table's experiment lacks is an error.
+/// The training budget and the loss form of a claim's cells: the table's and
+/// the claim's `regularised_group`, read from the runs.
+pub type Describe<'a> = dyn Fn(&Experiment, &TableSpec, Option<&str>) -> (String, String) + 'a;
+
+/// The audit, as three tables: the summary (a line per claim with its
+/// budget, loss form, verdicts and the deciding cell's effect), the audit
+/// (each claim checked against the paper's printed means and against our
+/// runs, with the evidence) and its appendix (every cell). A claim whose
+/// `regularised_group` its table's experiment lacks is an error.
 pub fn audit(
     claims: &[Claim],
     specs: &[(&Experiment, &TableSpec)],
     paper: &[&PaperValue],
     samples: &HashMap<Key, Samples>,
-) -> anyhow::Result<(TextTable, TextTable)> {
+    describe: &Describe<'_>,
+) -> anyhow::Result<(TextTable, TextTable, TextTable)> {
     let mut rows = Vec::new();
     let mut cell_rows = Vec::new();
+    let mut summary_rows = Vec::new();
     for c in claims {
         let Some((exp, spec)) = specs.iter().find(|(_, s)| s.name == c.table) else { continue };
         if let Some(g) = c.regularised_group.as_deref().filter(|g| !exp.file.groups.contains_key(*g)) {
@@ -530,8 +626,37 @@ pub fn audit(
             }
         }
         let sm_outcome = by_sm.as_ref().map_or("–".to_owned(), |v| v.outcome.to_owned());
+        let (budget, form) = describe(exp, spec, c.regularised_group.as_deref());
+        summary_rows.push(vec![
+            c.section.clone(),
+            statement(c, spec),
+            budget,
+            form,
+            p.outcome.to_owned(),
+            o.outcome.to_owned(),
+            sm_outcome.clone(),
+            o.effect.clone().unwrap_or_else(|| "–".to_owned()),
+        ]);
         rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), sm_outcome, o.evidence]);
     }
+    let summary = TextTable {
+        title: "Summary".into(),
+        intro: format!(
+            "Every claim of the paper's §IV in a line: at our budget and loss form, the verdict on the paper's own numbers, on ours and, \
+             for a smoothness claim, on ours read by the CAPS paper's Sm; then the effect in the cell that decides our verdict (the one the \
+             audit below names): the difference of means the claim is about, in the table's units (reward: higher is better; fluctuation \
+             and Sm: lower is smoother), with Welch's 95 % interval where each side has {} seeds or more. The four verdicts: *holds* (every \
+             interval the claim needs excludes 0 its way), *does not hold* (one excludes 0 the other way), *not told apart* (an interval \
+             includes 0), *too few seeds*. The claims' sentences and every cell are in the audit below and its appendix.",
+            stats::MIN_SEEDS_TO_SEPARATE
+        ),
+        header: ["§", "claim, as checked", "budget", "loss form", "paper's numbers", "ours", "ours, by Sm", "effect in the deciding cell (ours)"]
+            .map(String::from)
+            .to_vec(),
+        widths_cm: vec![1.6, 4.6, 1.2, 1.6, 1.7, 1.7, 1.7, 6.7],
+        bold_column: Some(5),
+        rows: summary_rows,
+    };
     let appendix = TextTable {
         title: "Claims audit, every cell".into(),
         intro: "Every cell of ours behind each verdict of the claims audit, with its verdict.".into(),
@@ -553,7 +678,7 @@ pub fn audit(
         bold_column: Some(3),
         rows,
     };
-    Ok((table, appendix))
+    Ok((summary, table, appendix))
 }
 
 #[cfg(test)]
@@ -597,6 +722,10 @@ mod tests {
     /// A printed SAC value of table `t`, with a spread of 1.
     fn paper_value(reg: &str, task: &str, mean: f64) -> PaperValue {
         PaperValue { table: "t".into(), task: task.into(), algorithm: "sac".into(), regulariser: reg.into(), mean, std: Some(1.0), bold: false }
+    }
+
+    fn no_description(_: &Experiment, _: &TableSpec, _: Option<&str>) -> (String, String) {
+        (String::new(), String::new())
     }
 
     fn claim(yaml: &str) -> Claim {
@@ -736,7 +865,7 @@ mod tests {
         );
         // A group the experiment lacks is an error, not an empty row.
         let unknown = claim("{sentence: s, section: x, table: t, kind: best, regulariser: grad_caps, regularised_group: nowhere}");
-        let e = audit(&[unknown], &[(&exp, spec)], &[], &s).unwrap_err().to_string();
+        let e = audit(&[unknown], &[(&exp, spec)], &[], &s, &no_description).unwrap_err().to_string();
         assert!(e.contains("regularised_group `nowhere` is not a group of experiment `e`"), "{e}");
     }
 
@@ -774,7 +903,12 @@ mod tests {
         }
         let on_fluctuation = claim("{sentence: s, section: x, table: f, kind: best, regulariser: caps}");
         let on_reward_table = claim("{sentence: s, section: x, table: sm, kind: best, regulariser: caps}");
-        let (table, appendix) = audit(&[on_fluctuation, on_reward_table], &specs, &[], &s).unwrap();
+        let (summary, table, appendix) = audit(&[on_fluctuation, on_reward_table], &specs, &[], &s, &no_description).unwrap();
+        // The summary's line: the claim in words, both readings, and CAPS against the runner-up, Grad-CAPS, with
+        // Welch's interval (equal variances 0.01, n = 3: ν = 4, t = 2.776, half-width 2.776·√(0.02/3) = 0.23).
+        assert_eq!(summary.rows[0][1], "CAPS best in smoothness, every cell");
+        assert_eq!((summary.rows[0][5].as_str(), summary.rows[0][6].as_str()), ("holds", "does not hold"));
+        assert_eq!(summary.rows[0][7], "Square Wave, CAPS − Grad-CAPS: -4.00 [-4.23, -3.77]");
         assert_eq!(table.header[4], "ours, by Sm");
         assert_eq!((table.rows[0][3].as_str(), table.rows[0][4].as_str()), ("holds", "does not hold"));
         assert_eq!(table.rows[1][4], "–", "a claim on Sm itself has no second reading");

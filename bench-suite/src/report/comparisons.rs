@@ -193,7 +193,15 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
             .collect()
     };
     let cell = |e: stats::Estimate| Cell::plain(format!("{:.3} [{:.3}, {:.3}]", e.point, e.low, e.high));
-    let estimates = |scores: &[Vec<f64>]| vec![cell(stats::estimate(scores, stats::aggregate_iqm)), cell(stats::estimate(scores, stats::aggregate_mean))];
+    // The optimality gap reads scores normalised so that 1 is the best possible: rewards only.
+    let gap = spec.higher_is_better;
+    let estimates = |scores: &[Vec<f64>]| {
+        let mut cells = vec![cell(stats::estimate(scores, stats::aggregate_iqm)), cell(stats::estimate(scores, stats::aggregate_mean))];
+        if gap {
+            cells.push(cell(stats::estimate(scores, stats::aggregate_optimality_gap)));
+        }
+        cells
+    };
     let several = group.algorithms.len() > 1;
     let mut rows = Vec::new();
     for alg in &group.algorithms {
@@ -228,12 +236,16 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
     };
     Some(Table {
         caption: format!(
-            "{}: aggregates over {over} of the values × {scale} (rliable: IQM and mean, 95 % stratified-bootstrap intervals)",
+            "{}: aggregates over {over} of the values × {scale} (rliable: IQM, mean{}, 95 % stratified-bootstrap intervals)",
             metric_name(spec.metric),
+            if gap { " and optimality gap, the mean shortfall below 1 (lower is better)" } else { "" },
         ),
         label: format!("tab:{}_aggregate", spec.name),
         row_header: "Method".into(),
-        groups: vec![ColumnGroup { title: "IQM".into(), columns: vec!["ours".into()] }, ColumnGroup { title: "mean".into(), columns: vec!["ours".into()] }],
+        groups: ["IQM", "mean", "optimality gap"][..if gap { 3 } else { 2 }]
+            .iter()
+            .map(|t| ColumnGroup { title: (*t).into(), columns: vec!["ours".into()] })
+            .collect(),
         sections,
     })
 }

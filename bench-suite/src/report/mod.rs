@@ -66,6 +66,48 @@ pub fn load_experiments(dir: &Path) -> anyhow::Result<Vec<Experiment>> {
     paths.iter().map(|p| Experiment::load(p).map_err(anyhow::Error::from)).collect()
 }
 
+/// The budget and loss form of a claim's cells, from their runs: the steps
+/// of the table's runs, and the reductions of the CAPS and Grad-CAPS runs
+/// of the claim's `regularised_group` (else of the table's group).
+fn claim_cells(exp: &Experiment, spec: &TableSpec, regularised: Option<&str>, runs: &[&RunResult]) -> (String, String) {
+    use crate::regularisers::RegulariserConfig;
+    let name = &exp.file.experiment;
+    let groups: Vec<&str> = std::iter::once(spec.group.as_str()).chain(spec.more_groups.iter().map(String::as_str)).chain(regularised).collect();
+    let distinct = |mut v: Vec<String>| {
+        v.sort();
+        v.dedup();
+        v
+    };
+    let here = |r: &&&RunResult| r.spec.experiment == *name;
+    let mut steps: Vec<u64> = runs.iter().filter(here).filter(|r| groups.contains(&r.spec.group.as_str())).map(|r| r.spec.steps).collect();
+    steps.sort_unstable();
+    steps.dedup();
+    let budget = tables::in_words(&steps.into_iter().map(tables::steps_text).collect::<Vec<_>>());
+    let form_group = regularised.unwrap_or(&spec.group);
+    let word = |v: serde_json::Value| v.as_str().unwrap_or_default().to_owned();
+    let forms = |caps: bool| -> Vec<String> {
+        distinct(
+            runs.iter()
+                .filter(here)
+                .filter(|r| r.spec.group == form_group)
+                .filter_map(|r| match &r.spec.regulariser {
+                    RegulariserConfig::Caps(c) if caps => Some(word(serde_json::json!(c.reduction))),
+                    RegulariserConfig::GradCaps(g) if !caps => Some(word(serde_json::json!(g.reduction))),
+                    _ => None,
+                })
+                .collect(),
+        )
+    };
+    let (caps, grad_caps) = (forms(true).join(" and "), forms(false).join(" and "));
+    let form = match (caps.as_str(), grad_caps.as_str()) {
+        ("", "") => "–".to_owned(),
+        (c, g) if c == g || g.is_empty() => c.to_owned(),
+        ("", g) => g.to_owned(),
+        (c, g) => format!("CAPS {c}, Grad-CAPS {g}"),
+    };
+    (budget, form)
+}
+
 /// Writes tables, figures and `README.md` under `paths.out`.
 pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     anyhow::ensure!(paths.results.is_dir(), "no results to report on: {} is not a folder (run `bench-suite run` first)", paths.results.display());
@@ -111,7 +153,10 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
     let mut doc = Document::default();
     let mut audit_cells = None;
     if !claims.is_empty() {
-        let (audit, cells) = claims::audit(&claims, &specs, &paper, &samples).with_context(|| claims_path.display().to_string())?;
+        let describe = |exp: &Experiment, spec: &TableSpec, regularised: Option<&str>| claim_cells(exp, spec, regularised, &all_runs);
+        let (summary, audit, cells) = claims::audit(&claims, &specs, &paper, &samples, &describe).with_context(|| claims_path.display().to_string())?;
+        md += &summary.markdown();
+        doc.text_table(&summary);
         md += &audit.markdown();
         doc.text_table(&audit);
         audit_cells = Some(cells);
@@ -345,6 +390,8 @@ mod tests {
         let vanilla = agg.iter().find(|(l, _)| l == "all algorithms - Vanilla").map(|(_, c)| c.clone()).unwrap();
         let mean: f64 = (0..2).flat_map(|a| (0..2).flat_map(move |t| (0..3).map(move |s| value(a, t, 0, s)))).sum::<f64>() / 12.0 * 0.001;
         assert!(vanilla[1].starts_with(&format!("{mean:.3} [")), "{vanilla:?} against {mean}");
+        // Every value is below 1: the optimality gap is 1 − the mean.
+        assert!(vanilla[2].starts_with(&format!("{:.3} [", 1.0 - mean)), "{vanilla:?} against {}", 1.0 - mean);
         let p = rows(&build_improvement_table(&exp, spec, &data).unwrap());
         let all = p.iter().find(|(l, _)| l == "all algorithms: P(Grad-CAPS better than Vanilla)").map(|(_, c)| c.clone()).unwrap();
         assert_eq!(all, vec!["1.00 [1.00, 1.00]"; 3]);

@@ -55,6 +55,14 @@ pub fn aggregate_iqm(scores: &[Vec<f64>]) -> f64 {
     iqm(&scores.concat())
 }
 
+/// rliable's optimality gap at γ = 1: how far the normalised scores fall
+/// short of 1, with scores above 1 counted as 1 — the mean over tasks of
+/// the per-task mean of `max(0, 1 − x)` (rliable's `1 − mean(min(x, 1))`
+/// over a rectangular matrix). Lower is better.
+pub fn aggregate_optimality_gap(scores: &[Vec<f64>]) -> f64 {
+    mean(&scores.iter().map(|t| mean(&t.iter().map(|x| (1.0 - x).max(0.0)).collect::<Vec<_>>())).collect::<Vec<_>>())
+}
+
 /// `P(X > Y)`: per task the mean over all pairs of `[x > y] + ½[x = y]`
 /// (the Mann–Whitney `U/(n_x n_y)`), then the mean over tasks.
 pub fn probability_of_improvement(x: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
@@ -147,7 +155,7 @@ pub struct StatsInput {
 /// `[point, low, high]` of each estimate.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct StatsOutput {
-    /// Per matrix: `mean`, `median`, `iqm`.
+    /// Per matrix: `mean`, `median`, `iqm`, `optimality_gap`.
     pub aggregates: std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, [f64; 3]>>,
     /// Per comparison `x>y`.
     pub probability_of_improvement: std::collections::BTreeMap<String, [f64; 3]>,
@@ -168,7 +176,12 @@ pub fn estimates(input: &StatsInput) -> anyhow::Result<StatsOutput> {
     let mut out = StatsOutput { aggregates: Default::default(), probability_of_improvement: Default::default(), performance_profiles: Default::default() };
     for name in input.scores.keys() {
         let s = task_major(name)?;
-        let aggs = [("mean", aggregate_mean as fn(&[Vec<f64>]) -> f64), ("median", aggregate_median), ("iqm", aggregate_iqm)];
+        let aggs = [
+            ("mean", aggregate_mean as fn(&[Vec<f64>]) -> f64),
+            ("median", aggregate_median),
+            ("iqm", aggregate_iqm),
+            ("optimality_gap", aggregate_optimality_gap),
+        ];
         out.aggregates.insert(name.clone(), aggs.into_iter().map(|(k, f)| (k, triple(estimate(&s, f)))).collect());
         if !input.taus.is_empty() {
             out.performance_profiles.insert(name.clone(), input.taus.iter().map(|&tau| triple(estimate_by(&s, &|m| performance_profile(m, tau)))).collect());
@@ -371,6 +384,14 @@ mod tests {
         // Identical columns: ½.
         assert_eq!(probability_of_improvement(&y(), &y()), 0.5);
         assert_eq!((aggregate_median(&x()), aggregate_median(&y())), (1.5, 2.0));
+    }
+
+    #[test]
+    fn optimality_gap_by_hand() {
+        // Task one: shortfalls 0.5 and 0 (1.2 counts as 1); task two: 0.1. Mean over tasks (0.25 + 0.1) / 2.
+        let s = vec![vec![0.5, 1.2], vec![0.9]];
+        assert!((aggregate_optimality_gap(&s) - 0.175).abs() < 1e-15);
+        assert_eq!(aggregate_optimality_gap(&[vec![1.0, 3.0]]), 0.0);
     }
 
     #[test]

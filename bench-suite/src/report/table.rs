@@ -287,7 +287,8 @@ impl TextTable {
     /// The LaTeX section (needs booktabs and longtable).
     pub fn latex(&self) -> String {
         let plain = |s: &str| latex_escape(&s.replace(['*', '`'], ""));
-        let columns: String = self.widths_cm.iter().map(|w| format!("p{{{w}cm}}")).collect();
+        // Ragged right: justified text in a narrow column spreads two words across it.
+        let columns: String = self.widths_cm.iter().map(|w| format!(">{{\\raggedright\\arraybackslash}}p{{{w}cm}}")).collect();
         let header = self.header.iter().map(|h| plain(h)).collect::<Vec<_>>().join(" & ");
         let mut out = format!(
             "\\section{{{}}}\n{}\n\n{{\\small\n\\begin{{longtable}}{{@{{}}{columns}@{{}}}}\n\\toprule\n{header} \\\\\n\\midrule\n\\endhead\n",
@@ -345,7 +346,8 @@ mod tests {
         );
         let tex = t.latex();
         assert!(tex.starts_with("\\section{Claims audit}\nChecked with intervals.\n"), "{tex}");
-        assert!(tex.contains("\\begin{longtable}{@{}p{1cm}p{6cm}p{2cm}@{}}"), "{tex}");
+        let column = |w: &str| format!(">{{\\raggedright\\arraybackslash}}p{{{w}cm}}");
+        assert!(tex.contains(&format!("\\begin{{longtable}}{{@{{}}{}{}{}@{{}}}}", column("1"), column("6"), column("2"))), "{tex}");
         assert!(tex.contains("\\S{}IV-B & a | b, 50 \\% & \\textbf{holds} \\\\\n"), "{tex}");
     }
 

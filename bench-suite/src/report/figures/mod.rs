@@ -16,11 +16,13 @@ use crate::results::RunResult;
 
 mod curves;
 mod forces;
+mod intervals;
 mod profiles;
 mod wave;
 
 use curves::{lambda_sweep, learning_curves, learning_curves_size};
 use forces::{actor_forces, actor_forces_size};
+use intervals::{aggregate_intervals, aggregate_intervals_size};
 use profiles::{performance_profiles, performance_profiles_size};
 use wave::{lambda_ablation, tracking};
 
@@ -119,6 +121,7 @@ fn size(spec: &FigureSpec, runs: &[&RunResult]) -> (u32, u32) {
         FigureKind::LambdaSweep => (560 * t.max(1), 2 * 340),
         FigureKind::LearningCurves => learning_curves_size(t as usize),
         FigureKind::PerformanceProfile => performance_profiles_size(algorithms_of(runs).len()),
+        FigureKind::AggregateIntervals => aggregate_intervals_size(runs),
         FigureKind::ActorForces => actor_forces_size(runs),
     }
 }
@@ -134,6 +137,7 @@ where
         FigureKind::LambdaSweep => lambda_sweep(runs, root),
         FigureKind::LearningCurves => learning_curves(runs, published, root),
         FigureKind::PerformanceProfile => performance_profiles(runs, spec.normaliser, root),
+        FigureKind::AggregateIntervals => aggregate_intervals(runs, spec.normaliser, root),
         FigureKind::ActorForces => actor_forces(runs, root),
     }
 }
