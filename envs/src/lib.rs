@@ -95,6 +95,12 @@ pub trait Env {
     fn time_limit(&self) -> usize;
     /// The simulator state, for checking against a reference implementation.
     fn state(&self) -> EnvState;
+    /// Seconds of simulated time per agent step (dm_control's
+    /// `control_timestep()`, gymnasium's `dt`); `None` for a task without
+    /// time (the wave task advances one sample per step).
+    fn control_timestep(&self) -> Option<f64> {
+        None
+    }
     /// For pixel observations, how the observation's values are laid out;
     /// `None` for state observations.
     fn image_shape(&self) -> Option<ImageShape> {
@@ -306,6 +312,32 @@ mod tests {
             assert_eq!(env.observation_spec().dim(), shape.obs_dim, "{task}");
             assert_eq!(env.action_spec().dim(), shape.act_dim, "{task}");
             assert_eq!(env.time_limit(), shape.episode_length, "{task}");
+        }
+    }
+
+    #[test]
+    fn every_task_has_its_references_control_timestep() {
+        // dm_control: cartpole and reacher act every physics step of their XML (0.01 s, 0.02 s), ball_in_cup and walker
+        // set control_timestep 0.02 s and 0.025 s; gymnasium: dt = timestep · frame_skip, HalfCheetah 0.01 · 5 and
+        // Humanoid 0.003 · 5; CarRacing: 1/50 s a frame, two frames an action here.
+        let want = [
+            (TaskId::WaveSquare, None),
+            (TaskId::WaveCosine, None),
+            (TaskId::CartpoleSwingup, Some(0.01)),
+            (TaskId::ReacherEasy, Some(0.02)),
+            (TaskId::BallInCupCatch, Some(0.02)),
+            (TaskId::WalkerRun, Some(0.025)),
+            (TaskId::HalfCheetah, Some(0.05)),
+            (TaskId::Humanoid, Some(0.015)),
+            (TaskId::CarRacing, Some(0.04)),
+        ];
+        assert_eq!(want.len(), TaskId::ALL.len());
+        for (task, dt) in want {
+            let got = make(task, &TaskParams::default()).unwrap().control_timestep();
+            match (got, dt) {
+                (Some(g), Some(w)) => assert!((g - w).abs() < 1e-12, "{task}: {g} s, want {w} s"),
+                (g, w) => assert_eq!(g, w, "{task}"),
+            }
         }
     }
 

@@ -132,6 +132,10 @@ impl Env for CarRacingTask {
         Self::agent_steps(&self.params)
     }
 
+    fn control_timestep(&self) -> Option<f64> {
+        Some(self.params.action_repeat as f64 / super::env::FPS)
+    }
+
     /// The hull's and the wheels' coordinates as `qpos` (positions, angles, joint
     /// angles, axle phases) and `qvel` (velocities, axle speeds); the time and the
     /// visited tiles as `extra`.

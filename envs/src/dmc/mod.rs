@@ -196,6 +196,10 @@ impl<T: DmcTask> Env for DmcEnv<T> {
         self.step_limit.ceil() as usize
     }
 
+    fn control_timestep(&self) -> Option<f64> {
+        Some(self.physics.timestep() * self.n_sub_steps as f64)
+    }
+
     fn state(&self) -> EnvState {
         let d = self.physics.data();
         EnvState { qpos: d.qpos().to_vec(), qvel: d.qvel().to_vec(), act: d.act().to_vec(), extra: self.task.extra() }

@@ -125,6 +125,10 @@ impl Env for Humanoid {
         super::MAX_EPISODE_STEPS
     }
 
+    fn control_timestep(&self) -> Option<f64> {
+        Some(self.sim.dt())
+    }
+
     fn state(&self) -> EnvState {
         self.sim.state()
     }
