@@ -11,7 +11,6 @@ use envs::TaskId;
 
 use crate::agents::AlgorithmConfig;
 use crate::config::RunSpec;
-use crate::regularisers::RegulariserKind;
 
 /// Sustained FLOP rate of a SAC update on one core of this project's 2-core
 /// machine kind: 23 ms for the 0.60 GFLOP update of the learner benchmark
@@ -54,11 +53,7 @@ pub fn update_passes(spec: &RunSpec, act_dim: usize) -> UpdatePasses {
         AlgorithmConfig::Ddpg(_) => (act_dim, 1, 1.0, 2.0, 1.0),
         AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 2.0, 1.0),
     };
-    let k = match spec.regulariser.kind() {
-        RegulariserKind::Vanilla => 0.0,
-        RegulariserKind::Caps => 2.0,
-        RegulariserKind::GradCaps => 3.0,
-    };
+    let k = spec.regulariser.policy_batches();
     UpdatePasses { actor: 1.0 + rate * (3.0 + 3.0 * k), critic: n + 3.0 * n + rate * m, actor_out, critic_out }
 }
 
@@ -188,11 +183,7 @@ pub fn pixel_update_flops(spec: &RunSpec) -> f64 {
         conv += 2.0 * h * w * e.filters as f64 * channels * 9.0;
         channels = e.filters as f64;
     }
-    let k = match spec.regulariser.kind() {
-        RegulariserKind::Vanilla => 0.0,
-        RegulariserKind::Caps => 2.0,
-        RegulariserKind::GradCaps => 3.0,
-    };
+    let k = spec.regulariser.policy_batches();
     let passes = 5.0 + (2.0 + k) / e.actor_update_every.max(1) as f64;
     c.batch_size as f64 * conv * passes
 }

@@ -2,7 +2,7 @@
 use super::schema::{Profile, RunSettings, RunSpec};
 use super::{ConfigError, Experiment};
 use crate::agents::{AlgorithmConfig, AlgorithmKind};
-use crate::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
+use crate::regularisers::{RegulariserConfig, RegulariserKind};
 use envs::TaskId;
 
 impl Experiment {
@@ -79,13 +79,7 @@ impl Experiment {
 
     #[allow(clippy::too_many_arguments)]
     fn resolve(&self, group: &str, s: &RunSettings, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind, lambda: Option<f64>, seed: u64) -> RunSpec {
-        let regulariser = match reg {
-            RegulariserKind::Vanilla => RegulariserConfig::Vanilla,
-            RegulariserKind::Caps => RegulariserConfig::Caps(CapsConfig { lambda_t: lambda.unwrap_or(s.caps.lambda_t), ..s.caps.clone() }),
-            RegulariserKind::GradCaps => {
-                RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: lambda.unwrap_or(s.grad_caps.lambda_t), ..s.grad_caps.clone() })
-            }
-        };
+        let regulariser = RegulariserConfig::resolve(reg, &s.methods(), lambda);
         let algorithm = match alg {
             AlgorithmKind::Sac => AlgorithmConfig::Sac(s.sac.clone()),
             AlgorithmKind::Td3 => AlgorithmConfig::Td3(s.td3.clone()),

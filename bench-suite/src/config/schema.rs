@@ -7,7 +7,7 @@ use serde_saphyr::Spanned;
 
 use super::report_specs::{FigureSpec, TableSpec};
 use crate::agents::{AlgorithmConfig, AlgorithmKind, D4pgConfig, DdpgConfig, SacConfig, Td3Config};
-use crate::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
+use crate::regularisers::{CapsConfig, GradCapsConfig, MethodSettings, RegulariserConfig, RegulariserKind};
 use crate::replay::ReplayBuffer;
 use crate::setting::Distinct;
 use envs::{TaskId, TaskParams};
@@ -43,6 +43,8 @@ impl DeviceKind {
 macro_rules! plain_settings {
     (
         $($(#[doc = $doc:literal])+ $name:ident: $ty:ty = $default:expr,)+
+        sections { $($(#[doc = $sdoc:literal])+ $sname:ident: $sty:ty,)+ }
+        regulariser sections { $($(#[doc = $rdoc:literal])+ $rvariant:ident => $rname:ident: $rty:ty,)+ }
         overrides only { $($(#[doc = $xdoc:literal])+ $xname:ident: $xty:ty,)+ }
     ) => {
         /// Every setting of a run except the sweep axes; all fields have defaults.
@@ -50,42 +52,32 @@ macro_rules! plain_settings {
         #[serde(default, deny_unknown_fields)]
         pub struct RunSettings {
             $($(#[doc = $doc])+ pub $name: $ty,)+
-            /// SAC hyperparameters.
-            pub sac: SacConfig,
-            /// TD3 hyperparameters.
-            pub td3: Td3Config,
-            /// DDPG hyperparameters.
-            pub ddpg: DdpgConfig,
-            /// D4PG hyperparameters.
-            pub d4pg: D4pgConfig,
-            /// CAPS parameters.
-            pub caps: CapsConfig,
-            /// Grad-CAPS parameters.
-            pub grad_caps: GradCapsConfig,
-            /// Task parameters.
-            pub tasks: TaskParams,
+            $($(#[doc = $sdoc])+ pub $sname: $sty,)+
+            $($(#[doc = $rdoc])+ pub $rname: $rty,)+
         }
 
         impl Default for RunSettings {
             fn default() -> Self {
-                Self {
-                    $($name: $default,)+
-                    sac: SacConfig::default(),
-                    td3: Td3Config::default(),
-                    ddpg: DdpgConfig::default(),
-                    d4pg: D4pgConfig::default(),
-                    caps: CapsConfig::default(),
-                    grad_caps: GradCapsConfig::default(),
-                    tasks: TaskParams::default(),
-                }
+                Self { $($name: $default,)+ $($sname: <$sty>::default(),)+ $($rname: <$rty>::default(),)+ }
             }
         }
 
-        /// Overrides of a profile or group (any subset of the keys).
+        impl RunSettings {
+            /// Each regulariser's section, as [`RegulariserConfig::resolve`] takes them.
+            pub fn methods(&self) -> MethodSettings<'_> {
+                MethodSettings { $($rvariant: &self.$rname,)+ }
+            }
+        }
+
+        /// Overrides of a profile or group (any subset of the keys); a
+        /// section (`sac`, `caps`, `tasks`, …) replaces the file's whole (a
+        /// field not given takes its built-in default, not the file's).
         #[derive(Debug, Clone, Default, Deserialize, Serialize)]
         #[serde(deny_unknown_fields)]
         pub struct Overrides {
             $($(#[doc = $doc])+ pub $name: Option<$ty>,)+
+            $($(#[doc = $sdoc])+ pub $sname: Option<$sty>,)+
+            $($(#[doc = $rdoc])+ pub $rname: Option<$rty>,)+
             $($(#[doc = $xdoc])+ pub $xname: Option<$xty>,)+
         }
 
@@ -96,6 +88,8 @@ macro_rules! plain_settings {
         #[serde(deny_unknown_fields)]
         pub struct Profile {
             $($(#[doc = $doc])+ pub $name: Option<$ty>,)+
+            $($(#[doc = $sdoc])+ pub $sname: Option<$sty>,)+
+            $($(#[doc = $rdoc])+ pub $rname: Option<$rty>,)+
             $($(#[doc = $xdoc])+ pub $xname: Option<$xty>,)+
             /// Seeds for every group.
             pub seeds: Option<Distinct<u64>>,
@@ -108,7 +102,12 @@ macro_rules! plain_settings {
         impl Profile {
             /// Its setting overrides.
             pub fn overrides(&self) -> Overrides {
-                Overrides { $($name: self.$name.clone(),)+ $($xname: self.$xname.clone(),)+ }
+                Overrides {
+                    $($name: self.$name.clone(),)+
+                    $($sname: self.$sname.clone(),)+
+                    $($rname: self.$rname.clone(),)+
+                    $($xname: self.$xname.clone(),)+
+                }
             }
         }
 
@@ -117,26 +116,18 @@ macro_rules! plain_settings {
                 $(if let Some(v) = &self.$name {
                     s.$name = v.clone();
                 })+
-                if let Some(c) = &self.sac {
-                    s.sac = c.clone();
-                }
-                if let Some(c) = &self.caps {
-                    s.caps = c.clone();
-                }
-                if let Some(c) = &self.grad_caps {
-                    s.grad_caps = c.clone();
-                }
-                if let Some(c) = &self.d4pg {
-                    s.d4pg = c.clone();
-                }
+                $(if let Some(v) = &self.$sname {
+                    s.$sname = v.clone();
+                })+
+                $(if let Some(v) = &self.$rname {
+                    s.$rname = v.clone();
+                })+
+                // After the sections, so that it reaches a section a group replaced.
                 if let Some(h) = &self.hidden {
                     s.sac.hidden = h.clone();
                     s.td3.hidden = h.clone();
                     s.ddpg.hidden = h.clone();
                     s.d4pg.hidden = h.clone();
-                }
-                if let Some(t) = &self.tasks {
-                    s.tasks = t.clone();
                 }
             }
         }
@@ -189,25 +180,30 @@ plain_settings! {
     record_episodes: usize = 1,
     /// Device of the networks.
     device: DeviceKind = DeviceKind::Cpu,
+    sections {
+        /// SAC's hyperparameters (a group whose task needs its own sets them:
+        /// CarRacing's pixel SAC).
+        sac: SacConfig,
+        /// TD3's hyperparameters.
+        td3: Td3Config,
+        /// DDPG's hyperparameters.
+        ddpg: DdpgConfig,
+        /// D4PG's hyperparameters (a group may run another D4PG set-up).
+        d4pg: D4pgConfig,
+        /// Task parameters.
+        tasks: TaskParams,
+    }
+    regulariser sections {
+        /// CAPS's parameters (a group may run another form of the loss:
+        /// `reduction: squared`).
+        Caps => caps: CapsConfig,
+        /// Grad-CAPS's parameters.
+        GradCaps => grad_caps: GradCapsConfig,
+    }
     overrides only {
         /// Hidden layer widths of every algorithm's networks (smaller networks
         /// let a smoke profile run more steps in the same time).
         hidden: Vec<i64>,
-        /// Task parameters; they replace the file's `tasks` whole (a field not
-        /// given takes its built-in default, not the file's).
-        tasks: TaskParams,
-        /// SAC's hyperparameters; they replace the file's `sac` whole (a field
-        /// not given takes its built-in default). For a group whose task needs
-        /// its own (CarRacing's pixel SAC).
-        sac: SacConfig,
-        /// CAPS's parameters; they replace the file's `caps` whole. For a
-        /// group that runs another form of the loss (`reduction: squared`).
-        caps: CapsConfig,
-        /// Grad-CAPS's parameters; they replace the file's `grad_caps` whole.
-        grad_caps: GradCapsConfig,
-        /// D4PG's hyperparameters; they replace the file's `d4pg` whole. For a
-        /// group that runs another D4PG set-up (its actor's initialisation).
-        d4pg: D4pgConfig,
     }
 }
 

@@ -208,7 +208,7 @@ pub fn cells(results: &[RunResult]) -> anyhow::Result<(HashMap<Key, Aggregate>, 
             group: group[i].clone(),
             task: by_name(&task[i], &TaskId::ALL, TaskId::name)?,
             algorithm: by_name(&algorithm[i], &AlgorithmKind::ALL, AlgorithmKind::name)?,
-            regulariser: by_name(&regulariser[i], &RegulariserKind::ALL, RegulariserKind::name)?,
+            regulariser: by_name(&regulariser[i], RegulariserKind::ALL, RegulariserKind::name)?,
             lambda_t: LambdaT::of(lambda_t[i]),
         };
         let present: Vec<f64> = values[i].iter().flatten().copied().collect();

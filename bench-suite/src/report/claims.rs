@@ -270,7 +270,11 @@ fn statement(claim: &Claim, spec: &TableSpec) -> String {
         ClaimKind::Comparable => format!("{who} not worse than {than}"),
         ClaimKind::AlgorithmBetter => {
             let alg = claim.algorithm.as_deref().unwrap_or_default().to_uppercase();
-            if claim.regulariser.is_empty() { format!("{alg} better than the other algorithms") } else { format!("{alg} better than the other algorithms, {who}") }
+            if claim.regulariser.is_empty() {
+                format!("{alg} better than the other algorithms")
+            } else {
+                format!("{alg} better than the other algorithms, {who}")
+            }
         }
         ClaimKind::LessSensitiveToLambda => format!("{who} less sensitive to λ_T than {than}"),
         ClaimKind::LowerLambdaBetter => format!("{who} better at the smallest λ_T than at the largest"),
@@ -284,7 +288,8 @@ fn statement(claim: &Claim, spec: &TableSpec) -> String {
         Quantifier::Every => "every cell",
         Quantifier::Most => "most cells",
     };
-    let tasks = if claim.tasks.is_empty() { String::new() } else { format!(", {}", claim.tasks.iter().map(|t| labels::task_label(t)).collect::<Vec<_>>().join(", ")) };
+    let tasks =
+        if claim.tasks.is_empty() { String::new() } else { format!(", {}", claim.tasks.iter().map(|t| labels::task_label(t)).collect::<Vec<_>>().join(", ")) };
     format!("{what} in {measure}, {cells}{tasks}")
 }
 
@@ -388,7 +393,11 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                     // A probability of improvement only where each side has the seeds for one.
                     let p = if few { String::new() } else { format!(" (P = {:.2})", poi(&x, &y, sign)) };
                     evidence.push(format!("{} vs {} {}{p}", cell_text(task, regulariser, &x), labels::short_label(than), fmt(&y)));
-                    effects.push(effect(format!("{}{}, {} − {}", alg_prefix(alg), labels::task_label(task), labels::short_label(regulariser), labels::short_label(than)), &x, &y));
+                    effects.push(effect(
+                        format!("{}{}, {} − {}", alg_prefix(alg), labels::task_label(task), labels::short_label(regulariser), labels::short_label(than)),
+                        &x,
+                        &y,
+                    ));
                 }
                 ClaimKind::Best | ClaimKind::Worst => {
                     let Some(x) = cell(task, alg, regulariser) else { continue };

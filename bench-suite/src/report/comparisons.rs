@@ -14,12 +14,12 @@ use super::{collapse, stats};
 /// Two cells' per-seed values, signed so that higher is better.
 type SignedPair = (Vec<f64>, Vec<f64>);
 
-/// The regulariser pairs whose probability of improvement a table reports.
-pub(super) const IMPROVEMENT_PAIRS: [(RegulariserKind, RegulariserKind); 3] = [
-    (RegulariserKind::GradCaps, RegulariserKind::Caps),
-    (RegulariserKind::GradCaps, RegulariserKind::Vanilla),
-    (RegulariserKind::Caps, RegulariserKind::Vanilla),
-];
+/// The regulariser pairs whose probability of improvement a table reports:
+/// each method against those it names ([`RegulariserKind::compared_with`]),
+/// the last registered first.
+pub(super) fn improvement_pairs() -> Vec<(RegulariserKind, RegulariserKind)> {
+    RegulariserKind::ALL.iter().rev().flat_map(|&x| x.compared_with().iter().map(move |&y| (x, y))).collect()
+}
 
 /// rliable's probability of improvement for the table's metric, per task and
 /// over all the table's tasks, with 95 % stratified-bootstrap intervals.
@@ -69,7 +69,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
         let mut by_pair: Vec<((RegulariserKind, RegulariserKind), Vec<PerTask>)> = Vec::new();
         for alg in &group.algorithms {
             let mut rows = Vec::new();
-            for (x, y) in IMPROVEMENT_PAIRS {
+            for (x, y) in improvement_pairs() {
                 if !group.regularisers.contains(&x) || !group.regularisers.contains(&y) {
                     continue;
                 }

@@ -38,7 +38,9 @@ fn l2(d: &[f64]) -> f64 {
 const READINGS: [Reading; 4] = [
     Reading { name: "mean ‖Δa‖₂ (ours)", of: |a| mean_step(a, l2), per_second: false },
     Reading { name: "mean ‖Δa‖₂²", of: |a| mean_step(a, |d| d.iter().map(|x| x * x).sum::<f64>()), per_second: false },
-    Reading { name: "mean ‖Δa‖₁ per dimension", of: |a| mean_step(a, |d| d.iter().map(|x| x.abs()).sum::<f64>() / d.len().max(1) as f64), per_second: false },
+    Reading {
+        name: "mean ‖Δa‖₁ per dimension", of: |a| mean_step(a, |d| d.iter().map(|x| x.abs()).sum::<f64>() / d.len().max(1) as f64), per_second: false
+    },
     Reading { name: "mean ‖Δa‖₂ per second", of: |a| mean_step(a, l2), per_second: true },
 ];
 

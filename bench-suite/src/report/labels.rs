@@ -7,7 +7,7 @@ use crate::regularisers::RegulariserKind;
 
 /// The paper's label of the regulariser named `reg` (the name itself if none is).
 pub fn short_label(reg: &str) -> &str {
-    [RegulariserKind::Vanilla, RegulariserKind::Caps, RegulariserKind::GradCaps].into_iter().find(|r| r.name() == reg).map_or(reg, |r| r.paper_label())
+    RegulariserKind::ALL.iter().find(|r| r.name() == reg).map_or(reg, |r| r.paper_label())
 }
 
 /// The paper's label of the task named `task` (the name itself if none is).

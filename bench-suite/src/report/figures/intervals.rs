@@ -20,8 +20,11 @@ const LABELS: u32 = 400;
 const TOP: u32 = 44;
 const BOTTOM: u32 = 86;
 
+/// An aggregate over tasks of a score matrix (`scores[task][run]`).
+type Statistic = fn(&[Vec<f64>]) -> f64;
+
 /// The three aggregates, with the sense of each.
-const STATISTICS: [(&str, fn(&[Vec<f64>]) -> f64); 3] =
+const STATISTICS: [(&str, Statistic); 3] =
     [("IQM", stats::aggregate_iqm), ("mean", stats::aggregate_mean), ("optimality gap (lower is better)", stats::aggregate_optimality_gap)];
 
 /// One row: a regulariser's runs under one algorithm, or under all of them.
@@ -47,11 +50,8 @@ fn blocks(runs: &[&RunResult], normaliser: f64) -> Vec<Vec<Row>> {
             .map(|r| r.best.return_mean * normaliser)
             .collect()
     };
-    let common: Vec<(AlgorithmKind, envs::TaskId)> = algorithms
-        .iter()
-        .flat_map(|a| tasks.iter().map(move |t| (*a, *t)))
-        .filter(|(a, t)| regs.iter().all(|reg| !cell(*a, *t, *reg).is_empty()))
-        .collect();
+    let common: Vec<(AlgorithmKind, envs::TaskId)> =
+        algorithms.iter().flat_map(|a| tasks.iter().map(move |t| (*a, *t))).filter(|(a, t)| regs.iter().all(|reg| !cell(*a, *t, *reg).is_empty())).collect();
     // scores[cell][seed] of a regulariser under some algorithms.
     let scores = |algs: &[AlgorithmKind], reg: RegulariserKind| -> Vec<Vec<f64>> {
         common.iter().filter(|(a, _)| algs.contains(a)).map(|(a, t)| cell(*a, *t, reg)).collect()
@@ -178,7 +178,16 @@ mod tests {
             .filter(|s| !(s.algorithm.kind() == AlgorithmKind::Td3 && s.regulariser.kind() == RegulariserKind::GradCaps && s.task == envs::TaskId::WalkerRun))
             .map(|spec| {
                 let r = 100.0 * (spec.seed + 1) as f64 + if spec.regulariser.kind() == RegulariserKind::GradCaps { 500.0 } else { 0.0 };
-                RunResult { format: 1, spec, curve: vec![eval(r)], best: eval(r), best_on_fresh_seeds: None, trajectories: vec![], train_returns: vec![], learner: vec![] }
+                RunResult {
+                    format: 1,
+                    spec,
+                    curve: vec![eval(r)],
+                    best: eval(r),
+                    best_on_fresh_seeds: None,
+                    trajectories: vec![],
+                    train_returns: vec![],
+                    learner: vec![],
+                }
             })
             .collect();
         let refs: Vec<&RunResult> = runs.iter().collect();

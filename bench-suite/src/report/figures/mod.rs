@@ -45,11 +45,8 @@ pub fn register_font() -> anyhow::Result<()> {
 }
 
 pub(super) fn colour(reg: RegulariserKind) -> RGBColor {
-    match reg {
-        RegulariserKind::Vanilla => RGBColor(31, 119, 180),
-        RegulariserKind::Caps => RGBColor(214, 39, 40),
-        RegulariserKind::GradCaps => RGBColor(44, 160, 44),
-    }
+    let (r, g, b) = reg.colour();
+    RGBColor(r, g, b)
 }
 
 pub(super) type DrawResult = Result<(), Box<dyn std::error::Error>>;

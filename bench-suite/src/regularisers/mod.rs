@@ -4,6 +4,13 @@
 //! sees the policy only through its *deterministic* action (for SAC `tanh` of
 //! the mean, for deterministic actors the actor output), as both papers do.
 //!
+//! A method is one file of this folder: a [`Method`] that declares
+//! everything the suite needs of it (its YAML name and settings, its
+//! label and colour, the comparisons it takes part in, its cost in actor
+//! batches, its loss), and one line of [`methods!`] below that registers it.
+//! Its settings section (`caps:`, `grad_caps:`, …) is one line of the
+//! settings in `config/schema.rs`; the compiler finds every other place.
+//!
 //! * [`RegulariserConfig::Vanilla`] — no term.
 //! * [`CapsLoss`] (Mysore et al. 2021):
 //!   `λ_T·‖π(s_t) − π(s_{t+1})‖₂ + λ_S·‖π(s_t) − π(s̃_t)‖₂`, `s̃_t ~ N(s_t, σ²)`.
@@ -29,229 +36,197 @@
 use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
-use tch::{Kind, Tensor};
+use tch::Tensor;
 
-// Not libtorch's `tanh`, whose bits depend on the CPU (see `nn::tanh`).
-use crate::nn::tanh;
-use crate::setting::{self, SettingError};
+use crate::setting::SettingError;
 
-/// Which regulariser a run uses, by the names the YAML uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RegulariserKind {
-    /// No smoothness term (the paper's "Baseline" / "Vanilla").
-    Vanilla,
-    /// CAPS.
-    Caps,
-    /// Grad-CAPS.
-    GradCaps,
-}
+mod caps;
+mod grad_caps;
 
-impl RegulariserKind {
-    /// Every regulariser.
-    pub const ALL: [RegulariserKind; 3] = [RegulariserKind::Vanilla, RegulariserKind::Caps, RegulariserKind::GradCaps];
+pub use caps::{Caps, CapsConfig, CapsLoss, CapsReduction};
+pub use grad_caps::{GradCaps, GradCapsConfig, GradCapsLoss, Normalisation, Reduction};
 
-    /// Name in YAML and result files.
-    pub fn name(self) -> &'static str {
-        match self {
-            RegulariserKind::Vanilla => "vanilla",
-            RegulariserKind::Caps => "caps",
-            RegulariserKind::GradCaps => "grad_caps",
-        }
-    }
-
-    /// Name in the paper's tables.
-    pub fn paper_label(self) -> &'static str {
-        match self {
-            RegulariserKind::Vanilla => "Vanilla",
-            RegulariserKind::Caps => "CAPS",
-            RegulariserKind::GradCaps => "Grad-CAPS",
-        }
-    }
-}
-
-/// How CAPS reduces a difference of actions `Δ` (both terms).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CapsReduction {
-    /// `‖Δ‖₂`: the Grad-CAPS paper's text.
-    #[default]
-    Norm,
-    /// `½‖Δ‖₂² = ½ Σ_i Δ_i²`: CAPS's own code (`tf.nn.l2_loss`).
-    Squared,
-}
-
-/// Parameters of CAPS.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct CapsConfig {
-    /// Temporal weight `λ_T` (the paper uses 1).
-    pub lambda_t: f64,
-    /// Spatial weight `λ_S`. The Grad-CAPS paper omits the spatial term
-    /// ("λ_S is ignored in this paper"), hence 0 by default.
-    pub lambda_s: f64,
-    /// Standard deviation `σ` of the state perturbation `s̃ ~ N(s, σ²)`.
-    pub sigma: f64,
-    /// Norm (the paper's text, the default) or half its square (CAPS's code).
-    #[serde(skip_serializing_if = "CapsReduction::is_norm")]
-    pub reduction: CapsReduction,
-}
-
-impl CapsReduction {
-    /// The default, which a result file leaves out (so that result files
-    /// written before the choice existed keep their specs).
-    fn is_norm(&self) -> bool {
-        *self == CapsReduction::Norm
-    }
-}
-
-impl CapsConfig {
-    /// The rules of CAPS's settings (keys of `caps:`); `λ_T` is checked where
-    /// the grid sets it.
-    pub fn check(&self) -> Result<(), SettingError> {
-        setting::non_negative("sigma", "σ", self.sigma)
-    }
-}
-
-impl Default for CapsConfig {
-    fn default() -> Self {
-        Self { lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: CapsReduction::Norm }
-    }
-}
-
-/// How Grad-CAPS normalises the change of action change by the displacement.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Normalisation {
-    /// The paper's final form: `‖Δa_t − Δa_{t+1}‖ · tanh(‖1/(δ_t + ε)‖)`.
-    Tanh,
-    /// The paper's intermediate form `‖(Δa_t − Δa_{t+1}) / (δ_t + ε)‖`
-    /// (the "with normalization" column of its table of loss examples).
-    Divide,
-    /// No displacement normalisation: `‖Δa_t − Δa_{t+1}‖` (the ablation).
-    None,
-}
-
-/// How the per-sample difference is reduced.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Reduction {
-    /// The paper: the Euclidean norm over action dimensions.
-    Norm,
-    /// Half the square of the paper's norm, `½‖Δa_t − Δa_{t+1}‖²`, weighted
-    /// as the chosen normalisation weights the norm (for `tanh`:
-    /// `tanh(‖1/(δ_t + ε)‖)`): the paper's form squared as CAPS's code
-    /// squares CAPS's (for `divide`: `½‖(Δa_t − Δa_{t+1})/(δ_t + ε)‖²`).
-    Squared,
-    /// The element-wise square, weighted element-wise by the chosen
-    /// normalisation (`tanh(1/|δ + ε|)` for `tanh`), averaged over dimensions.
-    SquaredElementwise,
-    /// AIRLABkhu/ASAP's form, whole:
-    /// `½ · (2a_t − a_{t+1} − a_{t−1})² · tanh((1/(a_{t+1} − a_{t−1} + ε))²)`
-    /// element-wise, the weight detached, averaged over dimensions (and then
-    /// the batch). It differs from the paper's form in four places: the ½,
-    /// the square (not the norm) inside tanh, `ε` added to the signed `δ` as
-    /// is (ASAP uses `ε = 1e-4`; set `epsilon` to match), and the detached
-    /// weight. `normalisation` and `detach_weight` do not apply to it.
-    Asap,
-}
-
-/// Parameters of Grad-CAPS.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GradCapsConfig {
-    /// Temporal weight `λ_T` (the paper uses 1).
-    pub lambda_t: f64,
-    /// `ε` that keeps the displacement away from zero before dividing:
-    /// `δ_t + ε·sgn(δ_t)` (with `sgn(0) = 1`), which is the paper's `δ_t + ε`
-    /// for `δ_t ≥ 0`. Adding `ε` to a negative `δ_t` as written would make
-    /// the denominator vanish at `δ_t = −ε`, and the backward pass NaN.
-    pub epsilon: f64,
-    /// Displacement normalisation (default: the paper's tanh form).
-    pub normalisation: Normalisation,
-    /// Norm (paper) or squared element-wise form.
-    pub reduction: Reduction,
-    /// Stop the gradient through the normalisation weight, so it only scales
-    /// the loss (a variant of public re-implementations; the paper keeps it).
-    pub detach_weight: bool,
-}
-
-impl GradCapsConfig {
-    /// The rules of Grad-CAPS's settings (keys of `grad_caps:`).
-    pub fn check(&self) -> Result<(), SettingError> {
-        setting::require(self.epsilon.is_finite() && self.epsilon > 0.0, "epsilon", || {
-            format!("ε is {}: it must be positive and finite (it keeps the normalisation away from 0/0)", self.epsilon)
-        })
-    }
-}
-
-impl Default for GradCapsConfig {
-    fn default() -> Self {
-        Self { lambda_t: 1.0, epsilon: 1e-6, normalisation: Normalisation::Tanh, reduction: Reduction::Norm, detach_weight: false }
-    }
-}
-
-/// The regulariser of one run, with its parameters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum RegulariserConfig {
-    /// No smoothness term.
-    Vanilla,
-    /// CAPS.
-    Caps(CapsConfig),
-    /// Grad-CAPS.
-    GradCaps(GradCapsConfig),
-}
-
-impl RegulariserConfig {
-    /// Which regulariser this is.
-    pub fn kind(&self) -> RegulariserKind {
-        match self {
-            RegulariserConfig::Vanilla => RegulariserKind::Vanilla,
-            RegulariserConfig::Caps(_) => RegulariserKind::Caps,
-            RegulariserConfig::GradCaps(_) => RegulariserKind::GradCaps,
-        }
-    }
-
-    /// Its settings' own rules (keys of its section).
-    pub fn check(&self) -> Result<(), SettingError> {
-        match self {
-            RegulariserConfig::Vanilla => Ok(()),
-            RegulariserConfig::Caps(c) => c.check(),
-            RegulariserConfig::GradCaps(c) => c.check(),
-        }
-    }
-
-    /// `λ_T`, where the regulariser has one.
-    pub fn lambda_t(&self) -> Option<f64> {
-        match self {
-            RegulariserConfig::Vanilla => None,
-            RegulariserConfig::Caps(c) => Some(c.lambda_t),
-            RegulariserConfig::GradCaps(c) => Some(c.lambda_t),
-        }
-    }
-
-    /// The form of the smoothness loss in words (`norm`, `squared`, …), where there is one.
-    pub fn form_label(&self) -> Option<&'static str> {
-        match self {
-            RegulariserConfig::Vanilla => None,
-            RegulariserConfig::Caps(c) => Some(match c.reduction {
-                CapsReduction::Norm => "norm",
-                CapsReduction::Squared => "squared",
-            }),
-            RegulariserConfig::GradCaps(c) => Some(match c.reduction {
-                Reduction::Norm => "norm",
-                Reduction::Squared => "squared",
-                Reduction::SquaredElementwise => "squared element-wise",
-                Reduction::Asap => "ASAP's",
-            }),
-        }
-    }
-
+/// What the suite needs of a smoothness method: everything about it lives
+/// in its own file, in one `impl Method`.
+pub trait Method {
+    /// Its settings: the YAML section named [`Method::NAME`], and what a
+    /// result file records of the run's regulariser.
+    type Config: Clone + PartialEq + Default + Serialize + for<'de> Deserialize<'de>;
+    /// Its name in YAML and result files (the serde name of its
+    /// [`RegulariserKind`] variant; a test holds them equal).
+    const NAME: &'static str;
+    /// Its name in tables and figures, as its paper writes it.
+    const LABEL: &'static str;
+    /// Its colour in every figure.
+    const COLOUR: (u8, u8, u8);
+    /// The regularisers whose runs the report compares it with
+    /// (probabilities of improvement of it over each).
+    const COMPARED_WITH: &'static [RegulariserKind];
+    /// Its settings' own rules.
+    fn check(c: &Self::Config) -> Result<(), SettingError>;
+    /// The weight a group's `lambda_t` axis sweeps.
+    fn weight(c: &Self::Config) -> f64;
+    /// Its settings with that weight.
+    fn with_weight(c: &Self::Config, weight: f64) -> Self::Config;
+    /// The form of its loss in words (`norm`, `squared`, …).
+    fn form_label(c: &Self::Config) -> &'static str;
     /// Whether the loss needs `s_{t−1}`, i.e. the replay must sample triples.
-    pub fn needs_previous_state(&self) -> bool {
-        matches!(self, RegulariserConfig::GradCaps(_))
+    fn needs_previous_state(_: &Self::Config) -> bool {
+        false
     }
+    /// Batches of states the loss sends through the actor per update (the
+    /// cost model's count of its extra forward and backward passes).
+    fn policy_batches(c: &Self::Config) -> f64;
+    /// The term added to the actor loss: `policy` maps a batch of states to
+    /// the policy's deterministic actions and is evaluated once.
+    fn loss(c: &Self::Config, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, rng: &mut impl Rng) -> Tensor;
+}
+
+/// Registers the methods: one line each, `Variant(MethodType)`. Generates
+/// [`RegulariserKind`] and [`RegulariserConfig`] (with Vanilla, which has
+/// no term) and their dispatch to each method's [`Method`].
+macro_rules! methods {
+    ($($(#[doc = $doc:literal])+ $variant:ident($method:ty),)+) => {
+        /// Which regulariser a run uses, by the names the YAML uses.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+        #[serde(rename_all = "snake_case")]
+        pub enum RegulariserKind {
+            /// No smoothness term (the paper's "Baseline" / "Vanilla").
+            Vanilla,
+            $($(#[doc = $doc])+ $variant,)+
+        }
+
+        impl RegulariserKind {
+            /// Every regulariser, Vanilla first, then in registration order.
+            pub const ALL: &'static [RegulariserKind] = &[RegulariserKind::Vanilla, $(RegulariserKind::$variant,)+];
+
+            /// Name in YAML and result files.
+            pub fn name(self) -> &'static str {
+                match self {
+                    RegulariserKind::Vanilla => "vanilla",
+                    $(RegulariserKind::$variant => <$method as Method>::NAME,)+
+                }
+            }
+
+            /// Name in the paper's tables.
+            pub fn paper_label(self) -> &'static str {
+                match self {
+                    RegulariserKind::Vanilla => "Vanilla",
+                    $(RegulariserKind::$variant => <$method as Method>::LABEL,)+
+                }
+            }
+
+            /// Colour in every figure, `(r, g, b)`.
+            pub fn colour(self) -> (u8, u8, u8) {
+                match self {
+                    RegulariserKind::Vanilla => (31, 119, 180),
+                    $(RegulariserKind::$variant => <$method as Method>::COLOUR,)+
+                }
+            }
+
+            /// The regularisers the report compares this one with.
+            pub fn compared_with(self) -> &'static [RegulariserKind] {
+                match self {
+                    RegulariserKind::Vanilla => &[],
+                    $(RegulariserKind::$variant => <$method as Method>::COMPARED_WITH,)+
+                }
+            }
+        }
+
+        /// The regulariser of one run, with its parameters.
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[serde(rename_all = "snake_case", deny_unknown_fields)]
+        pub enum RegulariserConfig {
+            /// No smoothness term.
+            Vanilla,
+            $($(#[doc = $doc])+ $variant(<$method as Method>::Config),)+
+        }
+
+        impl RegulariserConfig {
+            /// `kind` with `settings`' section of it, its weight set to `weight` where given.
+            pub fn resolve(kind: RegulariserKind, settings: &MethodSettings<'_>, weight: Option<f64>) -> Self {
+                match kind {
+                    RegulariserKind::Vanilla => RegulariserConfig::Vanilla,
+                    $(RegulariserKind::$variant => {
+                        let c = settings.$variant;
+                        RegulariserConfig::$variant(weight.map_or_else(|| c.clone(), |w| <$method as Method>::with_weight(c, w)))
+                    })+
+                }
+            }
+
+            /// Which regulariser this is.
+            pub fn kind(&self) -> RegulariserKind {
+                match self {
+                    RegulariserConfig::Vanilla => RegulariserKind::Vanilla,
+                    $(RegulariserConfig::$variant(_) => RegulariserKind::$variant,)+
+                }
+            }
+
+            /// Its settings' own rules (keys of its section).
+            pub fn check(&self) -> Result<(), SettingError> {
+                match self {
+                    RegulariserConfig::Vanilla => Ok(()),
+                    $(RegulariserConfig::$variant(c) => <$method as Method>::check(c),)+
+                }
+            }
+
+            /// The weight the `lambda_t` axis sweeps (`λ_T` for CAPS and Grad-CAPS), where there is one.
+            pub fn lambda_t(&self) -> Option<f64> {
+                match self {
+                    RegulariserConfig::Vanilla => None,
+                    $(RegulariserConfig::$variant(c) => Some(<$method as Method>::weight(c)),)+
+                }
+            }
+
+            /// The form of the smoothness loss in words (`norm`, `squared`, …), where there is one.
+            pub fn form_label(&self) -> Option<&'static str> {
+                match self {
+                    RegulariserConfig::Vanilla => None,
+                    $(RegulariserConfig::$variant(c) => Some(<$method as Method>::form_label(c)),)+
+                }
+            }
+
+            /// Whether the loss needs `s_{t−1}`, i.e. the replay must sample triples.
+            pub fn needs_previous_state(&self) -> bool {
+                match self {
+                    RegulariserConfig::Vanilla => false,
+                    $(RegulariserConfig::$variant(c) => <$method as Method>::needs_previous_state(c),)+
+                }
+            }
+
+            /// Batches of states the loss sends through the actor per update (0 for Vanilla).
+            pub fn policy_batches(&self) -> f64 {
+                match self {
+                    RegulariserConfig::Vanilla => 0.0,
+                    $(RegulariserConfig::$variant(c) => <$method as Method>::policy_batches(c),)+
+                }
+            }
+        }
+
+        /// The regulariser term of the actor loss, or `None` for Vanilla.
+        ///
+        /// `policy` maps a batch of states to the policy's deterministic actions.
+        /// The three (or two) batches go through it as one concatenated forward pass.
+        pub fn loss(config: &RegulariserConfig, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, rng: &mut impl Rng) -> Option<Tensor> {
+            match config {
+                RegulariserConfig::Vanilla => None,
+                $(RegulariserConfig::$variant(c) => Some(<$method as Method>::loss(c, policy, states, rng)),)+
+            }
+        }
+
+        /// Each method's settings section of a run's settings, by variant name.
+        #[allow(non_snake_case)]
+        pub struct MethodSettings<'a> {
+            $(#[doc = concat!("The `", stringify!($variant), "` section.")] pub $variant: &'a <$method as Method>::Config,)+
+        }
+    };
+}
+
+methods! {
+    /// CAPS.
+    Caps(Caps),
+    /// Grad-CAPS.
+    GradCaps(GradCaps),
 }
 
 /// Consecutive states of one episode, batched `[B, obs_dim]`.
@@ -264,112 +239,17 @@ pub struct StateWindow<'a> {
     pub next: &'a Tensor,
 }
 
-/// The regulariser term of the actor loss, or `None` for Vanilla.
-///
-/// `policy` maps a batch of states to the policy's deterministic actions.
-/// The three (or two) batches go through it as one concatenated forward pass.
-pub fn loss(config: &RegulariserConfig, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, rng: &mut impl Rng) -> Option<Tensor> {
-    match config {
-        RegulariserConfig::Vanilla => None,
-        RegulariserConfig::Caps(c) => Some(CapsLoss(c).compute(policy, states, rng)),
-        RegulariserConfig::GradCaps(c) => {
-            let prev = states.prev.expect("Grad-CAPS needs s_{t-1}: sample the replay with previous states");
-            let b = states.current.size()[0];
-            let actions = policy(&Tensor::cat(&[prev, states.current, states.next], 0));
-            let parts = actions.split(b, 0);
-            Some(GradCapsLoss(c).of_actions(&parts[0], &parts[1], &parts[2]))
-        }
-    }
-}
-
-/// CAPS with its parameters.
-pub struct CapsLoss<'a>(pub &'a CapsConfig);
-
-impl CapsLoss<'_> {
-    fn compute(&self, policy: &dyn Fn(&Tensor) -> Tensor, s: &StateWindow<'_>, rng: &mut impl Rng) -> Tensor {
-        let c = self.0;
-        let b = s.current.size()[0];
-        if c.lambda_s == 0.0 {
-            let actions = policy(&Tensor::cat(&[s.current, s.next], 0));
-            let parts = actions.split(b, 0);
-            return self.temporal(&parts[0], &parts[1]) * c.lambda_t;
-        }
-        let perturbed = s.current + gaussian_like(s.current, c.sigma, rng);
-        let actions = policy(&Tensor::cat(&[s.current, s.next, &perturbed], 0));
-        let parts = actions.split(b, 0);
-        self.temporal(&parts[0], &parts[1]) * c.lambda_t + self.per_sample(&parts[0], &parts[2]).mean(Kind::Float) * c.lambda_s
-    }
-
-    /// `mean_B ‖a_t − a_{t+1}‖₂` (or `mean_B ½‖a_t − a_{t+1}‖₂²`), unweighted.
-    pub fn temporal(&self, a_t: &Tensor, a_next: &Tensor) -> Tensor {
-        self.per_sample(a_t, a_next).mean(Kind::Float)
-    }
-
-    /// The reduced difference of each sample, shape `[B]`.
-    pub fn per_sample(&self, a: &Tensor, b: &Tensor) -> Tensor {
-        match self.0.reduction {
-            CapsReduction::Norm => pairwise_norm(a, b),
-            CapsReduction::Squared => half_squared_norm(&(a - b)),
-        }
-    }
-}
-
-/// Grad-CAPS with its parameters.
-pub struct GradCapsLoss<'a>(pub &'a GradCapsConfig);
-
-impl GradCapsLoss<'_> {
-    /// `λ_T · mean_B L_temp` from the actions on `s_{t−1}, s_t, s_{t+1}`.
-    pub fn of_actions(&self, a_prev: &Tensor, a_t: &Tensor, a_next: &Tensor) -> Tensor {
-        let per_sample = self.per_sample(a_prev, a_t, a_next);
-        per_sample.mean(per_sample.kind()) * self.0.lambda_t
-    }
-
-    /// The unweighted `L_temp` of each sample, shape `[B]`.
-    pub fn per_sample(&self, a_prev: &Tensor, a_t: &Tensor, a_next: &Tensor) -> Tensor {
-        let c = self.0;
-        let delta_a_t = a_t - a_prev; // Δa_t
-        let delta_a_next = a_next - a_t; // Δa_{t+1}
-        let change = &delta_a_t - &delta_a_next;
-        let displacement = a_next - a_prev; // δ_t = Δa_{t+1} + Δa_t
-        if c.reduction == Reduction::Asap {
-            let weight = tanh(&(displacement + c.epsilon).reciprocal().square()).detach();
-            return (change.square() * weight * 0.5).mean_dim(-1, false, change.kind());
-        }
-        // δ_t + ε·sgn(δ_t): |δ_t + ε·sgn(δ_t)| ≥ ε, so 1/(…) stays finite.
-        let away_from_zero = displacement.ge(0.0).to_kind(displacement.kind()) * 2.0 - 1.0;
-        let shifted = &displacement + away_from_zero * c.epsilon;
-        let maybe_detach = |w: Tensor| if c.detach_weight { w.detach() } else { w };
-        match (c.reduction, c.normalisation) {
-            (Reduction::Norm, Normalisation::None) => vector_norm(&change),
-            (Reduction::Norm, Normalisation::Divide) => vector_norm(&(&change / maybe_detach(shifted))),
-            (Reduction::Norm, Normalisation::Tanh) => vector_norm(&change) * maybe_detach(tanh(&vector_norm(&shifted.reciprocal()))),
-            (Reduction::Squared, Normalisation::None) => half_squared_norm(&change),
-            (Reduction::Squared, Normalisation::Divide) => half_squared_norm(&(&change / maybe_detach(shifted))),
-            (Reduction::Squared, Normalisation::Tanh) => half_squared_norm(&change) * maybe_detach(tanh(&vector_norm(&shifted.reciprocal()))),
-            (Reduction::SquaredElementwise | Reduction::Asap, n) => {
-                let sq = change.square();
-                let weighted = match n {
-                    Normalisation::None => sq,
-                    Normalisation::Divide => sq * maybe_detach(shifted.square().reciprocal()),
-                    Normalisation::Tanh => sq * maybe_detach(tanh(&shifted.abs().reciprocal())),
-                };
-                weighted.mean_dim(-1, false, change.kind())
-            }
-        }
-    }
-}
-
 /// `‖x‖₂` over the last dimension (the action dimensions).
-fn vector_norm(x: &Tensor) -> Tensor {
+pub(super) fn vector_norm(x: &Tensor) -> Tensor {
     x.norm_scalaropt_dim(2.0, [-1i64].as_slice(), false)
 }
 
-fn pairwise_norm(a: &Tensor, b: &Tensor) -> Tensor {
+pub(super) fn pairwise_norm(a: &Tensor, b: &Tensor) -> Tensor {
     vector_norm(&(a - b))
 }
 
 /// `½‖x‖₂² = ½ Σ_i x_i²` over the last dimension.
-fn half_squared_norm(x: &Tensor) -> Tensor {
+pub(super) fn half_squared_norm(x: &Tensor) -> Tensor {
     x.square().sum_dim_intlist(-1, false, x.kind()) * 0.5
 }
 
@@ -387,6 +267,18 @@ pub fn gaussian_like(like: &Tensor, sigma: f64, rng: &mut impl Rng) -> Tensor {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+    use tch::Kind;
+
+    #[test]
+    fn every_name_is_the_serde_name_of_its_kind() {
+        for &kind in RegulariserKind::ALL {
+            assert_eq!(serde_json::to_value(kind).unwrap(), serde_json::Value::String(kind.name().into()), "{kind:?}");
+        }
+        // A result file's regulariser keeps its shape: the name alone, or the name over the settings.
+        assert_eq!(serde_json::to_string(&RegulariserConfig::Vanilla).unwrap(), "\"vanilla\"");
+        let caps = serde_json::to_value(RegulariserConfig::Caps(CapsConfig::default())).unwrap();
+        assert_eq!(caps, serde_json::json!({"caps": {"lambda_t": 1.0, "lambda_s": 0.0, "sigma": 0.05}}));
+    }
 
     fn t(v: &[f32]) -> Tensor {
         Tensor::from_slice(v).reshape([v.len() as i64, 1])
