@@ -1,5 +1,5 @@
 # Bad input: a CAPS reduction that is neither of its sources' forms.
-# expect: defaults.caps.reduction | expected `norm` or `squared`
+# expect: defaults.caps.reduction | expected one of `norm`, `squared`, `asap`
 experiment: bad
 defaults:
   steps: 100

@@ -438,7 +438,6 @@ impl DeterministicActorStep {
 mod tests {
     use super::*;
     use crate::nn::{ActionScale, run_rng, standard_normal};
-    use crate::regularisers::{CapsConfig, CapsReduction, GradCapsConfig, Reduction};
     use tch::{Kind, nn};
 
     /// The whole gradient of `J + λ·L_reg` on the actor's flat parameters,
@@ -449,14 +448,7 @@ mod tests {
     #[test]
     fn the_whole_actor_gradient_matches_autograd() {
         let (obs_dim, act_dim, batch) = (3i64, 2i64, 16i64);
-        let regularisers = [
-            RegulariserConfig::Vanilla,
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, ..CapsConfig::default() }),
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, ..CapsConfig::default() }),
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, reduction: CapsReduction::Squared }),
-            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() }),
-            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, reduction: Reduction::Squared, ..GradCapsConfig::default() }),
-        ];
+        let regularisers = RegulariserConfig::examples();
         let support = crate::agents::d4pg::CategoricalSupport::new(-2.0, 2.0, 5, Device::Cpu);
         for outputs in [1i64, 5] {
             let objective = |q: &Tensor| if outputs == 1 { -q.mean(Kind::Float) } else { -support.mean(&q.softmax(-1, Kind::Float)).mean(Kind::Float) };

@@ -373,15 +373,7 @@ mod tests {
     /// the same actor and critics, same draws, for every regulariser.
     #[test]
     fn the_whole_actor_gradient_matches_autograd() {
-        use crate::regularisers::{CapsConfig, CapsReduction, GradCapsConfig, Reduction};
-        let regularisers = [
-            RegulariserConfig::Vanilla,
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, ..CapsConfig::default() }),
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, ..CapsConfig::default() }),
-            RegulariserConfig::Caps(CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, reduction: CapsReduction::Squared }),
-            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() }),
-            RegulariserConfig::GradCaps(GradCapsConfig { lambda_t: 1.3, reduction: Reduction::Squared, ..GradCapsConfig::default() }),
-        ];
+        let regularisers = RegulariserConfig::examples();
         for reg in regularisers {
             let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };
             let mut a = Sac::new(cfg.clone(), reg.clone(), 3, &[-1.5, -0.5], &[1.5, 2.0], Device::Cpu, &mut run_rng(5, 1)).unwrap();

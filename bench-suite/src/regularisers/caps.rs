@@ -34,12 +34,22 @@ impl Method for Caps {
         match c.reduction {
             CapsReduction::Norm => "norm",
             CapsReduction::Squared => "squared",
+            CapsReduction::Asap => "ASAP's",
         }
     }
 
     /// `s_t` and `s_{t+1}`, and the perturbed `s̃_t` with a spatial term.
     fn policy_batches(c: &CapsConfig) -> f64 {
         if c.lambda_s == 0.0 { 2.0 } else { 3.0 }
+    }
+
+    fn examples() -> Vec<CapsConfig> {
+        vec![
+            CapsConfig { lambda_t: 0.7, ..CapsConfig::default() },
+            CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, ..CapsConfig::default() },
+            CapsConfig { lambda_t: 0.7, lambda_s: 0.4, sigma: 0.1, reduction: CapsReduction::Squared },
+            CapsConfig { lambda_t: 0.1, lambda_s: 0.5, sigma: 0.2, reduction: CapsReduction::Asap },
+        ]
     }
 
     fn loss(c: &CapsConfig, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, rng: &mut impl Rng) -> Tensor {
@@ -56,6 +66,8 @@ pub enum CapsReduction {
     Norm,
     /// `½‖Δ‖₂² = ½ Σ_i Δ_i²`: CAPS's own code (`tf.nn.l2_loss`).
     Squared,
+    /// `½ mean_i Δ_i²`: AIRLABkhu/ASAP's CAPS (`0.5 · mse_loss`).
+    Asap,
 }
 
 /// Parameters of CAPS.
@@ -124,6 +136,10 @@ impl CapsLoss<'_> {
         match self.0.reduction {
             CapsReduction::Norm => pairwise_norm(a, b),
             CapsReduction::Squared => half_squared_norm(&(a - b)),
+            CapsReduction::Asap => {
+                let dims = a.size().last().copied().unwrap_or(1) as f64;
+                half_squared_norm(&(a - b)) / dims
+            }
         }
     }
 }

@@ -50,6 +50,13 @@ impl Method for GradCaps {
         3.0
     }
 
+    fn examples() -> Vec<GradCapsConfig> {
+        vec![
+            GradCapsConfig { lambda_t: 1.3, ..GradCapsConfig::default() },
+            GradCapsConfig { lambda_t: 1.3, reduction: Reduction::Squared, ..GradCapsConfig::default() },
+        ]
+    }
+
     fn loss(c: &GradCapsConfig, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, _: &mut impl rand::Rng) -> Tensor {
         let prev = states.prev.expect("Grad-CAPS needs s_{t-1}: sample the replay with previous states");
         let b = states.current.size()[0];

@@ -14,6 +14,9 @@
 //! * [`RegulariserConfig::Vanilla`] — no term.
 //! * [`CapsLoss`] (Mysore et al. 2021):
 //!   `λ_T·‖π(s_t) − π(s_{t+1})‖₂ + λ_S·‖π(s_t) − π(s̃_t)‖₂`, `s̃_t ~ N(s_t, σ²)`.
+//! * [`L2c2Loss`] (Kobayashi 2022, as ASAP's code runs it): a neighbour `s̄`
+//!   in the box the transition `s → s′` spans, and `λ_π(s̄)·½‖π(s) − π(s̄)‖₂²`
+//!   with a weight between its bounds.
 //! * [`GradCapsLoss`] (Grad-CAPS, eq. of §III-B):
 //!   `λ_T·‖Δa_t − Δa_{t+1}‖₂ · tanh(‖1/(δ_t + ε)‖₂)` with `Δa_t = a_t − a_{t−1}`,
 //!   `δ_t = a_{t+1} − a_{t−1}` on the consecutive states `s_{t−1}, s_t, s_{t+1}`.
@@ -23,7 +26,8 @@
 //! | regulariser | `reduction` | per-sample term | source |
 //! |---|---|---|---|
 //! | CAPS | `norm` (default) | `‖Δ‖₂` | the Grad-CAPS paper's text (eq. of §III-A; "λ_T = 1 as in CAPS") and the CAPS paper's equations |
-//! | CAPS | `squared` | `½‖Δ‖₂²` | CAPS's own code: `λ·tf.nn.l2_loss(μ(s′) − μ(s)) / B`; AIRLABkhu/ASAP's CAPS (`0.5·mse`, which also averages over action dimensions) |
+//! | CAPS | `squared` | `½‖Δ‖₂²` | CAPS's own code: `λ·tf.nn.l2_loss(μ(s′) − μ(s)) / B` |
+//! | CAPS | `asap` | `½·mean_i Δ_i²` | AIRLABkhu/ASAP's CAPS (`sac/models/caps_sac.py`: `0.5·mse_loss`, which also averages over action dimensions), both terms |
 //! | Grad-CAPS | `norm` (default) | `‖Δa_t − Δa_{t+1}‖₂ · tanh(‖1/(δ_t + ε)‖₂)` | the Grad-CAPS paper's text and its table of loss examples (square roots written out) |
 //! | Grad-CAPS | `squared` | `½‖Δa_t − Δa_{t+1}‖₂² · tanh(‖1/(δ_t + ε)‖₂)` | the paper's form squared as CAPS's code squares CAPS's (no Grad-CAPS code is public) |
 //! | Grad-CAPS | `squared_elementwise` | `mean_i (Δa_t − Δa_{t+1})_i² · tanh(1/|δ_t + ε|_i)` | the element-wise reading |
@@ -42,9 +46,11 @@ use crate::setting::SettingError;
 
 mod caps;
 mod grad_caps;
+mod l2c2;
 
 pub use caps::{Caps, CapsConfig, CapsLoss, CapsReduction};
 pub use grad_caps::{GradCaps, GradCapsConfig, GradCapsLoss, Normalisation, Reduction};
+pub use l2c2::{L2c2, L2c2Config, L2c2Loss};
 
 /// What the suite needs of a smoothness method: everything about it lives
 /// in its own file, in one `impl Method`.
@@ -80,6 +86,9 @@ pub trait Method {
     /// The term added to the actor loss: `policy` maps a batch of states to
     /// the policy's deterministic actions and is evaluated once.
     fn loss(c: &Self::Config, policy: &dyn Fn(&Tensor) -> Tensor, states: &StateWindow<'_>, rng: &mut impl Rng) -> Tensor;
+    /// Settings that reach every branch of the loss: the tests that hold
+    /// each algorithm's hand-written actor gradient to autograd run them all.
+    fn examples() -> Vec<Self::Config>;
 }
 
 /// Registers the methods: one line each, `Variant(MethodType)`. Generates
@@ -194,6 +203,13 @@ macro_rules! methods {
                 }
             }
 
+            /// Vanilla and every method's [`Method::examples`].
+            pub fn examples() -> Vec<RegulariserConfig> {
+                let mut all = vec![RegulariserConfig::Vanilla];
+                $(all.extend(<$method as Method>::examples().into_iter().map(RegulariserConfig::$variant));)+
+                all
+            }
+
             /// Batches of states the loss sends through the actor per update (0 for Vanilla).
             pub fn policy_batches(&self) -> f64 {
                 match self {
@@ -227,6 +243,8 @@ methods! {
     Caps(Caps),
     /// Grad-CAPS.
     GradCaps(GradCaps),
+    /// L2C2.
+    L2c2(L2c2),
 }
 
 /// Consecutive states of one episode, batched `[B, obs_dim]`.
@@ -457,6 +475,10 @@ mod tests {
         let (v, g) = caps_value_and_grad(CapsReduction::Squared);
         assert_close(&[v], &[12.5]);
         assert_close(&g, &[3.0, 4.0]);
+        // ASAP's: ½ · mean(9, 16) = 6.25, with gradient Δ / 2 dimensions.
+        let (v, g) = caps_value_and_grad(CapsReduction::Asap);
+        assert_close(&[v], &[6.25]);
+        assert_close(&g, &[1.5, 2.0]);
         // The batch mean: two one-dimensional samples, Δ = 3 and Δ = 1.
         let cfg = CapsConfig { reduction: CapsReduction::Squared, ..CapsConfig::default() };
         let v = f64::try_from(CapsLoss(&cfg).temporal(&d(&[0.0, 0.0]), &d(&[3.0, 1.0]))).unwrap();

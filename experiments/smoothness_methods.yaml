@@ -1,0 +1,158 @@
+# Every published smoothness method on one grid: SAC with each method on the
+# wave task (both waves, 20k steps, 10 seeds, the wave tracking experiment's
+# settings) and the four DMControl tasks (100k steps, 3 seeds, the grid100k
+# profile's settings), side by side. Each method's constants come from its
+# source and are fixed here before the first run:
+#
+# - CAPS and Grad-CAPS at the Grad-CAPS paper's λ_T = 1, in the paper's norm
+#   forms (`main` groups) and squared as CAPS's code squares CAPS's
+#   (`squared` groups).
+# - CAPS as AIRLABkhu/ASAP runs it (`caps_asap` groups): both terms,
+#   `½·mean_i Δ_i²` (its `0.5·mse_loss`), s̃ ~ N(s, 0.2²), λ_T 0.1, λ_S 0.5:
+#   the SAC settings of the ASAP paper (its code's defaults are λ_T 0.01,
+#   λ_S 0.05; the paper's are the ones it reports).
+# - L2C2 (Kobayashi 2022) as ASAP's `sac/models/l2c2_sac.py` runs it, at the
+#   ASAP paper's SAC settings: upper λ 10, lower λ 0.1, σ 1; its β 0.1
+#   weighs a critic term the suite does not have, and the policy's change
+#   is measured on the deterministic action (bench-suite/src/regularisers/l2c2.rs).
+#
+# ASAP, LipsNet and spectral normalisation join as they are implemented.
+#
+#   bench-suite plan experiments/smoothness_methods.yaml --results reports/results/methods
+#   bench-suite run experiments/smoothness_methods.yaml --results reports/results/methods --jobs 2
+experiment: smoothness_methods
+title: "Smoothness methods side by side (SAC)"
+description: >
+  SAC with each published smoothness method, each at its source's constants,
+  on the wave task and the four DMControl tasks of Tables III and IV.
+
+defaults:
+  steps: 100000
+  learning_starts: 5000
+  buffer_size: 1000000
+  eval_every: 10000
+  eval_episodes: 10
+  caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05}
+  grad_caps: {lambda_t: 1.0}
+  l2c2: {lambda_upper: 10.0, lambda_lower: 0.1, sigma: 1.0}
+
+groups:
+  dmc_main:
+    label: "each at its source's constants"
+    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps, l2c2]
+    seeds: [0, 1, 2]
+  dmc_squared:
+    label: "squared forms"
+    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2]
+    settings:
+      caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
+      grad_caps: {lambda_t: 1.0, reduction: squared}
+  dmc_caps_asap:
+    label: "CAPS as ASAP runs it"
+    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
+    algorithms: [sac]
+    regularisers: [caps]
+    seeds: [0, 1, 2]
+    settings:
+      caps: {lambda_t: 0.1, lambda_s: 0.5, sigma: 0.2, reduction: asap}
+  wave_main:
+    label: "wave task, each at its source's constants"
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [vanilla, caps, grad_caps, l2c2]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    settings:
+      steps: 20000
+      learning_starts: 1000
+      eval_every: 2000
+      sac: {hidden: [64, 64]}
+  wave_squared:
+    label: "wave task, squared forms"
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [caps, grad_caps]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    settings:
+      steps: 20000
+      learning_starts: 1000
+      eval_every: 2000
+      sac: {hidden: [64, 64]}
+      caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
+      grad_caps: {lambda_t: 1.0, reduction: squared}
+  wave_caps_asap:
+    label: "wave task, CAPS as ASAP runs it"
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [caps]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    settings:
+      steps: 20000
+      learning_starts: 1000
+      eval_every: 2000
+      sac: {hidden: [64, 64]}
+      caps: {lambda_t: 0.1, lambda_s: 0.5, sigma: 0.2, reduction: asap}
+
+profiles:
+  # Every group once, briefly, with small networks: that each method runs.
+  smoke:
+    steps: 2000
+    learning_starts: 500
+    eval_every: 1000
+    eval_episodes: 2
+    hidden: [32, 32]
+    seeds: [0]
+
+tables:
+  - name: methods_dmc_reward
+    caption: "SAC on DMControl at 100k steps with each smoothness method, average reward (higher is better)"
+    group: dmc_main
+    more_groups: [dmc_squared, dmc_caps_asap]
+    metric: score
+    higher_is_better: true
+    decimals: 1
+    aggregate_normaliser: 0.001
+  - name: methods_dmc_fluctuation
+    caption: "SAC on DMControl at 100k steps with each smoothness method, action fluctuation in units of 10⁻² (lower is smoother)"
+    group: dmc_main
+    more_groups: [dmc_squared, dmc_caps_asap]
+    metric: fluctuation
+    higher_is_better: false
+    scale: 100.0
+    decimals: 2
+  - name: methods_dmc_smoothness
+    caption: "SAC on DMControl at 100k steps with each smoothness method, CAPS's Sm (lower is smoother)"
+    group: dmc_main
+    more_groups: [dmc_squared, dmc_caps_asap]
+    metric: smoothness
+    higher_is_better: false
+    decimals: 3
+  - name: methods_wave_reward
+    caption: "SAC on the wave task at 20k steps with each smoothness method, average reward (higher is better)"
+    group: wave_main
+    more_groups: [wave_squared, wave_caps_asap]
+    metric: score
+    higher_is_better: true
+    decimals: 2
+  - name: methods_wave_fluctuation
+    caption: "SAC on the wave task at 20k steps with each smoothness method, action fluctuation (lower is smoother)"
+    group: wave_main
+    more_groups: [wave_squared, wave_caps_asap]
+    metric: fluctuation
+    higher_is_better: false
+    decimals: 4
+  - name: methods_wave_smoothness
+    caption: "SAC on the wave task at 20k steps with each smoothness method, CAPS's Sm (lower is smoother)"
+    group: wave_main
+    more_groups: [wave_squared, wave_caps_asap]
+    metric: smoothness
+    higher_is_better: false
+    decimals: 4
+
+figures:
+  - {name: methods_dmc_learning_curves, kind: learning_curves, group: dmc_main}
+  - {name: methods_dmc_aggregates, kind: aggregate_intervals, group: dmc_main, normaliser: 0.001}
