@@ -123,6 +123,14 @@ pub struct RunResult {
     pub learner: Vec<LearnerPoint>,
 }
 
+#[cfg(test)]
+impl RunResult {
+    /// A result of `spec` with these evaluations and `best` as its score, and nothing else recorded (tests' fixtures).
+    pub(crate) fn of_curve(spec: RunSpec, curve: Vec<EvalPoint>, best: EvalPoint) -> Self {
+        RunResult { format: 1, spec, curve, best, best_on_fresh_seeds: None, trajectories: vec![], train_returns: vec![], learner: vec![] }
+    }
+}
+
 /// Wall-clock facts of a run, kept apart from the deterministic result.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RunTiming {

@@ -288,16 +288,7 @@ mod tests {
             .map(|spec| {
                 let score = 100.0 * (spec.seed + 1) as f64 + if spec.regulariser.kind() == RegulariserKind::Caps { 1000.0 } else { 0.0 };
                 let fresh = (spec.seed != 1).then(|| eval(score - 50.0));
-                RunResult {
-                    format: 1,
-                    spec,
-                    curve: vec![eval(score)],
-                    best: eval(score),
-                    best_on_fresh_seeds: fresh,
-                    trajectories: vec![],
-                    train_returns: vec![],
-                    learner: vec![],
-                }
+                RunResult { best_on_fresh_seeds: fresh, ..RunResult::of_curve(spec, vec![eval(score)], eval(score)) }
             })
             .collect();
         runs.sort_by_key(|r| std::cmp::Reverse(r.spec.seed));

@@ -173,16 +173,7 @@ mod tests {
                 .into_iter()
                 .zip(fingerprints)
                 .map(|(spec, fingerprinted)| {
-                    let r = RunResult {
-                        format: 1,
-                        spec,
-                        curve: vec![eval.clone()],
-                        best: eval.clone(),
-                        best_on_fresh_seeds: None,
-                        trajectories: vec![],
-                        train_returns: vec![],
-                        learner: vec![],
-                    };
+                    let r = RunResult::of_curve(spec, vec![eval.clone()], eval.clone());
                     let timing = RunTiming { wall_seconds: 1.0, steps_per_second: 1.0, machine: fingerprinted.then(Fingerprint::here), phases: None };
                     (crate::results::save(dir.path(), &r, &timing).unwrap(), r)
                 })

@@ -312,16 +312,7 @@ mod tests {
                 // Vanilla seed s of group a: 800 + s at 100k; group b stops at 50k; CAPS: 0.
                 let at_100k = if spec.regulariser.kind() == RegulariserKind::Vanilla { 800.0 + spec.seed as f64 } else { 0.0 };
                 let curve = if spec.group == "a" { vec![eval(50_000, 999.0), eval(100_000, at_100k)] } else { vec![eval(50_000, 500.0)] };
-                RunResult {
-                    format: 1,
-                    spec,
-                    best: curve[0].clone(),
-                    curve,
-                    best_on_fresh_seeds: None,
-                    trajectories: vec![],
-                    train_returns: vec![],
-                    learner: vec![],
-                }
+                RunResult::of_curve(spec, curve.clone(), curve[0].clone())
             })
             .collect();
         let refs: Vec<&RunResult> = runs.iter().collect();

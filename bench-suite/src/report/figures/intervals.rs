@@ -178,16 +178,7 @@ mod tests {
             .filter(|s| !(s.algorithm.kind() == AlgorithmKind::Td3 && s.regulariser.kind() == RegulariserKind::GradCaps && s.task == envs::TaskId::WalkerRun))
             .map(|spec| {
                 let r = 100.0 * (spec.seed + 1) as f64 + if spec.regulariser.kind() == RegulariserKind::GradCaps { 500.0 } else { 0.0 };
-                RunResult {
-                    format: 1,
-                    spec,
-                    curve: vec![eval(r)],
-                    best: eval(r),
-                    best_on_fresh_seeds: None,
-                    trajectories: vec![],
-                    train_returns: vec![],
-                    learner: vec![],
-                }
+                RunResult::of_curve(spec, vec![eval(r)], eval(r))
             })
             .collect();
         let refs: Vec<&RunResult> = runs.iter().collect();
