@@ -16,7 +16,7 @@ use tch::Device;
 use bench_suite::agents::{Agent, AlgorithmConfig, D4pg, D4pgConfig, Ddpg, DdpgConfig, Phase, Sac, SacConfig, Td3, Td3Config};
 use bench_suite::config::{DeviceKind, RunSpec};
 use bench_suite::nn::run_rng;
-use bench_suite::regularisers::{CapsConfig, GradCapsConfig, RegulariserConfig, RegulariserKind};
+use bench_suite::regularisers::{RegulariserConfig, RegulariserKind};
 use bench_suite::replay::{ReplayBuffer, Transition};
 
 use super::gemm::{GemmShape, gemm_rate, gemm_shapes, gemm_table, linear_rate};
@@ -26,7 +26,7 @@ use super::{ACT_DIM, OBS_DIM, pytorch_reference};
 #[derive(Debug, Clone)]
 pub struct LearnerRow {
     /// Algorithm name, with the regulariser where it is not Vanilla.
-    pub algorithm: &'static str,
+    pub algorithm: String,
     /// The regulariser in the update.
     pub regulariser: RegulariserKind,
     /// Median updates per second over the repeats.
@@ -198,12 +198,17 @@ pub fn learner(updates: usize, repeats: usize, in_run_updates: u64, python: &Pat
     let mut ddpg = Ddpg::new(DdpgConfig::default(), reg.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
     let d4pg_cfg = D4pgConfig { actors: 1, ..D4pgConfig::default() };
     let mut d4pg = D4pg::new(d4pg_cfg.clone(), reg, OBS_DIM, &low, &high, dev, &mut rng)?;
-    // The paper's regularised SAC updates (λ_T = 1), timed in the same rounds.
-    let (caps, grad_caps) = (RegulariserConfig::Caps(CapsConfig::default()), RegulariserConfig::GradCaps(GradCapsConfig::default()));
-    let mut sac_caps = Sac::new(SacConfig::default(), caps.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
-    let mut sac_grad_caps = Sac::new(SacConfig::default(), grad_caps.clone(), OBS_DIM, &low, &high, dev, &mut rng)?;
-    let rates = time_updates(&mut [&mut sac, &mut td3, &mut ddpg, &mut d4pg, &mut sac_caps, &mut sac_grad_caps], &mut replay, updates, repeats);
-    let [sac_rate, td3_rate, ddpg_rate, d4pg_rate, sac_caps_rate, sac_grad_caps_rate] = rates[..] else { unreachable!("six agents, six rates") };
+    // SAC's update with each smoothness method at its default settings (CAPS and
+    // Grad-CAPS: the paper's λ_T = 1), timed in the same rounds.
+    let defaults = bench_suite::config::RunSettings::default();
+    let methods: Vec<RegulariserConfig> =
+        RegulariserKind::ALL.iter().filter(|k| **k != RegulariserKind::Vanilla).map(|&k| RegulariserConfig::resolve(k, &defaults.methods(), None)).collect();
+    let mut regularised: Vec<Sac> =
+        methods.iter().map(|m| Sac::new(SacConfig::default(), m.clone(), OBS_DIM, &low, &high, dev, &mut rng)).collect::<Result<_, _>>()?;
+    let mut agents: Vec<&mut dyn Agent> = vec![&mut sac, &mut td3, &mut ddpg, &mut d4pg];
+    agents.extend(regularised.iter_mut().map(|a| a as &mut dyn Agent));
+    let rates = time_updates(&mut agents, &mut replay, updates, repeats);
+    let [sac_rate, td3_rate, ddpg_rate, d4pg_rate] = rates[..4] else { unreachable!("four learners, four rates") };
 
     sac.timer.enable();
     let n_profiled = updates * 2;
@@ -234,7 +239,7 @@ pub fn learner(updates: usize, repeats: usize, in_run_updates: u64, python: &Pat
         (None, Some(format!("{} not found: run `make bench-setup` for the PyTorch reference", python.display())))
     };
     let py = |k: &str| reference.as_ref().and_then(|v| v.get(k)).and_then(|x| x.as_f64());
-    let regularised_row = |algorithm, updates_per_second, in_run_updates_per_second, a: AlgorithmConfig, r: RegulariserConfig, pytorch| {
+    let regularised_row = |algorithm: String, updates_per_second, in_run_updates_per_second, a: AlgorithmConfig, r: RegulariserConfig, pytorch| {
         let spec = spec_with(a, r);
         LearnerRow {
             algorithm,
@@ -246,17 +251,19 @@ pub fn learner(updates: usize, repeats: usize, in_run_updates: u64, python: &Pat
             pytorch,
         }
     };
-    let row = |algorithm, updates_per_second, in_run, a: AlgorithmConfig, pytorch| {
-        regularised_row(algorithm, updates_per_second, Some(in_run), a, RegulariserConfig::Vanilla, pytorch)
+    let row = |algorithm: &str, updates_per_second, in_run, a: AlgorithmConfig, pytorch| {
+        regularised_row(algorithm.to_owned(), updates_per_second, Some(in_run), a, RegulariserConfig::Vanilla, pytorch)
     };
-    let rows = vec![
+    let mut rows = vec![
         row("SAC", sac_rate, sac_in_run, AlgorithmConfig::Sac(SacConfig::default()), py("sac")),
         row("TD3", td3_rate, td3_in_run, AlgorithmConfig::Td3(Td3Config::default()), py("td3")),
         row("DDPG", ddpg_rate, ddpg_in_run, AlgorithmConfig::Ddpg(DdpgConfig::default()), None),
         row("D4PG", d4pg_rate, d4pg_in_run, AlgorithmConfig::D4pg(d4pg_cfg), None),
-        regularised_row("SAC+CAPS", sac_caps_rate, None, AlgorithmConfig::Sac(SacConfig::default()), caps, None),
-        regularised_row("SAC+Grad-CAPS", sac_grad_caps_rate, None, AlgorithmConfig::Sac(SacConfig::default()), grad_caps, None),
     ];
+    for (m, &rate) in methods.into_iter().zip(&rates[4..]) {
+        let label = format!("SAC+{}", m.kind().paper_label());
+        rows.push(regularised_row(label, rate, None, AlgorithmConfig::Sac(SacConfig::default()), m, None));
+    }
     Ok(LearnerReport { gemm_flops: gemm, gemm_shapes: gemm_shapes(), rows, sac_phases, pytorch_sac_frozen: py("sac_frozen_critics"), pytorch_note: note })
 }
 
