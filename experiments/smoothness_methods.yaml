@@ -116,6 +116,7 @@ tables:
     higher_is_better: true
     decimals: 1
     aggregate_normaliser: 0.001
+    leaderboard: true
   - name: methods_dmc_fluctuation
     caption: "SAC on DMControl at 100k steps with each smoothness method, action fluctuation in units of 10⁻² (lower is smoother)"
     group: dmc_main

@@ -119,6 +119,12 @@ pub struct TableSpec {
     /// (DMControl: 0.001, so that 1 is the best possible episode).
     #[serde(default)]
     pub aggregate_normaliser: Option<f64>,
+    /// Also a leaderboard of the table's rows (a `score` table with an
+    /// `aggregate_normaliser`): per method the reward's IQM over the tasks,
+    /// its probabilities of improvement over Vanilla in reward, fluctuation
+    /// and Sm, and its cost per update relative to Vanilla's.
+    #[serde(default)]
+    pub leaderboard: bool,
 }
 
 fn one() -> f64 {

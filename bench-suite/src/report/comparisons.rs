@@ -250,6 +250,109 @@ pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableDat
     })
 }
 
+/// The leaderboard of a `score` table's rows (every method of its groups):
+/// the IQM over the tasks of the best returns × `aggregate_normaliser`, and
+/// rliable's probability that the method improves on its algorithm's Vanilla
+/// (of the table's first group) in reward, in action fluctuation and in Sm,
+/// over the tasks, each with its 95 % stratified-bootstrap interval; then
+/// the cost model's FLOPs per update relative to Vanilla's. A row needs runs
+/// on every task; a probability, 3 seeds a side on every task and, for
+/// smoothness, no collapsed run. `None` unless the spec asks for one.
+pub fn build_leaderboard(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
+    let scale = spec.aggregate_normaliser.filter(|_| spec.leaderboard && spec.metric == Metric::Score)?;
+    let name = &exp.file.experiment;
+    let groups = table_groups(exp, spec);
+    let tasks: Vec<TaskId> = exp.file.groups.get(&spec.group)?.tasks.iter().map(|t| t.value).collect();
+    let samples = |group: &str, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind| -> Option<&Samples> {
+        data.samples
+            .iter()
+            .find(|(k, _)| k.experiment == *name && k.group == group && k.task == task && k.algorithm == alg && k.regulariser == reg)
+            .map(|(_, s)| s)
+    };
+    let best_rewards: Vec<f64> =
+        tasks.iter().map(|t| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| samples(g, *t, alg, reg)))).collect();
+    let interval = |e: stats::Estimate, decimals: usize| format!("{:.decimals$} [{:.decimals$}, {:.decimals$}]", e.point, e.low, e.high);
+    let probability = |e: stats::Estimate| Cell { text: interval(e, 2), bold: e.low > 0.5 || e.high < 0.5, tied: false };
+    let mut sections = Vec::new();
+    for (group_name, group) in &groups {
+        let mut rows = Vec::new();
+        for alg in &group.algorithms {
+            for reg in &group.regularisers {
+                let Some(cells) = tasks.iter().map(|t| samples(group_name, *t, *alg, *reg)).collect::<Option<Vec<&Samples>>>() else { continue };
+                let vanilla: Option<Vec<&Samples>> = tasks.iter().map(|t| samples(&spec.group, *t, *alg, RegulariserKind::Vanilla)).collect();
+                let reward: Vec<Vec<f64>> = cells.iter().map(|s| s.score.iter().map(|v| v * scale).collect()).collect();
+                let mut row = vec![Cell::plain(interval(stats::estimate(&reward, stats::aggregate_iqm), 3))];
+                // P(this method better than Vanilla) on `metric`, signed so that higher is better.
+                for (metric, sign) in [(Metric::Score, 1.0), (Metric::Fluctuation, -1.0), (Metric::Smoothness, -1.0)] {
+                    let cell = match &vanilla {
+                        _ if *reg == RegulariserKind::Vanilla => Cell::plain("–"),
+                        None => Cell::plain("– (no Vanilla)"),
+                        Some(v) if cells.iter().chain(v).any(|s| s.seeds.len() < stats::MIN_SEEDS_TO_SEPARATE) => Cell::plain("– (< 3 seeds)"),
+                        Some(v)
+                            if is_smoothness(metric)
+                                && cells.iter().chain(v).zip(best_rewards.iter().cycle()).any(|(s, &best)| collapse::collapsed_runs(s, best) > 0) =>
+                        {
+                            Cell::plain("– (collapsed)")
+                        }
+                        Some(v) => {
+                            let signed =
+                                |c: &[&Samples]| -> Vec<Vec<f64>> { c.iter().map(|s| values_of(s, metric).iter().map(|x| sign * x).collect()).collect() };
+                            probability(stats::paired_estimate(&signed(&cells), &signed(v), stats::probability_of_improvement))
+                        }
+                    };
+                    row.push(cell);
+                }
+                // The cost model's FLOPs per update, relative to Vanilla's, on this row's runs.
+                let ratios: Vec<f64> = data
+                    .runs
+                    .iter()
+                    .filter(|r| {
+                        r.spec.experiment == *name && r.spec.group == *group_name && r.spec.algorithm.kind() == *alg && r.spec.regulariser.kind() == *reg
+                    })
+                    .map(|r| {
+                        let shape = r.spec.task.shape();
+                        let vanilla = crate::config::RunSpec { regulariser: crate::regularisers::RegulariserConfig::Vanilla, ..r.spec.clone() };
+                        crate::cost::update_flops(&r.spec, shape.obs_dim, shape.act_dim) / crate::cost::update_flops(&vanilla, shape.obs_dim, shape.act_dim)
+                    })
+                    .collect();
+                row.push(Cell::plain(if ratios.is_empty() { "–".to_owned() } else { format!("{:.2}×", stats::mean(&ratios)) }));
+                let mut label =
+                    if group.algorithms.len() == 1 { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
+                if let (true, Some(group_label)) = (groups.len() > 1, &group.label) {
+                    label = format!("{group_label}: {label}");
+                }
+                rows.push((label, row));
+            }
+        }
+        if !rows.is_empty() {
+            sections.push(rows);
+        }
+    }
+    if sections.is_empty() {
+        return None;
+    }
+    let column = |title: &str, what: &str| ColumnGroup { title: title.into(), columns: vec![what.into()] };
+    Some(Table {
+        caption: format!(
+            "Leaderboard over the {} tasks: the IQM of the best returns × {scale}; rliable's probability that the method improves on its \
+             algorithm's Vanilla in reward, and in smoothness by the action fluctuation and by Sm (lower is smoother), bold where the interval \
+             excludes ½ (95 % stratified-bootstrap intervals; 3 seeds a side on every task, no collapsed run for smoothness); the cost model's \
+             FLOPs per update relative to Vanilla's",
+            tasks.len()
+        ),
+        label: format!("tab:{}_leaderboard", spec.name),
+        row_header: "Method".into(),
+        groups: vec![
+            column("reward", "IQM"),
+            column("P(better reward)", "over Vanilla"),
+            column("P(smoother)", "fluctuation"),
+            column("P(smoother)", "Sm"),
+            column("cost", "per update"),
+        ],
+        sections,
+    })
+}
+
 pub(super) fn metric_name(m: Metric) -> &'static str {
     match m {
         Metric::Score => "average reward",

@@ -51,7 +51,7 @@ pub struct ReportSummary {
     /// Result files read.
     pub runs: usize,
 }
-use comparisons::{build_aggregate_table, build_improvement_table};
+use comparisons::{build_aggregate_table, build_improvement_table, build_leaderboard};
 use document::{Document, REPORT_TEX, figure_caption, legend, settings_summary};
 use tables::{TableData, build_lambda_table, build_table};
 
@@ -187,6 +187,9 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
             doc.table(&tables_dir, &spec.name, &t, &mut md, &mut summary.written)?;
             if let Some(t) = build_aggregate_table(exp, spec, &data) {
                 doc.table(&tables_dir, &format!("{}_aggregate", spec.name), &t, &mut md, &mut summary.written)?;
+            }
+            if let Some(t) = build_leaderboard(exp, spec, &data) {
+                doc.table(&tables_dir, &format!("{}_leaderboard", spec.name), &t, &mut md, &mut summary.written)?;
             }
             if let Some(t) = (!spec.by_lambda_t).then(|| build_improvement_table(exp, spec, &data)).flatten() {
                 doc.table(&tables_dir, &format!("{}_improvement", spec.name), &t, &mut md, &mut summary.written)?;
@@ -395,6 +398,46 @@ mod tests {
         let p = rows(&build_improvement_table(&exp, spec, &data).unwrap());
         let all = p.iter().find(|(l, _)| l == "all algorithms: P(Grad-CAPS better than Vanilla)").map(|(_, c)| c.clone()).unwrap();
         assert_eq!(all, vec!["1.00 [1.00, 1.00]"; 3]);
+    }
+
+    #[test]
+    fn the_leaderboard_gives_each_method_its_iqm_its_probabilities_over_vanilla_and_its_cost() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [walker_run, reacher_easy]\n    algorithms: [sac]\n    regularisers: [vanilla, l2c2]\n    seeds: [0, 1, 2]\n\
+                    tables:\n  - {name: r, caption: c, group: g, metric: score, higher_is_better: true, aggregate_normaliser: 0.001, leaderboard: true}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        let specs = exp.expand(None).unwrap();
+        // L2C2 scores above Vanilla on every seed of both tasks, and fluctuates more; its Sm is the same.
+        let mut samples = HashMap::new();
+        for spec in &specs {
+            let l2c2 = spec.regulariser.kind() == RegulariserKind::L2c2;
+            let score: Vec<f64> = (0..3).map(|s| 500.0 + if l2c2 { 100.0 } else { 0.0 } + s as f64).collect();
+            let fluctuation = vec![if l2c2 { 0.5 } else { 0.2 }; 3];
+            samples.entry(Key::of(spec)).or_insert(Samples { seeds: vec![0, 1, 2], score, fluctuation, smoothness: vec![1.0; 3], ..Default::default() });
+        }
+        let results: Vec<crate::results::RunResult> = specs
+            .iter()
+            .map(|spec| {
+                let e = crate::results::EvalPoint { step: 1, return_mean: 0.0, return_std: 0.0, fluctuation: 0.0, smoothness: 0.0, returns: vec![] };
+                crate::results::RunResult::of_curve(spec.clone(), vec![e.clone()], e)
+            })
+            .collect();
+        let runs: Vec<&crate::results::RunResult> = results.iter().collect();
+        let aggs = HashMap::new();
+        let data = TableData { aggregates: &aggs, samples: &samples, runs: &runs, failures: &[] };
+        let t = build_leaderboard(&exp, &exp.file.tables[0], &data).unwrap();
+        let rows: Vec<(String, Vec<String>)> = t.sections.iter().flatten().map(|(l, c)| (l.clone(), c.iter().map(|c| c.text.clone()).collect())).collect();
+        assert_eq!(rows[0].1, vec!["0.501 [0.500, 0.502]", "–", "–", "–", "1.00×"], "{rows:?}");
+        let l2c2 = &rows[1].1;
+        assert_eq!(rows[1].0, "L2C2");
+        assert_eq!(l2c2[0], "0.601 [0.600, 0.602]");
+        assert_eq!((l2c2[1].as_str(), l2c2[2].as_str(), l2c2[3].as_str()), ("1.00 [1.00, 1.00]", "0.00 [0.00, 0.00]", "0.50 [0.50, 0.50]"));
+        // Two batches through SAC's actor per update: more than Vanilla's FLOPs, less than twice.
+        let cost: f64 = l2c2[4].trim_end_matches('×').parse().unwrap();
+        assert!(cost > 1.0 && cost < 2.0, "{cost}");
+        // No leaderboard where the spec does not ask for one.
+        let mut plain = exp.file.tables[0].clone();
+        plain.leaderboard = false;
+        assert!(build_leaderboard(&exp, &plain, &data).is_none());
     }
 
     #[test]
