@@ -117,6 +117,14 @@ done
 sleep 0.5
 scontrol requeue "${job}_0" || scontrol requeue "$job"
 wait_for "$job"
+# A requeued job passes through states that wait_for's filter does not list
+# (REQUEUED): until the rerun has written its result, keep waiting.
+for _ in $(seq 1 1800); do
+  [ -e "$work/requeue/wave_tracking/$id.json" ] && break
+  sleep 1
+  wait_for "$job"
+done
+wait_for "$job"
 log=$(cat "$work/requeue/.slurm/"*/logs/0.log)
 echo "$log" | grep -q "stopped at step" || fail "the requeued task did not stop on SIGTERM with a checkpoint: $log"
 echo "$log" | grep -q "resuming from its checkpoint" || fail "the requeued task did not resume from its checkpoint: $log"
