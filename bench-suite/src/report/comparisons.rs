@@ -8,7 +8,7 @@ use crate::regularisers::RegulariserKind;
 
 use super::aggregate::{Samples, values_of};
 use super::table::{Cell, ColumnGroup, Table};
-use super::tables::{TableData, is_smoothness, table_columns, table_groups, table_rows};
+use super::tables::{TableData, is_smoothness, method_label, table_columns, table_groups, table_rows};
 use super::{collapse, stats};
 
 /// Two cells' per-seed values, signed so that higher is better.
@@ -316,12 +316,7 @@ pub fn build_leaderboard(exp: &Experiment, spec: &TableSpec, data: &TableData<'_
                     })
                     .collect();
                 row.push(Cell::plain(if ratios.is_empty() { "–".to_owned() } else { format!("{:.2}×", stats::mean(&ratios)) }));
-                let mut label =
-                    if group.algorithms.len() == 1 { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
-                if let (true, Some(group_label)) = (groups.len() > 1, &group.label) {
-                    label = format!("{group_label}: {label}");
-                }
-                rows.push((label, row));
+                rows.push((method_label(group, *alg, *reg, group.algorithms.len() == 1, groups.len() > 1), row));
             }
         }
         if !rows.is_empty() {

@@ -183,6 +183,16 @@ pub(super) fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<
     std::iter::once(&spec.group).chain(&spec.more_groups).filter_map(|g| exp.file.groups.get(g).map(|grp| (g.as_str(), grp))).collect()
 }
 
+/// A row's label: the regulariser, after the algorithm unless the rows have
+/// one, after the group's label where the table has several groups.
+pub(super) fn method_label(group: &Group, alg: AlgorithmKind, reg: RegulariserKind, single_alg: bool, several_groups: bool) -> String {
+    let label = if single_alg { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
+    match (several_groups, &group.label) {
+        (true, Some(group_label)) => format!("{group_label}: {label}"),
+        _ => label,
+    }
+}
+
 /// Every row of a table's groups: (group, algorithm, regulariser).
 pub(super) fn table_rows<'a>(groups: &[(&'a str, &'a Group)]) -> Vec<(&'a str, AlgorithmKind, RegulariserKind)> {
     groups.iter().flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, *alg, *r)))).collect()
@@ -289,10 +299,7 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
                 .collect();
             let mut rows = Vec::new();
             for (i, reg) in group.regularisers.iter().enumerate() {
-                let mut label = if single_alg { reg.paper_label().to_owned() } else { format!("{} - {}", alg.paper_label(), reg.paper_label()) };
-                if let (true, Some(group_label)) = (several_groups, &group.label) {
-                    label = format!("{group_label}: {label}");
-                }
+                let label = method_label(group, *alg, *reg, single_alg, several_groups);
                 let seeds: std::collections::BTreeSet<usize> =
                     task_columns.iter().filter_map(|c| find_in(group_name, c, *alg, *reg)).map(|(_, s)| s.seeds.len()).collect();
                 row_seeds.push(seeds.clone());
