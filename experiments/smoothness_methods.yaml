@@ -27,7 +27,13 @@
 #   policy, power iteration as PyTorch's `spectral_norm` (15 iterations at
 #   the start, then one per update); no constant to choose.
 #
-# LipsNet joins as it is implemented.
+# - LipsNet (Song et al. 2023), LipsNet-L as ASAP's `sac/models/lips_sac.py`
+#   builds its SAC actor, at that file's defaults (`LipsSAC`): λ 1e-5 on
+#   mean K², ε 1e-4, K_init 50, f of SAC's widths (ASAP: [256, 256]), K of
+#   [32]. The mean squashed once by SAC's tanh, as the LipsNet paper writes
+#   its policy (`main` groups), and first by LipsNet's own tanh as the ASAP
+#   code does (`lipsnet_asap` groups), which differ
+#   (bench-suite/src/nn/lipsnet.rs).
 #
 #   bench-suite plan experiments/smoothness_methods.yaml --results reports/results/methods
 #   bench-suite run experiments/smoothness_methods.yaml --results reports/results/methods --jobs 2
@@ -48,13 +54,14 @@ defaults:
   l2c2: {lambda_upper: 10.0, lambda_lower: 0.1, sigma: 1.0}
   asap: {lambda_t: 0.5, lambda_s: 5.0, lambda_p: 2.0, tau: 0.01, temporal: code, epsilon: 1.0e-4}
   spectral_norm: {layers: output}
+  lipsnet: {lambda: 1.0e-5, eps: 1.0e-4, k_init: 50.0, k_hidden: [32], global: false, mean: paper}
 
 groups:
   dmc_main:
     label: "each at its source's constants"
     tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
     algorithms: [sac]
-    regularisers: [vanilla, caps, grad_caps, l2c2, asap, spectral_norm]
+    regularisers: [vanilla, caps, grad_caps, l2c2, asap, spectral_norm, lipsnet]
     seeds: [0, 1, 2]
   dmc_squared:
     label: "squared forms"
@@ -81,11 +88,19 @@ groups:
     seeds: [0, 1, 2]
     settings:
       asap: {lambda_t: 0.5, lambda_s: 5.0, lambda_p: 2.0, tau: 0.01, temporal: paper, epsilon: 1.0e-4}
+  dmc_lipsnet_asap:
+    label: "LipsNet with the ASAP code's mean"
+    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
+    algorithms: [sac]
+    regularisers: [lipsnet]
+    seeds: [0, 1, 2]
+    settings:
+      lipsnet: {lambda: 1.0e-5, eps: 1.0e-4, k_init: 50.0, k_hidden: [32], global: false, mean: asap}
   wave_main:
     label: "wave task, each at its source's constants"
     tasks: [wave_square, wave_cosine]
     algorithms: [sac]
-    regularisers: [vanilla, caps, grad_caps, l2c2, asap, spectral_norm]
+    regularisers: [vanilla, caps, grad_caps, l2c2, asap, spectral_norm, lipsnet]
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     settings:
       steps: 20000
@@ -129,6 +144,18 @@ groups:
       eval_every: 2000
       sac: {hidden: [64, 64]}
       asap: {lambda_t: 0.5, lambda_s: 5.0, lambda_p: 2.0, tau: 0.01, temporal: paper, epsilon: 1.0e-4}
+  wave_lipsnet_asap:
+    label: "wave task, LipsNet with the ASAP code's mean"
+    tasks: [wave_square, wave_cosine]
+    algorithms: [sac]
+    regularisers: [lipsnet]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    settings:
+      steps: 20000
+      learning_starts: 1000
+      eval_every: 2000
+      sac: {hidden: [64, 64]}
+      lipsnet: {lambda: 1.0e-5, eps: 1.0e-4, k_init: 50.0, k_hidden: [32], global: false, mean: asap}
 
 profiles:
   # Every group once, briefly, with small networks: that each method runs.
@@ -144,7 +171,7 @@ tables:
   - name: methods_dmc_reward
     caption: "SAC on DMControl at 100k steps with each smoothness method, average reward (higher is better)"
     group: dmc_main
-    more_groups: [dmc_squared, dmc_caps_asap, dmc_asap_paper]
+    more_groups: [dmc_squared, dmc_caps_asap, dmc_asap_paper, dmc_lipsnet_asap]
     metric: score
     higher_is_better: true
     decimals: 1
@@ -153,7 +180,7 @@ tables:
   - name: methods_dmc_fluctuation
     caption: "SAC on DMControl at 100k steps with each smoothness method, action fluctuation in units of 10⁻² (lower is smoother)"
     group: dmc_main
-    more_groups: [dmc_squared, dmc_caps_asap, dmc_asap_paper]
+    more_groups: [dmc_squared, dmc_caps_asap, dmc_asap_paper, dmc_lipsnet_asap]
     metric: fluctuation
     higher_is_better: false
     scale: 100.0
@@ -161,28 +188,28 @@ tables:
   - name: methods_dmc_smoothness
     caption: "SAC on DMControl at 100k steps with each smoothness method, CAPS's Sm (lower is smoother)"
     group: dmc_main
-    more_groups: [dmc_squared, dmc_caps_asap, dmc_asap_paper]
+    more_groups: [dmc_squared, dmc_caps_asap, dmc_asap_paper, dmc_lipsnet_asap]
     metric: smoothness
     higher_is_better: false
     decimals: 3
   - name: methods_wave_reward
     caption: "SAC on the wave task at 20k steps with each smoothness method, average reward (higher is better)"
     group: wave_main
-    more_groups: [wave_squared, wave_caps_asap, wave_asap_paper]
+    more_groups: [wave_squared, wave_caps_asap, wave_asap_paper, wave_lipsnet_asap]
     metric: score
     higher_is_better: true
     decimals: 2
   - name: methods_wave_fluctuation
     caption: "SAC on the wave task at 20k steps with each smoothness method, action fluctuation (lower is smoother)"
     group: wave_main
-    more_groups: [wave_squared, wave_caps_asap, wave_asap_paper]
+    more_groups: [wave_squared, wave_caps_asap, wave_asap_paper, wave_lipsnet_asap]
     metric: fluctuation
     higher_is_better: false
     decimals: 4
   - name: methods_wave_smoothness
     caption: "SAC on the wave task at 20k steps with each smoothness method, CAPS's Sm (lower is smoother)"
     group: wave_main
-    more_groups: [wave_squared, wave_caps_asap, wave_asap_paper]
+    more_groups: [wave_squared, wave_caps_asap, wave_asap_paper, wave_lipsnet_asap]
     metric: smoothness
     higher_is_better: false
     decimals: 4

@@ -37,11 +37,12 @@ groups:
     regularisers: [caps]
     seeds: [1]
   # Methods that change the actor (a head and a Polyak copy; normalised
-  # weights with their raw values and power iteration), which the checkpoint carries.
+  # weights with their raw values and power iteration; LipsNet's networks),
+  # which the checkpoint carries.
   asap:
     tasks: [wave_cosine]
     algorithms: [sac]
-    regularisers: [asap, spectral_norm]
+    regularisers: [asap, spectral_norm, lipsnet]
     seeds: [0]
 "#;
 
@@ -81,7 +82,7 @@ fn reference(cwd: &Path) -> BTreeMap<String, Vec<u8>> {
     let out = common::run(&["run", "ck.yaml", "--jobs", "2", "--quiet", "--results", "reference", "--checkpoint-minutes", "0"], cwd);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let r = results(&cwd.join("reference/ck"));
-    assert_eq!(r.len(), 8);
+    assert_eq!(r.len(), 9);
     r
 }
 

@@ -43,7 +43,7 @@ fn kernel_paths() -> Vec<&'static str> {
 fn golden_runs_give_the_committed_bytes_on_every_kernel_path() {
     let committed_dir = golden_dir().join("results/golden");
     let committed = result_files(&committed_dir);
-    assert_eq!(committed.len(), 7, "the seven golden runs are committed");
+    assert_eq!(committed.len(), 8, "the eight golden runs are committed");
     let sidecar = committed_dir.join(committed.keys().next().unwrap().replace(".json", ".timing.json"));
     let made_on: serde_json::Value = serde_json::from_slice(&std::fs::read(sidecar).unwrap()).unwrap();
     eprintln!("golden files made on {} ({} kernels); this CPU: {}", made_on["machine"]["cpu"], made_on["machine"]["kernels"], cpu_here());
@@ -129,7 +129,8 @@ fn verify_reproduces_the_golden_files_and_finds_a_changed_number() {
     assert!(line("l2c2-wave_square").starts_with("reproduced") && line("l2c2-wave_square").contains("byte for byte"), "{text}");
     assert!(line("asap-wave_square").starts_with("reproduced") && line("asap-wave_square").contains("byte for byte"), "{text}");
     assert!(line("spectral_norm-wave_square").starts_with("reproduced"), "{text}");
-    assert!(text.contains("verify: 5 of 7 reproduced (every value the file holds), 1 differ, 1 not rerun"), "{text}");
+    assert!(line("lipsnet-wave_square").starts_with("reproduced") && line("lipsnet-wave_square").contains("byte for byte"), "{text}");
+    assert!(text.contains("verify: 6 of 8 reproduced (every value the file holds), 1 differ, 1 not rerun"), "{text}");
     // A sample is drawn by its seed, the same every time.
     let draw = |seed| bench_suite::verify::choose(dir.path(), Some(2), seed).unwrap().into_iter().map(|(p, _)| p).collect::<Vec<_>>();
     assert_eq!(draw(3).len(), 2);

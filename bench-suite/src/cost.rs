@@ -43,7 +43,8 @@ pub struct UpdatePasses {
 /// two gradient passes; m critics forward, and their input gradients only,
 /// since the step does not train them: one critic's worth for SAC, whose
 /// minimum sends each sample's gradient through one of its two critics), and
-/// the regulariser (k extra actor batches, 3k passes).
+/// the regulariser (k extra actor batches, 3k passes); each actor pass at
+/// the method's cost relative to a plain network's (LipsNet's Jacobian).
 pub fn update_passes(spec: &RunSpec, act_dim: usize) -> UpdatePasses {
     // (actor outputs, critic outputs, critics trained, critic passes of the
     // actor step: forward and input gradient, actor steps per update)
@@ -54,7 +55,8 @@ pub fn update_passes(spec: &RunSpec, act_dim: usize) -> UpdatePasses {
         AlgorithmConfig::D4pg(c) => (act_dim, c.atoms as usize, 1.0, 2.0, 1.0),
     };
     let k = spec.regulariser.policy_batches();
-    UpdatePasses { actor: 1.0 + rate * (3.0 + 3.0 * k), critic: n + 3.0 * n + rate * m, actor_out, critic_out }
+    let actor = (1.0 + rate * (3.0 + 3.0 * k)) * spec.regulariser.actor_pass_cost(act_dim);
+    UpdatePasses { actor, critic: n + 3.0 * n + rate * m, actor_out, critic_out }
 }
 
 /// The layer shapes `(inputs, outputs)` of an MLP with `spec`'s hidden widths.

@@ -11,7 +11,7 @@
 # cartpole-swingup, which has the paper's 256×256 networks (batch 128) for
 # 100 updates. The portable path is far slower (a libm call per
 # multiply-add): about a minute for the four. One run per algorithm; the regularisers of the paper's
-# form with λ_T = 1; and one run per further smoothness method (L2C2, ASAP and spectral normalisation on the wave task). The D4PG run has the default networks, Acme's LayerNorm torso (its
+# form with λ_T = 1; and one run per further smoothness method (L2C2, ASAP, spectral normalisation and LipsNet on the wave task; LipsNet's Jacobian passes are held here to the same bits on every path). The D4PG run has the default networks, Acme's LayerNorm torso (its
 # LayerNorm, tanh and ELU passes are held here to the same bits on every path).
 #
 # Remake them (only when the numerics are meant to change, and say why in
@@ -69,4 +69,9 @@ groups:
     tasks: [wave_square]
     algorithms: [sac]
     regularisers: [spectral_norm]
+    seeds: [0]
+  lipsnet:
+    tasks: [wave_square]
+    algorithms: [sac]
+    regularisers: [lipsnet]
     seeds: [0]

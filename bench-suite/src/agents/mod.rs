@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use tch::{Device, Tensor};
 
 use crate::checkpoint::{CheckpointError, StateVisitor};
-use crate::nn::{Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, WithTarget, clip_grad_norm, grad, leaf, vjp};
+use crate::nn::{Adam, Critic, DeterministicActor, FlatParams, GradWrite, Mlp, RunRng, Tape, TapedNetwork, WithTarget, clip_grad_norm, grad, leaf, vjp};
 use crate::regularisers::{self, RegulariserConfig, StateWindow};
 use crate::replay::{Batch, ReplayBuffer, StateTriples};
 use crate::setting::SettingError;
@@ -360,15 +360,15 @@ impl PolicyCopy {
 /// policy once, on its states concatenated; autograd differentiates it back
 /// to that pass's output, and [`Mlp::backward`] carries it into the weights.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn regulariser_step(
+pub(crate) fn regulariser_step<N: TapedNetwork>(
     config: &RegulariserConfig,
-    net: &Mlp,
+    net: &N,
     head: &dyn Fn(&Tensor) -> Tensor,
     target: Option<&dyn Fn(&Tensor) -> Tensor>,
     params: &FlatParams,
     window: &StateWindow<'_>,
     rng: &mut RunRng,
-    tape: &mut Tape,
+    tape: &mut N::Tape,
 ) -> f64 {
     let recorded: RefCell<Option<Tensor>> = RefCell::new(None);
     let tape = RefCell::new(tape);
@@ -383,7 +383,7 @@ pub(crate) fn regulariser_step(
     let Some(loss) = regularisers::loss(config, &policy, window, rng) else { return 0.0 };
     let out = recorded.into_inner().expect("the regulariser evaluated the policy");
     let grad_out = grad(&loss, &out);
-    tch::no_grad(|| net.backward(tape.into_inner(), &grad_out, Some((params, GradWrite::Accumulate)), None));
+    tch::no_grad(|| net.backward_weights(tape.into_inner(), &grad_out, params, GradWrite::Accumulate));
     f64::try_from(&loss).unwrap_or(f64::NAN)
 }
 

@@ -15,8 +15,8 @@ use tch::{Device, Tensor, nn};
 use super::{ActorForces, Agent, Phase, PhaseTimer, PolicyCopy, RegulariserStates, UpdateStats, regulariser_step};
 use crate::checkpoint::{CheckpointError, StateVisitor};
 use crate::nn::{
-    Adam, FlatParams, GradWrite, Mlp, PolicyObjective, RunRng, SpectralNorm, SquashedGaussianActor, Tape, TwinCritic, WithTarget, first_row, obs_tensor,
-    run_rng, soft_bellman_target,
+    Adam, FlatParams, GradWrite, Mlp, PolicyObjective, PolicyTape, RunRng, SpectralNorm, SquashedGaussianActor, Tape, TapedNetwork, TwinCritic, WithTarget,
+    first_row, obs_tensor, run_rng, soft_bellman_target,
 };
 use crate::regularisers::{RegulariserConfig, StateWindow};
 use crate::replay::ReplayBuffer;
@@ -148,9 +148,9 @@ impl Temperature {
 /// Recorded passes of one update, kept to reuse their buffers.
 #[derive(Default)]
 struct Tapes {
-    actor: Tape,
+    actor: PolicyTape,
     critics: [Tape; 2],
-    regulariser: Tape,
+    regulariser: PolicyTape,
 }
 
 /// A SAC agent with a smoothness regulariser.
@@ -191,7 +191,10 @@ impl Sac {
         let obs_dim = obs_dim as i64;
         let extra = regulariser.extra_outputs(act_dim);
         let mut actor_vs = nn::VarStore::new(device);
-        let actor = SquashedGaussianActor::with_extra_outputs(&actor_vs.root(), obs_dim, &config.hidden, low, high, extra, device, rng);
+        let actor = match regulariser.lipsnet() {
+            Some(shape) => SquashedGaussianActor::lipsnet(&actor_vs.root(), obs_dim, &config.hidden, low, high, &shape, device, rng),
+            None => SquashedGaussianActor::with_extra_outputs(&actor_vs.root(), obs_dim, &config.hidden, low, high, extra, device, rng),
+        };
         let actor_params = FlatParams::adopt(&mut actor_vs);
         let actor_copy = PolicyCopy::of(&regulariser, &actor_params, device, |p| Mlp::new(p, obs_dim, &config.hidden, 2 * act_dim + extra, &mut run_rng(0, 0)));
         let critic = WithTarget::new(device, rng, |vs, rng| TwinCritic::new(vs, obs_dim, act_dim, &config.hidden, rng))?;
@@ -236,7 +239,7 @@ impl Sac {
             let policy = PolicyObjective::of(&pi.log_prob, &q1_pi, &q2_pi, alpha);
             let grad_action = critic.online.backward_action_of_min(&mut tapes.critics, &policy.q1_smaller, -1.0 / batch);
             let grad_out = actor.policy_gradient(&pi, &grad_action, alpha / batch);
-            actor.net.backward(&mut tapes.actor, &grad_out, Some((&self.actor_params, GradWrite::Overwrite)), None);
+            actor.net.backward_weights(&mut tapes.actor, &grad_out, &self.actor_params, GradWrite::Overwrite);
             (policy, grad_action, mean)
         })
     }
@@ -426,7 +429,10 @@ mod tests {
 
             // The same actor as plain, trainable variables.
             let ref_vs = nn::VarStore::new(Device::Cpu);
-            let net = Mlp::new(&ref_vs.root(), 3, &cfg.hidden, 4 + reg.extra_outputs(2), &mut run_rng(0, 0));
+            let net = match reg.lipsnet() {
+                Some(shape) => crate::nn::PolicyNet::LipsNet(crate::nn::LipsNet::new(&ref_vs.root(), 3, &cfg.hidden, 2, &shape, &mut run_rng(0, 0))),
+                None => crate::nn::PolicyNet::Mlp(Mlp::new(&ref_vs.root(), 3, &cfg.hidden, 4 + reg.extra_outputs(2), &mut run_rng(0, 0))),
+            };
             let leaves = crate::nn::load_flat(&ref_vs, &a.actor_params.values);
             let want = crate::nn::with_tensor_ops(|| {
                 let mut r = draws.clone();
@@ -436,7 +442,7 @@ mod tests {
                 // The action, then the method's columns, by plain tensor operations.
                 let seen = |out: Tensor| {
                     let action = a.actor.deterministic(&out);
-                    if out.size()[1] == 4 { action } else { Tensor::cat(&[action, out.narrow(1, 4, 2)], -1) }
+                    if out.size()[1] == 4 { action } else { Tensor::cat(&[action, out.narrow(1, 4, out.size()[1] - 4)], -1) }
                 };
                 let online = |s: &Tensor| seen(net.forward(s));
                 let copy = |s: &Tensor| seen(a.actor_copy.as_ref().expect("a copy").forward(s));

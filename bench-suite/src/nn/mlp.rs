@@ -32,6 +32,15 @@ pub enum Torso {
     LayerNorm,
 }
 
+/// What lies between an [`Mlp`]'s layers: a [`Torso`] of the algorithms'
+/// networks, or `tanh` (LipsNet's `K` network).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Hidden {
+    Relu,
+    LayerNorm,
+    Tanh,
+}
+
 /// How the last layer of a [`Torso::LayerNorm`] network starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LastLayer {
@@ -49,6 +58,7 @@ enum Activation {
     Relu,
     LayerNormTanh,
     Elu,
+    Tanh,
 }
 
 /// A fully connected network `in → hidden… → out` with a [`Torso`] between
@@ -56,7 +66,7 @@ enum Activation {
 #[derive(Debug)]
 pub struct Mlp {
     layers: Vec<nn::Linear>,
-    torso: Torso,
+    hidden: Hidden,
     /// The LayerNorm's scale `γ` and offset `β` ([`Torso::LayerNorm`]).
     layer_norm: Option<(Tensor, Tensor)>,
 }
@@ -80,7 +90,7 @@ impl Mlp {
             },
             rng,
         );
-        Self { layers, torso: Torso::Relu, layer_norm: None }
+        Self { layers, hidden: Hidden::Relu, layer_norm: None }
     }
 
     /// Acme's `LayerNormMLP` with its initialisation ([`Torso::LayerNorm`]),
@@ -107,7 +117,22 @@ impl Mlp {
         );
         let norm = path / "ln0";
         let layer_norm = Some((norm.ones("weight", &[hidden[0]]), norm.zeros("bias", &[hidden[0]])));
-        Self { layers, torso: Torso::LayerNorm, layer_norm }
+        Self { layers, hidden: Hidden::LayerNorm, layer_norm }
+    }
+
+    /// A network with ReLU or `tanh` between its layers, each layer set by
+    /// `init(i, layer, rng)` in layer order (LipsNet's networks, [`super::LipsNet`]).
+    pub(super) fn initialised(
+        path: &nn::Path<'_>,
+        input: i64,
+        hidden: &[i64],
+        output: i64,
+        between: Hidden,
+        init: impl FnMut(usize, &nn::Linear, &mut RunRng),
+        rng: &mut RunRng,
+    ) -> Self {
+        assert!(between != Hidden::LayerNorm, "a LayerNorm torso is Mlp::layer_norm's");
+        Self { layers: linear_layers(path, input, hidden, output, init, rng), hidden: between, layer_norm: None }
     }
 
     /// Each layer's weight matrix, `[out, in]`, first layer first.
@@ -115,17 +140,13 @@ impl Mlp {
         self.layers.iter().map(|l| &l.ws)
     }
 
-    /// Its torso.
-    pub fn torso(&self) -> Torso {
-        self.torso
-    }
-
     /// The activation after layer `i`; none after the last.
     fn activation(&self, i: usize) -> Option<Activation> {
-        (i + 1 < self.layers.len()).then_some(match (self.torso, i) {
-            (Torso::Relu, _) => Activation::Relu,
-            (Torso::LayerNorm, 0) => Activation::LayerNormTanh,
-            (Torso::LayerNorm, _) => Activation::Elu,
+        (i + 1 < self.layers.len()).then_some(match (self.hidden, i) {
+            (Hidden::Relu, _) => Activation::Relu,
+            (Hidden::LayerNorm, 0) => Activation::LayerNormTanh,
+            (Hidden::LayerNorm, _) => Activation::Elu,
+            (Hidden::Tanh, _) => Activation::Tanh,
         })
     }
 
@@ -158,6 +179,7 @@ impl Mlp {
                 None => h,
                 Some(Activation::Relu) => h.relu(),
                 Some(Activation::Elu) => h.elu(),
+                Some(Activation::Tanh) => h.tanh(),
                 Some(Activation::LayerNormTanh) => {
                     let (scale, offset) = self.norm_params();
                     h.layer_norm([h.size()[1]], Some(scale), Some(offset), super::kernels::LAYER_NORM_EPS, false).tanh()
@@ -177,6 +199,10 @@ impl Mlp {
             Some(Activation::Elu) => {
                 ops::linear(input, l, false, out);
                 ops::elu(out);
+            }
+            Some(Activation::Tanh) => {
+                ops::linear(input, l, false, out);
+                ops::tanh(out);
             }
             Some(Activation::LayerNormTanh) => {
                 ops::linear(input, l, false, out);
@@ -198,8 +224,8 @@ impl Mlp {
         tape.outputs.resize_with(self.layers.len(), Tensor::new);
         // A scalar head (a critic's) is computed in the pass over the layer
         // before it, which it would otherwise read again.
-        let fold_head = self.torso == Torso::Relu && last > 0 && self.layers[last].ws.size()[0] == 1;
-        if self.torso == Torso::LayerNorm {
+        let fold_head = self.hidden == Hidden::Relu && last > 0 && self.layers[last].ws.size()[0] == 1;
+        if self.hidden == Hidden::LayerNorm {
             let width = self.layers[0].ws.size()[0];
             let _ = reuse(&mut tape.norm, [batch, width], x);
             let _ = reuse(&mut tape.rstd, [batch, 1], x);
@@ -214,7 +240,7 @@ impl Mlp {
             if let Some(q) = head {
                 ops::linear_relu_then_head(input, l, &self.layers[last], &out, &q);
             } else {
-                self.layer(i, input, &out, (i == 0 && self.torso == Torso::LayerNorm).then_some((&tape.norm, &tape.rstd)));
+                self.layer(i, input, &out, (i == 0 && self.hidden == Hidden::LayerNorm).then_some((&tape.norm, &tape.rstd)));
             }
         }
         Taped { output: tape.outputs[last].shallow_clone(), _tape: PhantomData }
@@ -230,8 +256,8 @@ impl Mlp {
     /// With `input_grad` `Some(c)`, returns `∂L/∂input` for the input
     /// columns from `c` on (a critic's actor step wants the action's only).
     pub fn backward(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: Option<usize>) -> Option<Tensor> {
-        if self.torso == Torso::LayerNorm {
-            return self.backward_layer_norm(tape, grad_output, grads, input_grad);
+        if self.hidden != Hidden::Relu {
+            return self.backward_through_activations(tape, grad_output, grads, input_grad);
         }
         let n = self.layers.len();
         tape.deltas.resize_with(n, Tensor::new);
@@ -268,12 +294,18 @@ impl Mlp {
         Some(delta)
     }
 
-    /// [`Mlp::backward`] through a [`Torso::LayerNorm`]:
-    /// `δ_{i−1} = (δ_i·W_i) ⊙ elu′` after a later hidden layer, and after the
-    /// first one back through its `tanh` and LayerNorm
-    /// ([`ops::tanh_layer_norm_backward`]), whose `∂L/∂γ`, `∂L/∂β` go to their
-    /// slots in `grads`.
-    fn backward_layer_norm(&self, tape: &mut Tape, grad_output: &Tensor, grads: Option<(&FlatParams, GradWrite)>, input_grad: Option<usize>) -> Option<Tensor> {
+    /// [`Mlp::backward`] through a [`Torso::LayerNorm`] or `tanh` between layers:
+    /// `δ_{i−1} = (δ_i·W_i) ⊙ elu′` after an ELU, `⊙ (1 − h²)` after a `tanh`,
+    /// and after a LayerNorm's first layer back through its `tanh` and
+    /// LayerNorm ([`ops::tanh_layer_norm_backward`]), whose `∂L/∂γ`, `∂L/∂β`
+    /// go to their slots in `grads`.
+    fn backward_through_activations(
+        &self,
+        tape: &mut Tape,
+        grad_output: &Tensor,
+        grads: Option<(&FlatParams, GradWrite)>,
+        input_grad: Option<usize>,
+    ) -> Option<Tensor> {
         let n = self.layers.len();
         tape.deltas.resize_with(n, Tensor::new);
         let mut delta = ops::as_input(grad_output);
@@ -295,12 +327,13 @@ impl Mlp {
                 let h = &tape.outputs[i - 1];
                 match self.activation(i - 1) {
                     Some(Activation::Elu) => ops::elu_backward(&prev, h),
+                    Some(Activation::Tanh) => ops::tanh_backward(&prev, h),
                     Some(Activation::LayerNormTanh) => {
                         let (scale, offset) = self.norm_params();
                         let slots = grads.map(|(flat, _)| (flat.grad_of(scale), flat.grad_of(offset), accumulate));
                         ops::tanh_layer_norm_backward(&prev, h, &tape.norm, &tape.rstd, scale, slots.as_ref().map(|(s, o, a)| (s, o, *a)));
                     }
-                    Some(Activation::Relu) | None => unreachable!("a LayerNorm torso's hidden layers"),
+                    Some(Activation::Relu) | None => unreachable!("the hidden layers of a torso other than ReLU"),
                 }
             }
             delta = prev;
@@ -314,7 +347,7 @@ impl Mlp {
     /// nothing.
     /// ReLU torsos only (the twin critics' minimum).
     pub fn backward_rows(&self, tape: &mut Tape, rows: &[i64], grad_output: &Tensor, from: usize) -> Tensor {
-        assert_eq!(self.torso, Torso::Relu, "row-subset backward passes are written for ReLU torsos");
+        assert_eq!(self.hidden, Hidden::Relu, "row-subset backward passes are written for ReLU torsos");
         let (n, batch) = (rows.len() as i64, tape.input.size()[0]);
         tape.deltas.resize_with(self.layers.len(), Tensor::new);
         let selected = ops::Rows::new(rows, grad_output);
@@ -354,7 +387,7 @@ impl Mlp {
     /// The input Jacobian of the first `columns` outputs of the pass on
     /// `tape` (a ReLU torso's).
     pub fn input_jacobian(&self, tape: &Tape, columns: i64) -> InputJacobian {
-        assert_eq!(self.torso, Torso::Relu, "the input Jacobian is written for ReLU torsos");
+        assert_eq!(self.hidden, Hidden::Relu, "the input Jacobian is written for ReLU torsos");
         let n = self.layers.len();
         let (x, last) = (&tape.input, &self.layers[n - 1].ws);
         let (batch, outputs) = (x.size()[0], last.size()[0]);
@@ -435,6 +468,37 @@ pub struct Tape {
 pub struct Taped<'t> {
     output: Tensor,
     _tape: PhantomData<&'t mut Tape>,
+}
+
+impl Taped<'_> {
+    /// `output`, kept in a tape's buffer (another network's pass).
+    pub(super) fn new(output: Tensor) -> Self {
+        Self { output, _tape: PhantomData }
+    }
+}
+
+/// A network whose gradient steps record a pass on a tape of their own and
+/// write the weight gradients of its backward pass: an [`Mlp`], SAC's
+/// [`super::PolicyNet`].
+pub trait TapedNetwork {
+    /// What its pass keeps for its backward pass.
+    type Tape: Default;
+    /// The forward pass of a gradient step.
+    fn forward_taped<'t>(&self, x: &Tensor, tape: &'t mut Self::Tape) -> Taped<'t>;
+    /// `∂L/∂weights` from `grad_output = ∂L/∂output` of the pass on `tape`, into `grads`.
+    fn backward_weights(&self, tape: &mut Self::Tape, grad_output: &Tensor, grads: &FlatParams, write: GradWrite);
+}
+
+impl TapedNetwork for Mlp {
+    type Tape = Tape;
+
+    fn forward_taped<'t>(&self, x: &Tensor, tape: &'t mut Tape) -> Taped<'t> {
+        Mlp::forward_taped(self, x, tape)
+    }
+
+    fn backward_weights(&self, tape: &mut Tape, grad_output: &Tensor, grads: &FlatParams, write: GradWrite) {
+        self.backward(tape, grad_output, Some((grads, write)), None);
+    }
 }
 
 impl Deref for Taped<'_> {
@@ -550,6 +614,22 @@ mod ops {
             return kernels::elu(Mat::of(x));
         }
         let _ = x.shallow_clone().elu_();
+    }
+
+    /// `tanh` on `x` in place.
+    pub(super) fn tanh(x: &Tensor) {
+        if kernels::applies(x) {
+            return kernels::tanh_in_place(Mat::of(x));
+        }
+        x.shallow_clone().copy_(&super::super::autograd::tanh(x));
+    }
+
+    /// `δ ← δ ⊙ (1 − h²)`, read from the `tanh`'s output `h`.
+    pub(super) fn tanh_backward(delta: &Tensor, h: &Tensor) {
+        if kernels::applies(delta) {
+            return kernels::tanh_backward(Mat::of(delta), Mat::of(h));
+        }
+        let _ = delta.shallow_clone().g_mul_(&(h.square() * -1.0 + 1.0));
     }
 
     /// `δ ← δ ⊙ elu′`, read from the ELU's output `h`: 1 where `h > 0`, `h + 1` elsewhere.

@@ -2,13 +2,14 @@
 //!
 //! - `rng` — the run's random number generator ([`RunRng`]) and tensors drawn from it;
 //! - `mlp` — the [`Mlp`] (a ReLU torso or Acme's LayerNorm torso, [`Torso`]),
-//!   its taped forward pass and hand-written backward pass;
+//!   its taped forward pass and hand-written backward pass, its input Jacobian;
+//! - `lipsnet` — [`LipsNet`], SAC's policy network for the LipsNet method;
 //! - `autograd` — the glue to libtorch's autograd for the maths after a network;
 //! - `optim` — [`FlatParams`], [`Adam`], clipping by the global norm;
 //! - `networks` — [`ActionScale`], [`DeterministicActor`], [`Critic`],
 //!   [`TwinCritic`], and [`WithTarget`] (a network with its target copy);
-//! - `squashed_gaussian` — SAC's policy ([`SquashedGaussianActor`]) and the
-//!   reductions SAC's update takes over its draws;
+//! - `squashed_gaussian` — SAC's policy ([`SquashedGaussianActor`] on a
+//!   [`PolicyNet`]) and the reductions SAC's update takes over its draws;
 //! - `tensors` — observations in, actions out, replay rows;
 //! - `isa` — which instruction set the CPU kernels run on ([`isa::level`]),
 //!   libtorch's kernels pinned to one ([`isa::pin_libtorch`]), and a run's
@@ -25,6 +26,7 @@ use tch::Tensor;
 mod autograd;
 pub mod isa;
 mod kernels;
+mod lipsnet;
 mod mlp;
 mod networks;
 mod optim;
@@ -40,12 +42,13 @@ pub use autograd::{grad, leaf, tanh, vjp};
 /// so that tests can hold the CPU path to it.
 #[cfg(test)]
 pub(crate) use kernels::with_tensor_ops;
-pub use mlp::{GradWrite, InputJacobian, LastLayer, Mlp, Tape, Taped, Torso};
+pub use lipsnet::{LipsNet, LipsNetShape, LipsTape, MeanSquash};
+pub use mlp::{GradWrite, InputJacobian, LastLayer, Mlp, Tape, Taped, TapedNetwork, Torso};
 pub use networks::{ActionScale, Critic, DeterministicActor, TwinCritic, WithTarget, init_like_pytorch, reinit_uniform};
 pub use optim::{Adam, FlatParams, clip_grad_norm};
 pub use rng::{RunRng, run_rng, standard_normal};
 pub use spectral_norm::{NormalisedLayers, SpectralNorm};
-pub use squashed_gaussian::{PolicyObjective, SquashedGaussianActor, SquashedSample, soft_bellman_target};
+pub use squashed_gaussian::{PolicyNet, PolicyObjective, PolicyTape, SquashedGaussianActor, SquashedSample, soft_bellman_target};
 pub use tensors::{first_row, obs_tensor, rows_tensor};
 
 /// Makes the calling thread run its tensor work on one thread.

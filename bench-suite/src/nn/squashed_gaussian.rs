@@ -11,18 +11,73 @@ use rand::Rng;
 use tch::{Device, Kind, Tensor, nn};
 
 use super::kernels;
-use super::mlp::Mlp;
+use super::lipsnet::{LipsNet, LipsNetShape, LipsTape};
+use super::mlp::{GradWrite, Mlp, Tape, Taped, TapedNetwork};
 use super::networks::ActionScale;
+use super::optim::FlatParams;
 use super::rng::{RunRng, standard_normal};
 
 const LOG_STD_MIN: f64 = -5.0;
 const LOG_STD_MAX: f64 = 2.0;
 
+/// SAC's policy network: an [`Mlp`], or [`LipsNet`] for the LipsNet method.
+#[derive(Debug)]
+pub enum PolicyNet {
+    /// A ReLU network.
+    Mlp(Mlp),
+    /// LipsNet's `f` and `K` networks.
+    LipsNet(LipsNet),
+}
+
+/// A taped pass of a [`PolicyNet`].
+#[derive(Debug, Default)]
+pub struct PolicyTape {
+    mlp: Tape,
+    lipsnet: LipsTape,
+}
+
+impl PolicyNet {
+    /// The forward pass without a tape (acting, tests' references).
+    pub fn forward(&self, x: &Tensor) -> Tensor {
+        match self {
+            PolicyNet::Mlp(net) => net.forward(x),
+            PolicyNet::LipsNet(net) => net.forward(x),
+        }
+    }
+
+    /// Each weight matrix, first layer first (LipsNet: `f`'s, then `K`'s).
+    pub fn weights(&self) -> Vec<&Tensor> {
+        match self {
+            PolicyNet::Mlp(net) => net.weights().collect(),
+            PolicyNet::LipsNet(net) => net.weights().collect(),
+        }
+    }
+}
+
+impl TapedNetwork for PolicyNet {
+    type Tape = PolicyTape;
+
+    fn forward_taped<'t>(&self, x: &Tensor, tape: &'t mut PolicyTape) -> Taped<'t> {
+        match self {
+            PolicyNet::Mlp(net) => net.forward_taped(x, &mut tape.mlp),
+            PolicyNet::LipsNet(net) => net.forward_taped(x, &mut tape.lipsnet),
+        }
+    }
+
+    fn backward_weights(&self, tape: &mut PolicyTape, grad_output: &Tensor, grads: &FlatParams, write: GradWrite) {
+        match self {
+            PolicyNet::Mlp(net) => net.backward_weights(&mut tape.mlp, grad_output, grads, write),
+            PolicyNet::LipsNet(net) => net.backward(&mut tape.lipsnet, grad_output, grads, write),
+        }
+    }
+}
+
 /// A squashed-Gaussian policy network with its action bounds.
 pub struct SquashedGaussianActor {
     /// The network: `(μ, raw log σ)` per action dimension, then the
-    /// columns a smoothness method reads beside the policy (ASAP's predictor head).
-    pub net: Mlp,
+    /// columns a smoothness method reads beside the policy (ASAP's predictor
+    /// head, LipsNet's `K`).
+    pub net: PolicyNet,
     act_dim: i64,
     /// Those columns (none for most methods).
     extra_outputs: i64,
@@ -80,9 +135,31 @@ impl SquashedGaussianActor {
         rng: &mut RunRng,
     ) -> Self {
         let act_dim = low.len() as i64;
+        Self::on(PolicyNet::Mlp(Mlp::new(path, obs_dim, hidden, 2 * act_dim + extra_outputs, rng)), extra_outputs, low, high, device)
+    }
+
+    /// The actor on LipsNet's networks ([`LipsNet`], `f` with `hidden`
+    /// layers): its one extra column is `K`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn lipsnet(
+        path: &nn::Path<'_>,
+        obs_dim: i64,
+        hidden: &[i64],
+        low: &[f64],
+        high: &[f64],
+        shape: &LipsNetShape,
+        device: Device,
+        rng: &mut RunRng,
+    ) -> Self {
+        let net = LipsNet::new(path, obs_dim, hidden, low.len() as i64, shape, rng);
+        let extra = net.outputs() - 2 * low.len() as i64;
+        Self::on(PolicyNet::LipsNet(net), extra, low, high, device)
+    }
+
+    fn on(net: PolicyNet, extra_outputs: i64, low: &[f64], high: &[f64], device: Device) -> Self {
         Self {
-            net: Mlp::new(path, obs_dim, hidden, 2 * act_dim + extra_outputs, rng),
-            act_dim,
+            net,
+            act_dim: low.len() as i64,
             extra_outputs,
             bounds: ActionScale::new(low, high, device),
             scale: low.iter().zip(high).map(|(l, h)| ((h - l) / 2.0) as f32).collect(),
@@ -113,7 +190,7 @@ impl SquashedGaussianActor {
     /// head of the action, SB3's `mu`), and for every layer each hidden
     /// layer's weights and the last layer's mean and log σ rows apart.
     pub fn normalised_blocks(&self, layers: super::NormalisedLayers, params: &super::FlatParams) -> Vec<(usize, usize, usize)> {
-        let weights: Vec<&Tensor> = self.net.weights().collect();
+        let weights = self.net.weights();
         let (last, hidden) = weights.split_last().expect("a last layer");
         let (a, inputs) = (self.act_dim as usize, last.size()[1] as usize);
         let at = params.offset_of(last);

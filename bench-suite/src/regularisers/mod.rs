@@ -23,6 +23,8 @@
 //! * [`SpectralNormMethod`] (Miyato et al. 2018, as PyTorch's
 //!   `spectral_norm`): no term; the actor's output layer (or every layer)
 //!   divided by its largest singular value.
+//! * [`LipsNet`] (Song et al. 2023, as ASAP's SAC code runs it): the actor
+//!   `K(s)·f(s)/(‖J_f(s)‖_F + ε)` and the term `λ·mean K(s)²`.
 //! * [`GradCapsLoss`] (Grad-CAPS, eq. of §III-B):
 //!   `λ_T·‖Δa_t − Δa_{t+1}‖₂ · tanh(‖1/(δ_t + ε)‖₂)` with `Δa_t = a_t − a_{t−1}`,
 //!   `δ_t = a_{t+1} − a_{t−1}` on the consecutive states `s_{t−1}, s_t, s_{t+1}`.
@@ -48,19 +50,21 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 use tch::Tensor;
 
-pub use crate::nn::NormalisedLayers;
+pub use crate::nn::{LipsNetShape, NormalisedLayers};
 use crate::setting::SettingError;
 
 mod asap;
 mod caps;
 mod grad_caps;
 mod l2c2;
+mod lipsnet;
 mod spectral_norm;
 
 pub use asap::{Asap, AsapConfig, AsapLoss, AsapTemporal};
 pub use caps::{Caps, CapsConfig, CapsLoss, CapsReduction};
 pub use grad_caps::{GradCaps, GradCapsConfig, GradCapsLoss, Normalisation, Reduction};
 pub use l2c2::{L2c2, L2c2Config, L2c2Loss};
+pub use lipsnet::{LipsNet, LipsNetConfig};
 pub use spectral_norm::{SpectralNormConfig, SpectralNormMethod};
 
 /// What the suite needs of a smoothness method: everything about it lives
@@ -114,6 +118,15 @@ pub trait Method {
     fn normalised_layers(_: &Self::Config) -> Option<NormalisedLayers> {
         None
     }
+    /// The LipsNet networks that replace the actor's MLP (only SAC's actor has them).
+    fn lipsnet(_: &Self::Config) -> Option<LipsNetShape> {
+        None
+    }
+    /// The cost of each pass through the actor relative to a plain MLP's
+    /// (the cost model's; a Jacobian's reverse passes, say).
+    fn actor_pass_cost(_: &Self::Config, _act_dim: usize) -> f64 {
+        1.0
+    }
     /// The term added to the actor loss (none for a method that only changes the actor).
     fn loss(c: &Self::Config, policy: &Policy<'_>, states: &StateWindow<'_>, rng: &mut impl Rng) -> Option<Tensor>;
     /// Settings that reach every branch of the loss: the tests that hold
@@ -142,6 +155,8 @@ macro_rules! registered_methods {
                 Asap($crate::regularisers::Asap) in asap,
                 /// Spectral normalisation of the actor.
                 SpectralNorm($crate::regularisers::SpectralNormMethod) in spectral_norm,
+                /// LipsNet's actor.
+                Lipsnet($crate::regularisers::LipsNet) in lipsnet,
             }
         }
     };
@@ -315,10 +330,26 @@ macro_rules! methods {
                 }
             }
 
+            /// The LipsNet networks that replace the actor's MLP ([`Method::lipsnet`]).
+            pub fn lipsnet(&self) -> Option<LipsNetShape> {
+                match self {
+                    RegulariserConfig::Vanilla => None,
+                    $(RegulariserConfig::$variant(c) => <$method as Method>::lipsnet(c),)+
+                }
+            }
+
+            /// The cost of each actor pass relative to a plain MLP's ([`Method::actor_pass_cost`]).
+            pub fn actor_pass_cost(&self, act_dim: usize) -> f64 {
+                match self {
+                    RegulariserConfig::Vanilla => 1.0,
+                    $(RegulariserConfig::$variant(c) => <$method as Method>::actor_pass_cost(c, act_dim),)+
+                }
+            }
+
             /// Whether the method changes the actor network (a head, a Polyak
-            /// copy, normalised weights), which only SAC's actor takes.
+            /// copy, normalised weights, another network), which only SAC's actor takes.
             pub fn changes_the_actor(&self) -> bool {
-                self.extra_outputs(1) > 0 || self.target_tau().is_some() || self.normalised_layers().is_some()
+                self.extra_outputs(1) > 0 || self.target_tau().is_some() || self.normalised_layers().is_some() || self.lipsnet().is_some()
             }
         }
 

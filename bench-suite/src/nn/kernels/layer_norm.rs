@@ -1,6 +1,7 @@
-//! The passes of Acme's `LayerNormMLP` torso beside the matrix products: the
-//! first layer's LayerNorm and `tanh`, the later layers' ELU, and their
-//! backward passes, row by row on a batch.
+//! The activations between the matrix products other than ReLU: Acme's
+//! `LayerNormMLP` torso (the first layer's LayerNorm and `tanh`, the later
+//! layers' ELU), a plain `tanh` (LipsNet's `K` network), and their backward
+//! passes, row by row on a batch.
 //!
 //! A row's mean and variance are summed in `f64` in column order, and every
 //! other operation is elementwise, so each loop has one order of arithmetic
@@ -140,4 +141,37 @@ multiversioned! {
 pub fn elu_backward(delta: Mat, h: Mat) {
     assert!(h.rows == delta.rows && h.cols == delta.cols);
     elu_backward_rows(delta, h);
+}
+
+multiversioned! {
+    fn tanh_rows(x: Mat) {
+        for r in 0..x.rows {
+            // SAFETY: rows in bounds; nothing else writes x meanwhile.
+            let row = unsafe { x.row_mut(r) };
+            row.iter_mut().for_each(|v| *v = tanh(*v));
+        }
+    }
+}
+
+/// `tanh` in place ([`super::tanh`]).
+pub fn tanh_in_place(x: Mat) {
+    tanh_rows(x);
+}
+
+multiversioned! {
+    fn tanh_backward_rows(delta: Mat, h: Mat) {
+        for r in 0..delta.rows {
+            // SAFETY: rows in bounds of two distinct tensors.
+            let (d, h) = unsafe { (delta.row_mut(r), h.row(r)) };
+            for (d, &h) in d.iter_mut().zip(h) {
+                *d *= 1.0 - h * h;
+            }
+        }
+    }
+}
+
+/// The backward pass of [`tanh_in_place`] from its output `h`: `δ ← δ ⊙ (1 − h²)`.
+pub fn tanh_backward(delta: Mat, h: Mat) {
+    assert!(h.rows == delta.rows && h.cols == delta.cols);
+    tanh_backward_rows(delta, h);
 }

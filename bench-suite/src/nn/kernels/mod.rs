@@ -29,7 +29,7 @@ mod gemm;
 mod layer_norm;
 
 pub use gemm::gemm;
-pub use layer_norm::{LAYER_NORM_EPS, elu, elu_backward, layer_norm_tanh, tanh_layer_norm_backward};
+pub use layer_norm::{LAYER_NORM_EPS, elu, elu_backward, layer_norm_tanh, tanh_backward, tanh_in_place, tanh_layer_norm_backward};
 
 thread_local! {
     static TENSOR_OPS_ONLY: Cell<bool> = const { Cell::new(false) };
