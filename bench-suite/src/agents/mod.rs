@@ -358,7 +358,8 @@ impl PolicyCopy {
 /// deterministic action, then the method's extra columns); `target` the
 /// method's Polyak copy's, where it has one. The regulariser evaluates the
 /// policy once, on its states concatenated; autograd differentiates it back
-/// to that pass's output, and [`Mlp::backward`] carries it into the weights.
+/// to that pass's output, and the network's backward pass
+/// ([`TapedNetwork::backward_weights`]) carries it into the weights.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn regulariser_step<N: TapedNetwork>(
     config: &RegulariserConfig,

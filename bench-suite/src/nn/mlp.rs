@@ -7,7 +7,8 @@
 //! Acme's `LayerNormMLP` (`acme/jax/networks/continuous.py`): the first
 //! layer followed by LayerNorm and `tanh`, ELU after every later hidden
 //! layer, so that every hidden feature is bounded below (by −1) and the first
-//! one on both sides.
+//! one on both sides. LipsNet's `K` network has `tanh` between its layers
+//! (`Hidden::Tanh`), a network no algorithm's YAML selects.
 use std::marker::PhantomData;
 use std::ops::Deref;
 
