@@ -14,12 +14,11 @@
 # it checks that everything runs; at its settings but 10k steps, SAC on
 # cartpole-swingup must beat the zero action (tests/learning.rs).
 #
-# The short profile is what a 2-core machine can run (`plan`: ≈ 2.8 hours): the full
-# profile's networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k
-# steps, for the SAC rows of Tables III and IV with 2 seeds (the `short_sac`
-# group; `short_seed2` adds a third) and one Vanilla seed of TD3, DDPG and D4PG on cartpole-swingup and
-# reacher-easy (`short_baselines`). At 100k steps the spread between seeds is
-# as large as the regularisers' effects the paper reports: read the intervals.
+# The grid100k profile is what the committed tables hold: the full profile's
+# networks and hyperparameters (256×256, batch 256, λ_T = 1) at 100k steps, every
+# cell of Tables III and IV with seeds 0–2 (`plan --profile grid100k`; one cell
+# is a `--only` list away, see `plan`). At 100k steps the spread between seeds
+# is as large as the regularisers' effects the paper reports: read the intervals.
 experiment: dmcontrol
 title: "DMControl (§IV-C, Tables III and IV)"
 description: >
@@ -62,33 +61,16 @@ groups:
     algorithms: [sac, td3, ddpg, d4pg]
     regularisers: [vanilla, caps, grad_caps]
     seeds: [0, 1, 2, 3, 4]
-  short_sac:
-    label: "SAC rows of the short profile"
-    only_in: [short, short_seed2]
-    tasks: [reacher_easy, cartpole_swingup, walker_run, ball_in_cup_catch]
-    algorithms: [sac]
-    regularisers: [vanilla, caps, grad_caps]
-    seeds: [0, 1]
-  # D4PG here has the ReLU networks its committed short results were made
-  # with (a near-zero last layer, no ∂Q/∂a clipping); grid100k has Acme's.
-  short_baselines:
-    only_in: [short]
-    tasks: [cartpole_swingup, reacher_easy]
-    algorithms: [td3, ddpg, d4pg]
-    regularisers: [vanilla]
-    seeds: [0]
-    settings:
-      d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, final_layer_init: 1.0e-4, dqda_clipping: null}
 
   # Which loss is Grad-CAPS? The paper writes both terms as unsquared norms with
   # λ_T = 1 "as in CAPS"; CAPS's own code squares its term (λ·½‖Δ‖², batch mean).
-  # On walker-run every norm-form run of short_sac holds one constant action and
-  # lies on the floor. These groups run, at the short budget and beside short_sac's
+  # On walker-run every norm-form run of the grid's SAC holds one constant action and
+  # lies on the floor. These groups run, at the grid's budget and beside its SAC
   # norm-form runs: CAPS in its authors' squared form and Grad-CAPS in the squared
   # analogue of the paper's form (½‖Δa_t − Δa_{t+1}‖²·tanh(‖1/(δ_t + ε)‖)), λ_T = 1
   # (a second full SAC table), and on walker-run the norm forms at λ_T = 0.1 and 0.01,
   # to find the weight below which the walker moves. Constants are fixed before any
-  # run: short_sac's, only the form or λ_T changed.
+  # run: the grid's SAC, only the form or λ_T changed.
   #   bench-suite run experiments/dmcontrol.yaml --profile forms --results reports/results/short --jobs 2
   forms_squared:
     label: "squared forms"
@@ -100,8 +82,8 @@ groups:
     settings:
       caps: {lambda_t: 1.0, lambda_s: 0.0, sigma: 0.05, reduction: squared}
       grad_caps: {lambda_t: 1.0, reduction: squared}
-  # short_sac's walker-run norm-form runs again (seed 0): they were made before the
-  # learner recorded the actor's force balance, which these runs exist to read.
+  # The grid's walker-run SAC norm-form runs of seed 0 (the same computations as
+  # main's), in the forms folder beside the other forms, for the force-balance figure.
   forms_walker_forces:
     label: "norm forms, forces recorded"
     only_in: [forms]
@@ -194,20 +176,6 @@ groups:
       d4pg: {v_min: -150.0, v_max: 150.0, actors: 4, torso: relu, final_layer_init: 1.0e-4, dqda_clipping: null}
 
 profiles:
-  # Runs on 2 cores in about 2.5 hours; see the head of this file.
-  short:
-    groups: [short_sac, short_baselines]
-    steps: 100000
-    eval_every: 10000
-  # The third seed of the SAC rows, for when time allows (≈ 80 min on 2 cores):
-  # the short profile's settings, so its runs join the short tables when run
-  # into the short profile's folder:
-  #   bench-suite run experiments/dmcontrol.yaml --profile short_seed2 --results reports/results/short --jobs 2
-  short_seed2:
-    groups: [short_sac]
-    steps: 100000
-    eval_every: 10000
-    seeds: [2]
   # Every cell of Tables III and IV at 100k steps with 3 seeds (the main groups: SAC, TD3,
   # DDPG, D4PG × Vanilla, CAPS, Grad-CAPS × the four tasks), the paper's norm forms at
   # λ_T = 1, into its own folder so that budgets never mix in one table:
@@ -275,48 +243,20 @@ tables:
     higher_is_better: false
     scale: 1000.0
     decimals: 2
-  - name: dmc_short_reward
-    caption: "The average reward on DMControl at 100k steps (the short profile; higher is better), the paper's Table III beside ours"
-    paper_table: dmc_reward
-    group: short_sac
-    more_groups: [short_baselines]
-    metric: score
-    higher_is_better: true
-    decimals: 1
-    aggregate_normaliser: 0.001
-  - name: dmc_short_reward_fresh
-    caption: "DMControl at 100k steps: the best policy re-evaluated on 10 fresh episodes (not selected on them)"
-    group: short_sac
-    more_groups: [short_baselines]
+  - name: dmc_reward_fresh
+    caption: "DMControl: the best policy re-evaluated on 10 fresh episodes (not selected on them)"
+    group: main
     metric: score_on_fresh_seeds
     higher_is_better: true
     decimals: 1
-  - name: dmc_short_reward_final
-    caption: "DMControl at 100k steps: the final policy's average reward"
-    group: short_sac
-    more_groups: [short_baselines]
+  - name: dmc_reward_final
+    caption: "DMControl: the final policy's average reward"
+    group: main
     metric: final_score
     higher_is_better: true
     decimals: 1
-  - name: dmc_short_fluctuation
-    caption: "Action fluctuation on DMControl at 100k steps, in units of 10⁻² (the short profile; lower is smoother), the paper's Table IV beside ours"
-    paper_table: dmc_fluctuation
-    group: short_sac
-    more_groups: [short_baselines]
-    metric: fluctuation
-    higher_is_better: false
-    scale: 100.0
-    decimals: 2
-  - name: dmc_short_smoothness
-    caption: "Smoothness on DMControl at 100k steps: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (the short profile; lower is smoother)"
-    group: short_sac
-    more_groups: [short_baselines]
-    metric: smoothness
-    higher_is_better: false
-    scale: 1000.0
-    decimals: 2
 
-  # The loss-form experiment: the short SAC rows (the paper's norm forms, λ_T = 1) beside
+  # The loss-form experiment: the grid's SAC rows (the paper's norm forms, λ_T = 1) beside
   # the squared forms and the norm forms at smaller λ_T (walker-run).
   - name: dmc_walker500k_reward
     caption: "SAC on walker-run at 500k steps, average reward (higher is better): the paper's norm forms at λ_T = 1, then the squared forms (CAPS's code's, and the paper's Grad-CAPS form squared) at λ_T = 1; the paper's walker-run column beside it"
@@ -336,19 +276,32 @@ tables:
     scale: 100
     decimals: 2
   - name: dmc_forms_reward
-    caption: "SAC at 100k steps by the smoothness loss's form and weight, average reward (higher is better): first the paper's norm forms at λ_T = 1 (the short profile's SAC rows), then CAPS's code's squared form and the paper's Grad-CAPS form squared (λ_T = 1), and on walker-run the norm forms at λ_T = 0.1 and 0.01"
-    group: short_sac
+    caption: "SAC at 100k steps by the smoothness loss's form and weight, average reward (higher is better): first the paper's norm forms at λ_T = 1 (the grid's SAC rows), then CAPS's code's squared form and the paper's Grad-CAPS form squared (λ_T = 1), and on walker-run the norm forms at λ_T = 0.1 and 0.01"
+    paper_table: dmc_reward
+    group: main
+    algorithms: [sac]
     more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     metric: score
     higher_is_better: true
     decimals: 1
   - name: dmc_forms_fluctuation
     caption: "SAC at 100k steps by the smoothness loss's form and weight, action fluctuation in units of 10⁻² (lower is smoother; a constant action scores 0), rows as in the reward table"
-    group: short_sac
+    paper_table: dmc_fluctuation
+    group: main
+    algorithms: [sac]
     more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
     metric: fluctuation
     higher_is_better: false
     scale: 100.0
+    decimals: 2
+  - name: dmc_forms_smoothness
+    caption: "SAC at 100k steps by the smoothness loss's form and weight, the CAPS paper's Sm in units of 10⁻³ (lower is smoother), rows as in the reward table"
+    group: main
+    algorithms: [sac]
+    more_groups: [forms_squared, forms_walker_forces, forms_walker_lambda_0p1, forms_walker_lambda_0p01]
+    metric: smoothness
+    higher_is_better: false
+    scale: 1000.0
     decimals: 2
 
 # Performance profiles (rliable's score distributions): the fraction of runs of every
@@ -367,9 +320,6 @@ figures:
   - {name: dmc_learning_curves_td3, kind: learning_curves, group: main, algorithms: [td3]}
   - {name: dmc_learning_curves_ddpg, kind: learning_curves, group: main, algorithms: [ddpg]}
   - {name: dmc_learning_curves_d4pg, kind: learning_curves, group: main, algorithms: [d4pg]}
-  - {name: dmc_short_profiles, kind: performance_profile, group: short_sac, normaliser: 0.001}
-  # SAC's evaluation return against training steps per task, mean and 95 % band over seeds.
-  - {name: dmc_short_learning_curves, kind: learning_curves, group: short_sac}
   # The actor's force balance on walker-run under each form and weight: whether the
   # regulariser's gradient or the critic's steers the actor.
   - name: dmc_forms_walker_forces

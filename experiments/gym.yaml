@@ -81,24 +81,11 @@ groups:
         batch_size: 8
         encoder: {filters: 8, layers: 2, feature_dim: 16, augment_pad: 4}
       tasks: {car_racing: {map_seed: 0, action_repeat: 2, frame_stack: 3}}
-  # What a 2-core machine can run beside the DMControl short profile.
-  short_half_cheetah:
-    label: "HalfCheetah SAC rows of the short profile"
-    only_in: [short]
-    tasks: [half_cheetah]
-    algorithms: [sac]
-    regularisers: [vanilla, caps, grad_caps]
-    seeds: [0]
 
 profiles:
-  # SAC × 3 regularisers on HalfCheetah at 100k steps, one seed.
-  short:
-    groups: [short_half_cheetah]
-    steps: 100000
   # HalfCheetah and Humanoid × SAC × the three regularisers at 100k steps with 3 seeds
   # (Table V's MuJoCo columns; CarRacing needs a GPU or a cluster), into its own folder:
-  #   bench-suite run experiments/gym.yaml --profile grid100k --results reports/results/grid100k --reuse-from reports/results/short --jobs 2
-  #   (the HalfCheetah seed-0 runs are short_half_cheetah's computations, taken from there).
+  #   bench-suite run experiments/gym.yaml --profile grid100k --results reports/results/grid100k --jobs 2
   grid100k:
     groups: [main]
     steps: 100000
@@ -136,42 +123,19 @@ tables:
     higher_is_better: false
     scale: 1000.0
     decimals: 2
-  - name: gym_short_reward
-    caption: "The average reward on HalfCheetah at 100k steps, SAC (the short profile; higher is better), the paper's Table V beside ours"
-    paper_table: gym_reward
-    group: short_half_cheetah
-    metric: score
-    higher_is_better: true
-    decimals: 0
-  - name: gym_short_reward_fresh
-    caption: "HalfCheetah at 100k steps: the best policy re-evaluated on 10 fresh episodes"
-    group: short_half_cheetah
+  - name: gym_reward_fresh
+    caption: "OpenAI Gym, SAC: the best policy re-evaluated on 10 fresh episodes (not selected on them)"
+    group: main
     metric: score_on_fresh_seeds
     higher_is_better: true
     decimals: 0
-  - name: gym_short_reward_final
-    caption: "HalfCheetah at 100k steps: the final policy's average reward"
-    group: short_half_cheetah
+  - name: gym_reward_final
+    caption: "OpenAI Gym, SAC: the final policy's average reward"
+    group: main
     metric: final_score
     higher_is_better: true
     decimals: 0
-  - name: gym_short_fluctuation
-    caption: "Action fluctuation on HalfCheetah at 100k steps, SAC, in units of 10⁻² (the short profile; lower is smoother), the paper's Table V beside ours"
-    paper_table: gym_fluctuation
-    group: short_half_cheetah
-    metric: fluctuation
-    higher_is_better: false
-    scale: 100.0
-    decimals: 2
-  - name: gym_short_smoothness
-    caption: "Smoothness on HalfCheetah at 100k steps, SAC: the CAPS paper's frequency-weighted smoothness Sm, as CAPS's code computes it, in units of 10⁻³ (the short profile; lower is smoother)"
-    group: short_half_cheetah
-    metric: smoothness
-    higher_is_better: false
-    scale: 1000.0
-    decimals: 2
 
 # SAC's evaluation return against training steps, mean and 95 % band over seeds.
 figures:
   - {name: gym_learning_curves, kind: learning_curves, group: main}
-  - {name: gym_short_learning_curves, kind: learning_curves, group: short_half_cheetah}

@@ -210,17 +210,16 @@ fn dmcontrol_and_gym_plan_every_run() {
     };
     assert!(smoke.iter().all(|r| hidden(&r.algorithm) == vec![64, 64] && r.steps == 3000));
     assert!(runs.iter().all(|r| hidden(&r.algorithm) == vec![256, 256]));
-    // The short profile: SAC on the four tasks × 3 regularisers × 2 seeds, one
-    // Vanilla seed of TD3, DDPG and D4PG on cartpole and reacher; full networks, 100k steps.
-    let short = dmc.expand(Some("short")).unwrap();
-    assert_eq!(short.len(), 24 + 6);
-    assert!(short.iter().all(|r| r.steps == 100_000 && hidden(&r.algorithm) == vec![256, 256] && r.group.starts_with("short_")));
-    assert_eq!(short.iter().filter(|r| r.algorithm.kind().name() == "sac").count(), 24);
-    // Its groups expand under that profile only.
+    // The grid100k profile: the main grid (4 tasks × 4 algorithms × 3 regularisers) with seeds 0–2,
+    // full networks, 100k steps; Gym's: HalfCheetah and Humanoid × 3 regularisers × 3 seeds.
+    let grid = dmc.expand(Some("grid100k")).unwrap();
+    assert_eq!(grid.len(), 4 * 4 * 3 * 3);
+    assert!(grid.iter().all(|r| r.steps == 100_000 && hidden(&r.algorithm) == vec![256, 256] && r.group == "main" && r.seed <= 2));
+    // The other groups expand under their own profiles only.
     assert!(runs.iter().chain(&smoke).all(|r| r.group == "main"));
-    let gym_short = gym.expand(Some("short")).unwrap();
-    assert_eq!(gym_short.len(), 3);
-    assert!(gym_short.iter().all(|r| r.task.name() == "half_cheetah" && r.steps == 100_000));
+    let gym_grid = gym.expand(Some("grid100k")).unwrap();
+    assert_eq!(gym_grid.len(), 2 * 3 * 3);
+    assert!(gym_grid.iter().all(|r| ["half_cheetah", "humanoid"].contains(&r.task.name()) && r.steps == 100_000));
 
     let out = common::run(&["plan", "experiments/dmcontrol.yaml"], common::repo_root());
     assert!(out.status.success());

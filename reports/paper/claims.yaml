@@ -139,42 +139,42 @@ claims:
     tasks: [car_racing]
     kind: best
     regulariser: grad_caps
-  - section: "§IV-C (short profile)"
-    sentence: "Grad-CAPS generally outperforms Vanilla and CAPS in average reward [SAC rows at 100k steps]."
-    table: dmc_short_reward
+  - section: "§IV-C (SAC rows)"
+    sentence: "Grad-CAPS generally outperforms Vanilla and CAPS in average reward [SAC rows]."
+    table: dmc_forms_reward
     kind: best
     regulariser: grad_caps
-  - section: "§IV-C (short profile)"
-    sentence: "… and smoothness values across different algorithms and tasks [SAC rows at 100k steps]."
-    table: dmc_short_fluctuation
+  - section: "§IV-C (SAC rows)"
+    sentence: "… and smoothness values across different algorithms and tasks [SAC rows]."
+    table: dmc_forms_fluctuation
     kind: best
     quantifier: most
     regulariser: grad_caps
-  - section: "§IV-C (short profile)"
-    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, SAC rows at 100k steps]."
-    table: dmc_short_fluctuation
+  - section: "§IV-C (SAC rows)"
+    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, SAC rows]."
+    table: dmc_forms_fluctuation
     kind: comparable
     regulariser: grad_caps
     than: caps
   # The same claims under the squared forms (CAPS's code's `½‖Δ‖²`, the paper's
   # Grad-CAPS form squared; the loss-form experiment): CAPS's and Grad-CAPS's
   # cells from the squared group, Vanilla's from the table's.
-  - section: "§IV-C (short profile, squared forms)"
-    sentence: "Grad-CAPS generally outperforms Vanilla and CAPS in average reward [SAC at 100k steps, squared forms]."
-    table: dmc_short_reward
+  - section: "§IV-C (SAC rows, squared forms)"
+    sentence: "Grad-CAPS generally outperforms Vanilla and CAPS in average reward [SAC rows, squared forms]."
+    table: dmc_forms_reward
     regularised_group: forms_squared
     kind: best
     regulariser: grad_caps
-  - section: "§IV-C (short profile, squared forms)"
-    sentence: "… and smoothness values across different algorithms and tasks [SAC at 100k steps, squared forms]."
-    table: dmc_short_fluctuation
+  - section: "§IV-C (SAC rows, squared forms)"
+    sentence: "… and smoothness values across different algorithms and tasks [SAC rows, squared forms]."
+    table: dmc_forms_fluctuation
     regularised_group: forms_squared
     kind: best
     quantifier: most
     regulariser: grad_caps
-  - section: "§IV-C (short profile, squared forms)"
-    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, SAC at 100k steps, squared forms]."
-    table: dmc_short_fluctuation
+  - section: "§IV-C (SAC rows, squared forms)"
+    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, SAC rows, squared forms]."
+    table: dmc_forms_fluctuation
     regularised_group: forms_squared
     kind: comparable
     regulariser: grad_caps

@@ -72,7 +72,7 @@ fn save_for_plan(path: Option<&std::path::Path>, measured: &impl serde::Serializ
 
 /// The profiles whose results are kept in the repository (`reports/results/<profile>/`);
 /// every other profile's go to the ignored `results/<profile>/`.
-const COMMITTED_PROFILES: [&str; 3] = ["full", "short", "long"];
+const COMMITTED_PROFILES: [&str; 2] = ["full", "long"];
 
 /// `--results` if given, else the profile's folder.
 fn results_dir(profile: &Option<String>, explicit: Option<PathBuf>) -> PathBuf {

@@ -278,16 +278,23 @@ impl Experiment {
                 ));
             }
         }
-        for f in &self.file.figures {
-            let groups = || std::iter::once(&f.group).chain(&f.more_groups).filter_map(|g| self.file.groups.get(g));
-            if let Some(alg) = f.algorithms.iter().flatten().find(|a| !groups().any(|g| g.algorithms.contains(a))) {
+        // A table's `algorithms` filter names algorithms of its `group` (whose rows come first and
+        // whose tasks are its columns); a figure's, algorithms of any of its groups.
+        let no_more: &[String] = &[];
+        let filters = self.file.tables.iter().map(|t| ("tables", "table's group", &t.name, &t.group, no_more, &t.algorithms));
+        let filters =
+            filters.chain(self.file.figures.iter().map(|f| ("figures", "figure's groups", &f.name, &f.group, f.more_groups.as_slice(), &f.algorithms)));
+        for (section, whose, name, group, more_groups, algorithms) in filters {
+            let groups = || std::iter::once(group).chain(more_groups).filter_map(|g| self.file.groups.get(g));
+            if let Some(alg) = algorithms.iter().flatten().find(|a| !groups().any(|g| g.algorithms.contains(a))) {
+                let would = if section == "tables" { "show no row" } else { "draw nothing" };
                 return Err(self.invalid_at_reference(
                     text,
-                    "figures",
-                    &f.name,
+                    section,
+                    name,
                     alg.name(),
-                    format!("figures.{}.algorithms", f.name),
-                    format!("`{}` is not an algorithm of the figure's groups, so it would draw nothing", alg.name()),
+                    format!("{section}.{name}.algorithms"),
+                    format!("`{}` is not an algorithm of the {whose}, so it would {would}", alg.name()),
                 ));
             }
         }

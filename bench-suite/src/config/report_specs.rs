@@ -95,6 +95,10 @@ pub struct TableSpec {
     /// cell comes from the first of them with results for it.
     #[serde(default)]
     pub column_groups: Vec<String>,
+    /// Only these algorithms' rows (absent: every algorithm of the groups): a
+    /// table of one algorithm's rows of a grid, from the grid's own runs.
+    #[serde(default)]
+    pub algorithms: Option<Vec<AlgorithmKind>>,
     /// The table of the paper's numbers printed beside ours (default: this
     /// table's name), for the same comparison at another budget.
     #[serde(default)]

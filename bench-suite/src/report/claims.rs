@@ -20,6 +20,7 @@ use super::aggregate::{Key, Samples};
 use super::paper::PaperValue;
 use super::table::TextTable;
 use super::{collapse, labels, stats};
+use crate::agents::AlgorithmKind;
 use crate::config::{Experiment, Metric, TableSpec};
 
 /// What a claim says about a table.
@@ -199,7 +200,9 @@ pub fn check_paper(claim: &Claim, spec: &TableSpec, tasks: &[String], paper: &[&
     }
     // A table at another budget than the paper's may name the paper's table it stands beside.
     let table = spec.paper_table.as_deref().unwrap_or(&spec.name);
-    let mut algorithms: Vec<&str> = paper.iter().filter(|p| p.table == table).map(|p| p.algorithm.as_str()).collect();
+    // The paper's rows of the algorithms the table shows.
+    let shown = |alg: &str| spec.algorithms.as_ref().is_none_or(|only| only.iter().any(|a| a.name() == alg));
+    let mut algorithms: Vec<&str> = paper.iter().filter(|p| p.table == table && shown(&p.algorithm)).map(|p| p.algorithm.as_str()).collect();
     algorithms.sort();
     algorithms.dedup();
     if claim.kind == ClaimKind::AlgorithmBetter {
@@ -306,11 +309,16 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
         Some(g) if reg != "vanilla" => group == g,
         _ => in_table(group),
     };
+    // The table's rows: its `algorithms` filter's, if it has one.
+    let shown = |alg: AlgorithmKind| spec.algorithms.as_ref().is_none_or(|a| a.contains(&alg));
     // On a smoothness metric a cell with a collapsed run is left out (and named in the evidence).
     let smoothness = matches!(metric, Metric::Fluctuation | Metric::Smoothness);
     let best_reward = |task: &str| {
         collapse::best_mean_reward(
-            samples.iter().filter(|(k, _)| k.experiment == *name && in_cell_group(&k.group, k.regulariser.name()) && k.task.name() == task).map(|(_, s)| s),
+            samples
+                .iter()
+                .filter(|(k, _)| k.experiment == *name && in_cell_group(&k.group, k.regulariser.name()) && k.task.name() == task && shown(k.algorithm))
+                .map(|(_, s)| s),
         )
     };
     let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
@@ -331,7 +339,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
         }
         Some(values_of(s, metric).to_vec())
     };
-    let Some(group) = exp.file.groups.get(&spec.group) else { return verdict("no numbers", vec![]) };
+    let Some(group) = exp.file.groups.get(&spec.group).map(|g| super::tables::table_group(g, spec)) else { return verdict("no numbers", vec![]) };
     let mut outcomes = Vec::new();
     let mut evidence = Vec::new();
     // Per cell, the difference the claim is about (`x − y`, in the table's units).
@@ -574,7 +582,7 @@ fn poi(x: &[f64], y: &[f64], sign: f64) -> f64 {
 /// sections (a column group of one, as the Gym table's Car Racing, may be
 /// missing from the other, whose cells the claim then lacks).
 fn same_runs(a: &TableSpec, b: &TableSpec) -> bool {
-    a.group == b.group && a.more_groups == b.more_groups
+    a.group == b.group && a.more_groups == b.more_groups && a.algorithms == b.algorithms
 }
 
 /// The training budget and the loss form of a claim's cells: the table's and

@@ -178,7 +178,8 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
 pub fn build_aggregate_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
     let scale = spec.aggregate_normaliser?;
     let name = &exp.file.experiment;
-    let (group_name, group) = table_groups(exp, spec)[0];
+    let (group_name, group) = table_groups(exp, spec).into_iter().next()?;
+    let group = &group;
     let tasks: Vec<TaskId> = group.tasks.iter().map(|t| t.value).collect();
     // One algorithm's normalised values per task, if it has runs on every task.
     let scores = |alg: AlgorithmKind, reg: RegulariserKind| -> Option<Vec<Vec<f64>>> {

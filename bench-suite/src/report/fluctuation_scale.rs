@@ -112,6 +112,7 @@ fn cells(exp: &Experiment, spec: &TableSpec, paper: &[&PaperValue], runs: &[&Run
                     && r.spec.group == spec.group
                     && r.spec.task.name() == p.task
                     && r.spec.algorithm.kind().name() == p.algorithm
+                    && spec.algorithms.as_ref().is_none_or(|a| a.contains(&r.spec.algorithm.kind()))
                     && r.spec.regulariser.kind() == RegulariserKind::Vanilla
             })
             .collect();

@@ -138,7 +138,8 @@ pub fn mixed_numerics(located: &[(PathBuf, RunResult)], experiments: &[Experimen
             let groups: Vec<&str> = std::iter::once(&table.group).chain(&table.more_groups).chain(&table.column_groups).map(String::as_str).collect();
             let mut kinds: BTreeMap<&str, (usize, &PathBuf)> = BTreeMap::new();
             for (path, r, label) in &labelled {
-                if r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str()) {
+                let shown = table.algorithms.as_ref().is_none_or(|a| a.contains(&r.spec.algorithm.kind()));
+                if r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str()) && shown {
                     kinds.entry(label.as_str()).or_insert((0, path)).0 += 1;
                 }
             }

@@ -179,11 +179,11 @@ pub fn make_report(paths: &ReportPaths) -> anyhow::Result<ReportSummary> {
         doc.section(title, exp.file.description.trim());
         md += &settings_summary(exp_runs);
         for spec in &exp.file.tables {
-            let group = exp.file.groups.get(&spec.group).expect("validated");
+            let group = tables::table_group(exp.file.groups.get(&spec.group).expect("validated"), spec);
             if !exp_runs.iter().any(|r| r.spec.group == spec.group) {
                 continue;
             }
-            let t = if spec.by_lambda_t { build_lambda_table(exp, spec, group, &data) } else { build_table(exp, spec, &data, &paper) };
+            let t = if spec.by_lambda_t { build_lambda_table(exp, spec, &group, &data) } else { build_table(exp, spec, &data, &paper) };
             doc.table(&tables_dir, &spec.name, &t, &mut md, &mut summary.written)?;
             if let Some(t) = build_aggregate_table(exp, spec, &data) {
                 doc.table(&tables_dir, &format!("{}_aggregate", spec.name), &t, &mut md, &mut summary.written)?;
@@ -398,6 +398,49 @@ mod tests {
         let p = rows(&build_improvement_table(&exp, spec, &data).unwrap());
         let all = p.iter().find(|(l, _)| l == "all algorithms: P(Grad-CAPS better than Vanilla)").map(|(_, c)| c.clone()).unwrap();
         assert_eq!(all, vec!["1.00 [1.00, 1.00]"; 3]);
+    }
+
+    #[test]
+    fn a_table_filtered_to_one_algorithm_shows_only_its_rows_from_the_grids_runs() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [walker_run, reacher_easy]\n    algorithms: [sac, td3]\n    regularisers: [vanilla, grad_caps]\n    seeds: [0, 1, 2]\n\
+                    tables:\n  - {name: all, caption: c, group: g, metric: score, higher_is_better: true, aggregate_normaliser: 0.001}\n\
+                    \x20 - {name: sac_rows, caption: c, group: g, algorithms: [sac], metric: score, higher_is_better: true, aggregate_normaliser: 0.001}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        // TD3's runs score far above SAC's, so that a TD3 row or value leaking into SAC's table would show.
+        let value = |alg: usize, task: usize, reg: usize, seed: usize| 100.0 + 800.0 * alg as f64 + 10.0 * task as f64 + 50.0 * reg as f64 + seed as f64;
+        let (mut samples, mut aggs) = (HashMap::new(), HashMap::new());
+        for (a, alg) in [AlgorithmKind::Sac, AlgorithmKind::Td3].into_iter().enumerate() {
+            for (t, task) in [TaskId::WalkerRun, TaskId::ReacherEasy].into_iter().enumerate() {
+                for (r, reg) in [RegulariserKind::Vanilla, RegulariserKind::GradCaps].into_iter().enumerate() {
+                    let key = Key {
+                        experiment: "e".into(),
+                        group: "g".into(),
+                        task,
+                        algorithm: alg,
+                        regulariser: reg,
+                        lambda_t: LambdaT::of((r == 1).then_some(1.0)),
+                    };
+                    let score: Vec<f64> = (0..3).map(|s| value(a, t, r, s)).collect();
+                    let stat = Stat { mean: score.iter().sum::<f64>() / 3.0, std: 1.0, n: 3 };
+                    aggs.insert(key.clone(), Aggregate { score: stat, fluctuation: stat, smoothness: stat, score_on_fresh_seeds: stat, final_score: stat });
+                    samples.insert(key, Samples { seeds: vec![0, 1, 2], score, fluctuation: vec![0.5; 3], ..Default::default() });
+                }
+            }
+        }
+        let data = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
+        let labels = |t: &Table| -> Vec<String> { t.sections.iter().flatten().map(|(l, _)| l.clone()).collect() };
+        let (all, sac) = (&exp.file.tables[0], &exp.file.tables[1]);
+        assert_eq!(labels(&build_table(&exp, all, &data, &[])), ["SAC - Vanilla", "SAC - Grad-CAPS", "TD3 - Vanilla", "TD3 - Grad-CAPS"]);
+        // One algorithm's rows are labelled by the regulariser alone, and hold SAC's means.
+        let table = build_table(&exp, sac, &data, &[]);
+        assert_eq!(labels(&table), ["Vanilla", "Grad-CAPS"]);
+        let walker_vanilla = &table.sections[0][0].1[0].text;
+        assert!(walker_vanilla.starts_with("101.0"), "SAC's walker-run Vanilla mean is (100 + 101 + 102) / 3: {walker_vanilla}");
+        // Its aggregate has SAC's rows and no row over all algorithms; the improvement table, SAC's pair alone.
+        let agg = labels(&build_aggregate_table(&exp, sac, &data).unwrap());
+        assert!(!agg.iter().any(|l| l.contains("all algorithms") || l.contains("TD3")), "{agg:?}");
+        let improvement = labels(&build_improvement_table(&exp, sac, &data).unwrap());
+        assert!(!improvement.iter().any(|l| l.contains("all algorithms") || l.contains("TD3")), "{improvement:?}");
     }
 
     #[test]

@@ -178,9 +178,21 @@ pub fn build_lambda_table(exp: &Experiment, spec: &TableSpec, group: &Group, dat
     }
 }
 
-/// The groups a table lists: its `group`, then `more_groups`.
-pub(super) fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(&'a str, &'a Group)> {
-    std::iter::once(&spec.group).chain(&spec.more_groups).filter_map(|g| exp.file.groups.get(g).map(|grp| (g.as_str(), grp))).collect()
+/// The groups a table lists: its `group`, then `more_groups`, each with only
+/// the algorithms of the table's `algorithms` filter (a group none of whose
+/// algorithms pass is left out).
+pub(super) fn table_groups<'a>(exp: &'a Experiment, spec: &'a TableSpec) -> Vec<(&'a str, Group)> {
+    std::iter::once(&spec.group)
+        .chain(&spec.more_groups)
+        .filter_map(|g| exp.file.groups.get(g).map(|grp| (g.as_str(), table_group(grp, spec))))
+        .filter(|(_, grp)| !grp.algorithms.is_empty())
+        .collect()
+}
+
+/// `group` as `spec` shows it: its algorithms that pass the table's filter.
+pub(super) fn table_group(group: &Group, spec: &TableSpec) -> Group {
+    let shown = |a: &AlgorithmKind| spec.algorithms.as_ref().is_none_or(|only| only.contains(a));
+    Group { algorithms: group.algorithms.iter().copied().filter(shown).collect(), ..group.clone() }
 }
 
 /// A row's label: the regulariser, after the algorithm unless the rows have
@@ -194,7 +206,7 @@ pub(super) fn method_label(group: &Group, alg: AlgorithmKind, reg: RegulariserKi
 }
 
 /// Every row of a table's groups: (group, algorithm, regulariser).
-pub(super) fn table_rows<'a>(groups: &[(&'a str, &'a Group)]) -> Vec<(&'a str, AlgorithmKind, RegulariserKind)> {
+pub(super) fn table_rows<'a>(groups: &[(&'a str, Group)]) -> Vec<(&'a str, AlgorithmKind, RegulariserKind)> {
     groups.iter().flat_map(|(g, grp)| grp.algorithms.iter().flat_map(move |alg| grp.regularisers.iter().map(move |r| (*g, *alg, *r)))).collect()
 }
 
@@ -258,7 +270,7 @@ pub(super) fn reference_rows(group_name: &str, group: &Group, spec: &TableSpec, 
 pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, paper: &[&PaperValue]) -> Table {
     let name = &exp.file.experiment;
     let groups = table_groups(exp, spec);
-    let first = groups[0].1;
+    let first = &groups[0].1;
     let find = |group: &str, task: TaskId, alg: AlgorithmKind, reg: RegulariserKind| {
         data.aggregates
             .iter()
@@ -308,7 +320,9 @@ pub fn build_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>, pap
                     let t = &column.0;
                     cells.push(with_failures(columns[j][i].clone(), data.failed(name, group_name, *t, *alg, *reg)));
                     if paper_columns {
-                        let p = find_paper(t.name(), alg.name(), reg.name());
+                        // The paper's numbers stand beside the rows of the table's own group only: the
+                        // further sections change a constant the paper's runs did not.
+                        let p = (*group_name == spec.group).then(|| find_paper(t.name(), alg.name(), reg.name())).flatten();
                         cells.push(p.map_or(Cell::plain("–"), |p| Cell::plain(format_stat(p.mean, p.std, 1.0, spec.decimals))));
                     }
                 }
