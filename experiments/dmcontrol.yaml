@@ -261,6 +261,7 @@ tables:
   - name: dmc_walker500k_reward
     caption: "SAC on walker-run at 500k steps, average reward (higher is better): the paper's norm forms at λ_T = 1, then the squared forms (CAPS's code's, and the paper's Grad-CAPS form squared) at λ_T = 1; the paper's walker-run column beside it"
     group: walker500k_norm
+    algorithms: [sac]
     more_groups: [walker500k_squared]
     paper_table: dmc_reward
     metric: score
@@ -269,6 +270,7 @@ tables:
   - name: dmc_walker500k_fluctuation
     caption: "SAC on walker-run at 500k steps, action fluctuation in units of 10⁻² (lower is smoother; a constant action scores 0), rows as in the reward table"
     group: walker500k_norm
+    algorithms: [sac]
     more_groups: [walker500k_squared]
     paper_table: dmc_fluctuation
     metric: fluctuation

@@ -179,6 +179,41 @@ claims:
     kind: comparable
     regulariser: grad_caps
     than: caps
+  # The walker-run cells at the grid's budget and at the field's (the walker500k profile): the
+  # paper's walker column has Grad-CAPS best (561.1 against Vanilla's 559.1 and CAPS's 498.4).
+  - section: "§IV-C (walker-run, 100k and 500k steps)"
+    sentence: "Grad-CAPS generally outperforms other configurations (Vanilla and CAPS) in terms of average rewards [walker-run, SAC, 100k steps]."
+    table: dmc_forms_reward
+    tasks: [walker_run]
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-C (walker-run, 100k and 500k steps)"
+    sentence: "Grad-CAPS generally outperforms other configurations (Vanilla and CAPS) in terms of average rewards [walker-run, SAC, 100k steps, squared forms]."
+    table: dmc_forms_reward
+    tasks: [walker_run]
+    regularised_group: forms_squared
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-C (walker-run, 100k and 500k steps)"
+    sentence: "Grad-CAPS generally outperforms other configurations (Vanilla and CAPS) in terms of average rewards [walker-run, SAC, 500k steps]."
+    table: dmc_walker500k_reward
+    tasks: [walker_run]
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-C (walker-run, 100k and 500k steps)"
+    sentence: "Grad-CAPS generally outperforms other configurations (Vanilla and CAPS) in terms of average rewards [walker-run, SAC, 500k steps, squared forms]."
+    table: dmc_walker500k_reward
+    tasks: [walker_run]
+    regularised_group: walker500k_squared
+    kind: best
+    regulariser: grad_caps
+  - section: "§IV-C (walker-run, 100k and 500k steps)"
+    sentence: "… while maintaining comparable smoothness behaviors [fluctuation comparable to CAPS's, walker-run, SAC, 500k steps]."
+    table: dmc_walker500k_fluctuation
+    tasks: [walker_run]
+    kind: comparable
+    regulariser: grad_caps
+    than: caps
   # The wave claims once more at five times the budget (the long profile).
   - section: "§IV-B (long profile)"
     sentence: "Grad-CAPS clearly outperforms the other two in terms of average rewards [at 100k steps]."
