@@ -64,6 +64,54 @@ fn a_reused_result_is_the_file_a_fresh_run_of_its_group_writes() {
     assert!(dir.path().join("reused/reuse/second-wave_cosine-sac-grad_caps-s0.timing.json").exists());
 }
 
+/// `scripts/rerun-unportable.sh`: a result whose sidecar has no machine
+/// fingerprint is rerun in the staging folder and put over the old pair; a
+/// fingerprinted one is left alone, and a second pass finds nothing to do.
+#[test]
+fn rerun_unportable_replaces_a_result_without_a_fingerprint_by_a_fresh_run_of_its_spec() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.yaml"), common::tiny_experiment("tiny", 400)).unwrap();
+    let results = "reports/results/t";
+    run_ok(
+        &["run", "tiny.yaml", "--results", results, "--quiet", "--only", "main-wave_cosine-sac-vanilla-s0", "--only", "main-wave_cosine-sac-caps-s1"],
+        dir.path(),
+    );
+    let folder = dir.path().join(results).join("tiny");
+    let (stripped, kept) = (folder.join("main-wave_cosine-sac-vanilla-s0"), folder.join("main-wave_cosine-sac-caps-s1"));
+    let fresh = std::fs::read(stripped.with_extension("json")).unwrap();
+    let kept_bytes = std::fs::read(kept.with_extension("json")).unwrap();
+    // As MKL's results are: no `machine` in the sidecar; and a number that is not this build's.
+    let sidecar = stripped.with_extension("timing.json");
+    let mut timing: serde_json::Value = serde_json::from_slice(&std::fs::read(&sidecar).unwrap()).unwrap();
+    timing.as_object_mut().unwrap().remove("machine");
+    std::fs::write(&sidecar, serde_json::to_vec(&timing).unwrap()).unwrap();
+    let mut result: serde_json::Value = serde_json::from_slice(&fresh).unwrap();
+    result["best"]["return_mean"] = serde_json::json!(123.0);
+    std::fs::write(stripped.with_extension("json"), serde_json::to_vec(&result).unwrap()).unwrap();
+    let script = common::repo_root().join("scripts/rerun-unportable.sh");
+    let rerun = || {
+        let out = std::process::Command::new("bash")
+            .arg(&script)
+            .args([results, "tiny.yaml", "--after", "echo swapped $1"])
+            .env("BIN", common::bin())
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let out = rerun();
+    assert!(
+        out.contains("1 results in reports/results/t/tiny without a machine fingerprint") && out.contains("swapped main-wave_cosine-sac-vanilla-s0"),
+        "{out}"
+    );
+    assert!(std::fs::read(stripped.with_extension("json")).unwrap() == fresh, "the rerun is the run's own bytes");
+    assert!(std::fs::read_to_string(&sidecar).unwrap().contains("\"machine\""), "its sidecar has the fingerprint");
+    assert!(std::fs::read(kept.with_extension("json")).unwrap() == kept_bytes);
+    assert!(!std::fs::read_dir(&folder).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".part")));
+    assert!(rerun().contains("0 results in reports/results/t/tiny without a machine fingerprint"));
+}
+
 #[test]
 fn an_interrupted_sweep_resumes_and_a_changed_spec_is_refused() {
     let dir = tempfile::tempdir().unwrap();
