@@ -344,13 +344,10 @@ mod tests {
         assert_eq!(row("P(CAPS better than Vanilla)")[2], "–");
     }
 
-    #[test]
-    fn aggregates_and_improvements_cover_every_algorithm_task_cell_at_once() {
-        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [walker_run, reacher_easy]\n    algorithms: [sac, td3]\n    regularisers: [vanilla, grad_caps]\n    seeds: [0, 1, 2]\n\
-                    tables:\n  - {name: r, caption: c, group: g, metric: score, higher_is_better: true, aggregate_normaliser: 0.001}\n";
-        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
-        // Grad-CAPS above Vanilla in every cell; TD3 on reacher has no Grad-CAPS runs at first.
-        let value = |alg: usize, task: usize, reg: usize, seed: usize| (100 * (1 + alg) + 10 * task + 500 * reg + seed) as f64;
+    /// Three seeds of SAC and TD3 × walker-run and reacher-easy × Vanilla and
+    /// Grad-CAPS in experiment `e`, group `g`: score `value(algorithm, task,
+    /// regulariser, seed)` (indices in that order), fluctuation 0.5.
+    fn two_algorithm_samples(value: impl Fn(usize, usize, usize, usize) -> f64) -> HashMap<Key, Samples> {
         let mut samples = HashMap::new();
         for (a, alg) in [AlgorithmKind::Sac, AlgorithmKind::Td3].into_iter().enumerate() {
             for (t, task) in [TaskId::WalkerRun, TaskId::ReacherEasy].into_iter().enumerate() {
@@ -364,10 +361,21 @@ mod tests {
                         lambda_t: LambdaT::of((r == 1).then_some(1.0)),
                     };
                     let score: Vec<f64> = (0..3).map(|s| value(a, t, r, s)).collect();
-                    samples.insert(key, Samples { seeds: vec![0, 1, 2], score, ..Default::default() });
+                    samples.insert(key, Samples { seeds: vec![0, 1, 2], score, fluctuation: vec![0.5; 3], ..Default::default() });
                 }
             }
         }
+        samples
+    }
+
+    #[test]
+    fn aggregates_and_improvements_cover_every_algorithm_task_cell_at_once() {
+        let yaml = "experiment: e\ngroups:\n  g:\n    tasks: [walker_run, reacher_easy]\n    algorithms: [sac, td3]\n    regularisers: [vanilla, grad_caps]\n    seeds: [0, 1, 2]\n\
+                    tables:\n  - {name: r, caption: c, group: g, metric: score, higher_is_better: true, aggregate_normaliser: 0.001}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        // Grad-CAPS above Vanilla in every cell; TD3 on reacher has no Grad-CAPS runs at first.
+        let value = |alg: usize, task: usize, reg: usize, seed: usize| (100 * (1 + alg) + 10 * task + 500 * reg + seed) as f64;
+        let mut samples = two_algorithm_samples(value);
         let td3_reacher_gc = samples
             .keys()
             .find(|k| k.algorithm == AlgorithmKind::Td3 && k.task == TaskId::ReacherEasy && k.regulariser == RegulariserKind::GradCaps)
@@ -408,25 +416,14 @@ mod tests {
         let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
         // TD3's runs score far above SAC's, so that a TD3 row or value leaking into SAC's table would show.
         let value = |alg: usize, task: usize, reg: usize, seed: usize| 100.0 + 800.0 * alg as f64 + 10.0 * task as f64 + 50.0 * reg as f64 + seed as f64;
-        let (mut samples, mut aggs) = (HashMap::new(), HashMap::new());
-        for (a, alg) in [AlgorithmKind::Sac, AlgorithmKind::Td3].into_iter().enumerate() {
-            for (t, task) in [TaskId::WalkerRun, TaskId::ReacherEasy].into_iter().enumerate() {
-                for (r, reg) in [RegulariserKind::Vanilla, RegulariserKind::GradCaps].into_iter().enumerate() {
-                    let key = Key {
-                        experiment: "e".into(),
-                        group: "g".into(),
-                        task,
-                        algorithm: alg,
-                        regulariser: reg,
-                        lambda_t: LambdaT::of((r == 1).then_some(1.0)),
-                    };
-                    let score: Vec<f64> = (0..3).map(|s| value(a, t, r, s)).collect();
-                    let stat = Stat { mean: score.iter().sum::<f64>() / 3.0, std: 1.0, n: 3 };
-                    aggs.insert(key.clone(), Aggregate { score: stat, fluctuation: stat, smoothness: stat, score_on_fresh_seeds: stat, final_score: stat });
-                    samples.insert(key, Samples { seeds: vec![0, 1, 2], score, fluctuation: vec![0.5; 3], ..Default::default() });
-                }
-            }
-        }
+        let samples = two_algorithm_samples(value);
+        let aggs: HashMap<Key, Aggregate> = samples
+            .iter()
+            .map(|(k, s)| {
+                let stat = Stat { mean: s.score.iter().sum::<f64>() / 3.0, std: 1.0, n: 3 };
+                (k.clone(), Aggregate { score: stat, fluctuation: stat, smoothness: stat, score_on_fresh_seeds: stat, final_score: stat })
+            })
+            .collect();
         let data = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
         let labels = |t: &Table| -> Vec<String> { t.sections.iter().flatten().map(|(l, _)| l.clone()).collect() };
         let (all, sac) = (&exp.file.tables[0], &exp.file.tables[1]);
