@@ -258,6 +258,7 @@ mod tests {
     use std::collections::HashMap;
 
     use super::aggregate::{Aggregate, Key, Samples, Stat};
+    use super::paper::PaperValue;
     use super::table::Table;
     use super::*;
     use crate::agents::AlgorithmKind;
@@ -438,6 +439,34 @@ mod tests {
         assert!(!agg.iter().any(|l| l.contains("all algorithms") || l.contains("TD3")), "{agg:?}");
         let improvement = labels(&build_improvement_table(&exp, sac, &data).unwrap());
         assert!(!improvement.iter().any(|l| l.contains("all algorithms") || l.contains("TD3")), "{improvement:?}");
+
+        // With a further group (another constant) and the paper's numbers: the paper's cell stands
+        // beside the table's own group's row, not beside the further group's.
+        let yaml = format!(
+            "{}  h: {{tasks: [walker_run, reacher_easy], algorithms: [sac], regularisers: [grad_caps], seeds: [0, 1, 2], label: other}}\n\
+             tables:\n  - {{name: t, caption: c, group: g, algorithms: [sac], more_groups: [h], paper_table: p, metric: score, higher_is_better: true}}\n",
+            yaml.split("tables:").next().unwrap()
+        );
+        let exp = Experiment::parse(Path::new("e.yaml"), &yaml).unwrap();
+        let further =
+            |k: &Key| (k.algorithm == AlgorithmKind::Sac && k.regulariser == RegulariserKind::GradCaps).then(|| Key { group: "h".into(), ..k.clone() });
+        let mut aggs = aggs.clone();
+        aggs.extend(aggs.clone().iter().filter_map(|(k, a)| further(k).map(|k| (k, a.clone()))));
+        let mut samples = samples.clone();
+        samples.extend(samples.clone().iter().filter_map(|(k, s)| further(k).map(|k| (k, s.clone()))));
+        let data = TableData { aggregates: &aggs, samples: &samples, runs: &[], failures: &[] };
+        let paper = PaperValue {
+            table: "p".into(),
+            task: "walker_run".into(),
+            algorithm: "sac".into(),
+            regulariser: "grad_caps".into(),
+            mean: 555.0,
+            std: None,
+            bold: false,
+        };
+        let table = build_table(&exp, &exp.file.tables[0], &data, &[&paper]);
+        let paper_cell = |section: usize, row: usize| table.sections[section][row].1[1].text.clone();
+        assert_eq!((paper_cell(0, 1), paper_cell(1, 0)), ("555.00".to_string(), "–".to_string()), "{:?}", table.sections);
     }
 
     #[test]
