@@ -21,10 +21,25 @@ pub(super) fn improvement_pairs() -> Vec<(RegulariserKind, RegulariserKind)> {
     RegulariserKind::ALL.iter().rev().flat_map(|&x| x.compared_with().iter().map(move |&y| (x, y))).collect()
 }
 
+/// How a probability-of-improvement cell is marked, for captions.
+const PROBABILITY_BOLD: &str = "bold where the stratified permutation test tells P from ½ (p < 0.05; three seeds against three on one task \
+                                cannot: its smallest p is 0.1, and the bootstrap interval, which excludes ½ whenever the seeds do not overlap, \
+                                is no test at that count)";
+
+/// `P(x better than y)` (signed values: higher is better) with its
+/// stratified-bootstrap interval, bold where the stratified permutation test
+/// gives p < [`stats::SIGNIFICANCE`]: at three seeds a side the bootstrap
+/// interval excludes ½ whenever one task's seeds do not overlap, which
+/// exchangeable seeds do one time in ten.
+fn probability_cell(x: &[Vec<f64>], y: &[Vec<f64>]) -> Cell {
+    let e = stats::paired_estimate(x, y, stats::probability_of_improvement);
+    Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: stats::permutation_p(x, y) < stats::SIGNIFICANCE, tied: false }
+}
+
 /// rliable's probability of improvement for the table's metric, per task and
 /// over all the table's tasks, with 95 % stratified-bootstrap intervals.
-/// "Better" follows the metric: higher reward, lower fluctuation. Bold where
-/// the interval excludes ½. With several algorithms, also over all of them:
+/// "Better" follows the metric: higher reward, lower fluctuation. Bold by
+/// [`probability_cell`]. With several algorithms, also over all of them:
 /// per task (each algorithm one of rliable's tasks) and over every algorithm ×
 /// task cell. `None` when the table has fewer than two regularisers.
 pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableData<'_>) -> Option<Table> {
@@ -62,7 +77,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
         Missing::FewSeeds => "– (< 3 seeds)",
         Missing::Collapsed => "– (collapsed)",
     };
-    let cell = |e: stats::Estimate| Cell { text: format!("{:.2} [{:.2}, {:.2}]", e.point, e.low, e.high), bold: e.low > 0.5 || e.high < 0.5, tied: false };
+    let cell = probability_cell;
     let mut sections = Vec::new();
     for (group_name, group) in &groups {
         // Each pair's per-task values for every algorithm, for the rows over all algorithms.
@@ -94,7 +109,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 let mut cells: Vec<Cell> = per_task
                     .iter()
                     .map(|p| match p {
-                        Ok((xs, ys)) => cell(stats::paired_estimate(std::slice::from_ref(xs), std::slice::from_ref(ys), stats::probability_of_improvement)),
+                        Ok((xs, ys)) => cell(std::slice::from_ref(xs), std::slice::from_ref(ys)),
                         Err(m) => Cell::plain(text(m)),
                     })
                     .collect();
@@ -108,7 +123,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 }
                 cells.push(if all.len() == tasks.len() && tasks.len() > 1 {
                     let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = all.into_iter().unzip();
-                    cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement))
+                    cell(&xs, &ys)
                 } else {
                     Cell::plain("–")
                 });
@@ -134,7 +149,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                     match pairs {
                         Some(pairs) if algs.len() == group.algorithms.len() => {
                             let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = pairs.into_iter().cloned().unzip();
-                            cell(stats::paired_estimate(&xs, &ys, stats::probability_of_improvement))
+                            cell(&xs, &ys)
                         }
                         _ => Cell::plain("–"),
                     }
@@ -162,7 +177,10 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
     columns.push(ColumnGroup { title: "all tasks".into(), columns: vec!["P".into()] });
     let better = if spec.higher_is_better { "higher" } else { "lower" };
     Some(Table {
-        caption: format!("Probability of improvement, {} ({better} is better), with 95 % stratified-bootstrap intervals", metric_name(spec.metric)),
+        caption: format!(
+            "Probability of improvement, {} ({better} is better), with 95 % stratified-bootstrap intervals; {PROBABILITY_BOLD}",
+            metric_name(spec.metric)
+        ),
         label: format!("tab:{}_improvement", spec.name),
         row_header: "Comparison".into(),
         groups: columns,
@@ -273,7 +291,6 @@ pub fn build_leaderboard(exp: &Experiment, spec: &TableSpec, data: &TableData<'_
     let best_rewards: Vec<f64> =
         tasks.iter().map(|t| collapse::best_mean_reward(table_rows(&groups).into_iter().filter_map(|(g, alg, reg)| samples(g, *t, alg, reg)))).collect();
     let interval = |e: stats::Estimate, decimals: usize| format!("{:.decimals$} [{:.decimals$}, {:.decimals$}]", e.point, e.low, e.high);
-    let probability = |e: stats::Estimate| Cell { text: interval(e, 2), bold: e.low > 0.5 || e.high < 0.5, tied: false };
     let mut sections = Vec::new();
     for (group_name, group) in &groups {
         let mut rows = Vec::new();
@@ -298,7 +315,7 @@ pub fn build_leaderboard(exp: &Experiment, spec: &TableSpec, data: &TableData<'_
                         Some(v) => {
                             let signed =
                                 |c: &[&Samples]| -> Vec<Vec<f64>> { c.iter().map(|s| values_of(s, metric).iter().map(|x| sign * x).collect()).collect() };
-                            probability(stats::paired_estimate(&signed(&cells), &signed(v), stats::probability_of_improvement))
+                            probability_cell(&signed(&cells), &signed(v))
                         }
                     };
                     row.push(cell);
@@ -331,9 +348,9 @@ pub fn build_leaderboard(exp: &Experiment, spec: &TableSpec, data: &TableData<'_
     Some(Table {
         caption: format!(
             "Leaderboard over the {} tasks: the IQM of the best returns × {scale}; rliable's probability that the method improves on its \
-             algorithm's Vanilla in reward, and in smoothness by the action fluctuation and by Sm (lower is smoother), bold where the interval \
-             excludes ½ (95 % stratified-bootstrap intervals; 3 seeds a side on every task, no collapsed run for smoothness); the cost model's \
-             FLOPs per update relative to Vanilla's",
+             algorithm's Vanilla in reward, and in smoothness by the action fluctuation and by Sm (lower is smoother), with 95 % stratified-bootstrap \
+             intervals (3 seeds a side on every task, no collapsed run for smoothness), {PROBABILITY_BOLD}; the cost model's FLOPs per update \
+             relative to Vanilla's",
             tasks.len()
         ),
         label: format!("tab:{}_leaderboard", spec.name),

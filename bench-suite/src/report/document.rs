@@ -22,7 +22,9 @@ pub(super) fn legend() -> String {
          rows in a column, told apart from every other such row (Welch's 95 % interval of the difference excludes 0); \
          ⁼: not told apart from the best. {collapse}. Rows marked (reference) are policies computed from the task itself. \
          Probability-of-improvement tables and aggregates over tasks follow rliable (Mann–Whitney form, stratified bootstrap, \
-         2,000 replicates); bold where the interval excludes ½.",
+         2,000 replicates); bold where the stratified permutation test tells P from ½ (p < 0.05), which three seeds against \
+         three on one task cannot (its smallest p is 0.1): the bootstrap interval excludes ½ whenever such seeds do not overlap, \
+         one time in ten by chance.",
         min = stats::MIN_SEEDS_TO_SEPARATE,
         collapse = collapse::LEGEND
     )

@@ -92,6 +92,112 @@ pub fn probability_of_improvement(x: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
     mean(&per_task)
 }
 
+/// The level below which a permutation test's p-value tells two sides apart.
+pub const SIGNIFICANCE: f64 = 0.05;
+
+/// Random relabellings drawn where a task has too many to enumerate.
+const PERMUTATIONS: usize = 20_000;
+/// Seeds pooled in one task up to which every relabelling is enumerated (C(20, 10) = 184,756).
+const MAX_ENUMERATED_SEEDS: usize = 20;
+
+/// `2·U` of one task, the Mann–Whitney count of `x > y` pairs with ties as ½,
+/// doubled so that it is an integer.
+fn twice_u(x: &[f64], y: &[f64]) -> u64 {
+    x.iter()
+        .map(|a| {
+            y.iter()
+                .map(|b| {
+                    if a > b {
+                        2
+                    } else if a == b {
+                        1
+                    } else {
+                        0
+                    }
+                })
+                .sum::<u64>()
+        })
+        .sum()
+}
+
+/// The two-sided p-value of the stratified permutation test of
+/// [`probability_of_improvement`] against ½: under exchangeable seeds, every
+/// relabelling of each task's pooled runs into `x`'s and `y`'s counts is as
+/// likely as the one observed, and `p` is the share of relabellings whose P is
+/// at least as far from ½. Exact (every relabelling of every task, the tasks'
+/// distributions convolved) while each task pools at most 20 runs; otherwise
+/// 20,000 relabellings drawn from the fixed stream. What it can show is
+/// bounded by the seeds: three against three on one task give 20
+/// relabellings, the observed one and its mirror among them, so `p` ≥ 0.1.
+pub fn permutation_p(x: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
+    // Each task's P as an integer on a common scale: 2U · L / (2 n m), L the lcm of the 2 n m.
+    let sizes: Vec<u64> = x.iter().zip(y).map(|(a, b)| 2 * (a.len() * b.len()) as u64).collect();
+    if sizes.contains(&0) {
+        return 1.0;
+    }
+    let gcd = |mut a: u64, mut b: u64| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let l = sizes.iter().fold(1, |l, &s| l / gcd(l, s) * s);
+    let scaled = |t: usize, xs: &[f64], ys: &[f64]| twice_u(xs, ys) * (l / sizes[t]);
+    let observed: u64 = x.iter().zip(y).enumerate().map(|(t, (a, b))| scaled(t, a, b)).sum();
+    // |P − ½| on that scale, doubled: |2·S − T·L|.
+    let centre = x.len() as u64 * l;
+    let distance = |sum: u64| (2 * sum).abs_diff(centre);
+    let far = distance(observed);
+    if x.iter().zip(y).all(|(a, b)| a.len() + b.len() <= MAX_ENUMERATED_SEEDS) {
+        // Per task, how many relabellings give each value; convolved over tasks.
+        let mut counts: Vec<f64> = vec![1.0];
+        for (t, (a, b)) in x.iter().zip(y).enumerate() {
+            let pooled: Vec<f64> = a.iter().chain(b).copied().collect();
+            // 2U = Σ over x's runs of twice its midrank in the pool, less nₓ(nₓ + 1).
+            let twice_rank: Vec<u64> = pooled.iter().map(|v| pooled.iter().map(|w| twice_u(&[*v], &[*w])).sum::<u64>() + 1).collect();
+            let offset = (a.len() * (a.len() + 1)) as u64;
+            let mut task = vec![0.0; (l + 1) as usize];
+            // Every nₓ-subset of the pool, in Gosper's order.
+            let (n, k) = (pooled.len() as u32, a.len() as u32);
+            let mut mask: u32 = (1 << k) - 1;
+            while mask < 1 << n {
+                let u = (0..n).filter(|i| mask >> i & 1 == 1).map(|i| twice_rank[i as usize]).sum::<u64>() - offset;
+                task[(u * (l / sizes[t])) as usize] += 1.0;
+                let low = mask & mask.wrapping_neg();
+                let ripple = mask + low;
+                mask = (((ripple ^ mask) >> 2) / low) | ripple;
+            }
+            let mut next = vec![0.0; counts.len() + task.len() - 1];
+            for (i, c) in counts.iter().enumerate().filter(|(_, c)| **c > 0.0) {
+                for (j, d) in task.iter().enumerate().filter(|(_, d)| **d > 0.0) {
+                    next[i + j] += c * d;
+                }
+            }
+            counts = next;
+        }
+        let total: f64 = counts.iter().sum();
+        let as_far: f64 = counts.iter().enumerate().filter(|(sum, _)| distance(*sum as u64) >= far).map(|(_, c)| c).sum();
+        return as_far / total;
+    }
+    let mut rng = Pcg64::seed_from_u64(SEED);
+    let mut as_far = 0;
+    for _ in 0..PERMUTATIONS {
+        let mut sum = 0;
+        for (t, (a, b)) in x.iter().zip(y).enumerate() {
+            let mut pooled: Vec<f64> = a.iter().chain(b).copied().collect();
+            // A uniform relabelling: the first `a.len()` of a Fisher–Yates shuffle are `x`'s.
+            for i in (1..pooled.len()).rev() {
+                pooled.swap(i, rng.random_range(0..=i));
+            }
+            let (xs, ys) = pooled.split_at(a.len());
+            sum += scaled(t, xs, ys);
+        }
+        as_far += usize::from(distance(sum) >= far);
+    }
+    // The observed labelling counts as one of the relabellings.
+    (as_far + 1) as f64 / (PERMUTATIONS + 1) as f64
+}
+
 /// numpy's `percentile(v, q)` with linear interpolation.
 pub fn percentile(v: &[f64], q: f64) -> f64 {
     let mut s = v.to_vec();
@@ -450,6 +556,58 @@ mod tests {
         assert!(p.low < p.point && p.point < p.high, "{p:?}");
         // Deterministic: the same interval every time.
         assert_eq!(p, paired_estimate(&x(), &y(), probability_of_improvement));
+    }
+
+    #[test]
+    fn permutation_p_by_hand() {
+        // One task, three against three, separated: 20 relabellings, P = 1 and P = 0 as far from ½.
+        assert!((permutation_p(&[vec![3.0, 4.0, 5.0]], &[vec![0.0, 1.0, 2.0]]) - 0.1).abs() < 1e-12);
+        // Two against two: 6 relabellings.
+        assert!((permutation_p(&[vec![3.0, 4.0]], &[vec![0.0, 1.0]]) - 1.0 / 3.0).abs() < 1e-12);
+        // All ties: P = ½ exactly, every relabelling as far.
+        assert_eq!(permutation_p(&[vec![1.0; 3]], &[vec![1.0; 3]]), 1.0);
+        // x = (2, 3), y = (1, 3): U = 1 + ½ + 1 + 0 = 2.5 of 4, P = 0.625; pooled 1, 2, 3, 3, the six
+        // relabellings' U: {1,2} 0, {1,3} 1.5, {1,3'} 1.5, {2,3} 2.5, {2,3'} 2.5, {3,3'} 4 → |P − ½| ≥ 0.125 for all six.
+        assert_eq!(permutation_p(&[vec![2.0, 3.0]], &[vec![1.0, 3.0]]), 1.0);
+        // Four tasks, each separated three against three: only the all-up and all-down labellings.
+        let (up, down) = (vec![vec![3.0, 4.0, 5.0]; 4], vec![vec![0.0, 1.0, 2.0]; 4]);
+        assert!((permutation_p(&up, &down) - 2.0 / 20f64.powi(4)).abs() < 1e-15);
+        // Tasks of different sizes share one scale: three against three beside two against two.
+        let mixed = permutation_p(&[vec![3.0, 4.0, 5.0], vec![3.0, 4.0]], &[vec![0.0, 1.0, 2.0], vec![0.0, 1.0]]);
+        assert!((mixed - 2.0 / 120.0).abs() < 1e-12, "{mixed}");
+        // Beyond 20 pooled runs, drawn relabellings: eleven against eleven, separated (exact p = 2/C(22, 11) ≈ 3e-6).
+        let (hi, lo): (Vec<f64>, Vec<f64>) = ((11..22).map(f64::from).collect(), (0..11).map(f64::from).collect());
+        let p = permutation_p(std::slice::from_ref(&hi), std::slice::from_ref(&lo));
+        assert!(p < 1e-3 && p > 0.0, "{p}");
+        assert_eq!(p, permutation_p(&[hi], &[lo]), "the draw is the fixed stream's");
+    }
+
+    #[test]
+    fn under_exchangeable_seeds_the_permutation_test_errs_at_its_level_and_the_bootstrap_rule_more() {
+        // Three seeds a side from one distribution: how often each rule calls a winner, on one task
+        // and on four. The bootstrap interval excludes ½ whenever one task's seeds do not overlap
+        // (1 time in 10 by chance); the permutation test cannot reach 0.05 there.
+        let normal = Normal::new(0.0, 1.0).unwrap();
+        let mut rng = Pcg64::seed_from_u64(7);
+        let trials = 400;
+        for tasks in [1, 4] {
+            let (mut permutation, mut bootstrap) = (0, 0);
+            for _ in 0..trials {
+                let mut draw = || (0..tasks).map(|_| (0..3).map(|_| normal.sample(&mut rng)).collect::<Vec<f64>>()).collect::<Vec<_>>();
+                let (x, y) = (draw(), draw());
+                permutation += usize::from(permutation_p(&x, &y) < SIGNIFICANCE);
+                let e = paired_estimate(&x, &y, probability_of_improvement);
+                bootstrap += usize::from(e.low > 0.5 || e.high < 0.5);
+            }
+            let (permutation, bootstrap) = (permutation as f64 / trials as f64, bootstrap as f64 / trials as f64);
+            eprintln!("false calls at 3 seeds × {tasks} tasks: permutation {permutation}, bootstrap interval {bootstrap}");
+            assert!(permutation <= SIGNIFICANCE + 0.03, "{tasks} tasks: {permutation}");
+            assert!(bootstrap > permutation, "{tasks} tasks: {bootstrap} against {permutation}");
+            if tasks == 1 {
+                assert_eq!(permutation, 0.0);
+                assert!(bootstrap > 0.07, "{bootstrap}");
+            }
+        }
     }
 
     #[test]
