@@ -120,39 +120,64 @@ pub fn check_experiment_names(experiments: &[Experiment]) -> anyhow::Result<()> 
 /// labels may not.
 pub fn numerics(result: &RunResult, timing: Option<&RunTiming>) -> String {
     match timing.and_then(|t| t.machine.as_ref()) {
-        None => "MKL's products (no machine fingerprint)".into(),
+        None => MKL.into(),
         Some(m) if result.spec.task == envs::TaskId::CarRacing => format!("libtorch's CPU-dependent convolutions on {}", m.cpu),
         Some(m) => format!("the fixed-order kernels with libtorch {} ({} build) and MuJoCo {}", m.libtorch, m.libtorch_kernels, m.mujoco),
     }
 }
 
-/// A line for each table whose runs were made by different numerics, naming
-/// a file of each (relative to `results`): such a table sets side by side
-/// numbers that no single build reproduces together.
-pub fn mixed_numerics(located: &[(PathBuf, RunResult)], experiments: &[Experiment], results: &Path) -> Vec<String> {
+/// Label of the runs made before the suite's own kernels ([`numerics`]).
+const MKL: &str = "MKL's products (no machine fingerprint)";
+
+/// Per table of `experiments`, its runs counted by [`numerics`] label, each
+/// with the first file of that label.
+fn table_numerics<'a>(located: &'a [(PathBuf, RunResult)], experiments: &'a [Experiment]) -> Vec<(&'a str, BTreeMap<String, (usize, &'a PathBuf)>)> {
     let labelled: Vec<(&PathBuf, &RunResult, String)> =
         located.iter().map(|(path, r)| (path, r, numerics(r, crate::results::load_timing(path).as_ref()))).collect();
     let mut out = Vec::new();
     for exp in experiments {
         for table in &exp.file.tables {
             let groups: Vec<&str> = std::iter::once(&table.group).chain(&table.more_groups).chain(&table.column_groups).map(String::as_str).collect();
-            let mut kinds: BTreeMap<&str, (usize, &PathBuf)> = BTreeMap::new();
+            let mut kinds: BTreeMap<String, (usize, &PathBuf)> = BTreeMap::new();
             for (path, r, label) in &labelled {
                 let shown = table.algorithms.as_ref().is_none_or(|a| a.contains(&r.spec.algorithm.kind()));
                 if r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str()) && shown {
-                    kinds.entry(label.as_str()).or_insert((0, path)).0 += 1;
+                    kinds.entry(label.clone()).or_insert((0, path)).0 += 1;
                 }
             }
-            if kinds.len() > 1 {
-                let each: Vec<String> = kinds
-                    .iter()
-                    .map(|(label, (n, path))| format!("{n} runs by {label} (e.g. `{}`)", path.strip_prefix(results).unwrap_or(path).display()))
-                    .collect();
-                out.push(format!("table `{}` mixes numerics: {}", table.name, each.join("; ")));
-            }
+            out.push((table.name.as_str(), kinds));
         }
     }
     out
+}
+
+/// A line for each table whose runs were made by different numerics, naming
+/// a file of each (relative to `results`): such a table sets side by side
+/// numbers that no single build reproduces together.
+pub fn mixed_numerics(located: &[(PathBuf, RunResult)], experiments: &[Experiment], results: &Path) -> Vec<String> {
+    table_numerics(located, experiments)
+        .into_iter()
+        .filter(|(_, kinds)| kinds.len() > 1)
+        .map(|(table, kinds)| {
+            let each: Vec<String> = kinds
+                .iter()
+                .map(|(label, (n, path))| format!("{n} runs by {label} (e.g. `{}`)", path.strip_prefix(results).unwrap_or(path).display()))
+                .collect();
+            format!("table `{table}` mixes numerics: {}", each.join("; "))
+        })
+        .collect()
+}
+
+/// Each table with runs made by MKL's products, as "`name` (k of n runs)":
+/// numbers that reproduce only on a machine like the one that made them.
+pub fn tables_with_mkl_runs(located: &[(PathBuf, RunResult)], experiments: &[Experiment]) -> Vec<String> {
+    table_numerics(located, experiments)
+        .into_iter()
+        .filter_map(|(table, kinds)| {
+            let (mkl, _) = kinds.get(MKL)?;
+            Some(format!("`{table}` ({mkl} of {} runs)", kinds.values().map(|(n, _)| n).sum::<usize>()))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -186,5 +211,9 @@ mod tests {
         assert!(lines[0].starts_with("table `t` mixes numerics:"), "{}", lines[0]);
         assert!(lines[0].contains("1 runs by MKL's products (no machine fingerprint) (e.g. `e/g-reacher_easy-sac-vanilla-s1.json`)"), "{}", lines[0]);
         assert!(lines[0].contains("2 runs by the fixed-order kernels with libtorch"), "{}", lines[0]);
+        // Every table with an MKL-made run is named with its count, mixed or not.
+        assert_eq!(tables_with_mkl_runs(&located([true, false, true]), std::slice::from_ref(&exp)), ["`t` (1 of 3 runs)"]);
+        assert_eq!(tables_with_mkl_runs(&located([false, false, false]), std::slice::from_ref(&exp)), ["`t` (3 of 3 runs)"]);
+        assert!(tables_with_mkl_runs(&located([true, true, true]), std::slice::from_ref(&exp)).is_empty());
     }
 }
