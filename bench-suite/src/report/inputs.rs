@@ -129,16 +129,18 @@ pub fn numerics(result: &RunResult, timing: Option<&RunTiming>) -> String {
 /// Label of the runs made before the suite's own kernels ([`numerics`]).
 const MKL: &str = "MKL's products (no machine fingerprint)";
 
-/// Per table of `experiments`, its runs counted by [`numerics`] label, each
-/// with the first file of that label.
-fn table_numerics<'a>(located: &'a [(PathBuf, RunResult)], experiments: &'a [Experiment]) -> Vec<(&'a str, BTreeMap<String, (usize, &'a PathBuf)>)> {
+/// A table's runs by [`numerics`] label: how many, and the first file of each.
+type NumericsCount<'a> = BTreeMap<String, (usize, &'a PathBuf)>;
+
+/// Per table of `experiments`, its runs counted by [`numerics`] label.
+fn table_numerics<'a>(located: &'a [(PathBuf, RunResult)], experiments: &'a [Experiment]) -> Vec<(&'a str, NumericsCount<'a>)> {
     let labelled: Vec<(&PathBuf, &RunResult, String)> =
         located.iter().map(|(path, r)| (path, r, numerics(r, crate::results::load_timing(path).as_ref()))).collect();
     let mut out = Vec::new();
     for exp in experiments {
         for table in &exp.file.tables {
             let groups: Vec<&str> = std::iter::once(&table.group).chain(&table.more_groups).chain(&table.column_groups).map(String::as_str).collect();
-            let mut kinds: BTreeMap<String, (usize, &PathBuf)> = BTreeMap::new();
+            let mut kinds = NumericsCount::new();
             for (path, r, label) in &labelled {
                 let shown = table.algorithms.as_ref().is_none_or(|a| a.contains(&r.spec.algorithm.kind()));
                 if r.spec.experiment == exp.file.experiment && groups.contains(&r.spec.group.as_str()) && shown {
