@@ -77,7 +77,6 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
         Missing::FewSeeds => "– (< 3 seeds)",
         Missing::Collapsed => "– (collapsed)",
     };
-    let cell = probability_cell;
     let mut sections = Vec::new();
     for (group_name, group) in &groups {
         // Each pair's per-task values for every algorithm, for the rows over all algorithms.
@@ -109,7 +108,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 let mut cells: Vec<Cell> = per_task
                     .iter()
                     .map(|p| match p {
-                        Ok((xs, ys)) => cell(std::slice::from_ref(xs), std::slice::from_ref(ys)),
+                        Ok((xs, ys)) => probability_cell(std::slice::from_ref(xs), std::slice::from_ref(ys)),
                         Err(m) => Cell::plain(text(m)),
                     })
                     .collect();
@@ -123,7 +122,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                 }
                 cells.push(if all.len() == tasks.len() && tasks.len() > 1 {
                     let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = all.into_iter().unzip();
-                    cell(&xs, &ys)
+                    probability_cell(&xs, &ys)
                 } else {
                     Cell::plain("–")
                 });
@@ -149,7 +148,7 @@ pub fn build_improvement_table(exp: &Experiment, spec: &TableSpec, data: &TableD
                     match pairs {
                         Some(pairs) if algs.len() == group.algorithms.len() => {
                             let (xs, ys): (Vec<Vec<f64>>, Vec<Vec<f64>>) = pairs.into_iter().cloned().unzip();
-                            cell(&xs, &ys)
+                            probability_cell(&xs, &ys)
                         }
                         _ => Cell::plain("–"),
                     }

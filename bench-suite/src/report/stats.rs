@@ -66,29 +66,7 @@ pub fn aggregate_optimality_gap(scores: &[Vec<f64>]) -> f64 {
 /// `P(X > Y)`: per task the mean over all pairs of `[x > y] + ½[x = y]`
 /// (the Mann–Whitney `U/(n_x n_y)`), then the mean over tasks.
 pub fn probability_of_improvement(x: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
-    let per_task: Vec<f64> = x
-        .iter()
-        .zip(y)
-        .map(|(xt, yt)| {
-            let s: f64 = xt
-                .iter()
-                .map(|a| {
-                    yt.iter()
-                        .map(|b| {
-                            if a > b {
-                                1.0
-                            } else if a == b {
-                                0.5
-                            } else {
-                                0.0
-                            }
-                        })
-                        .sum::<f64>()
-                })
-                .sum();
-            s / (xt.len() * yt.len()) as f64
-        })
-        .collect();
+    let per_task: Vec<f64> = x.iter().zip(y).map(|(xt, yt)| twice_u(xt, yt) as f64 / (2 * xt.len() * yt.len()) as f64).collect();
     mean(&per_task)
 }
 
