@@ -35,8 +35,14 @@
 #   code does (`lipsnet_asap` groups), which differ
 #   (bench-suite/src/nn/lipsnet.rs).
 #
+# Vanilla, CAPS and Grad-CAPS in the norm forms and the DMControl squared forms
+# are the same computations as runs of the grid (`grid100k`), of the loss-form
+# experiment (`short`) and of the wave experiment (`full`): `--reuse-from` takes
+# those results (made with the portable kernels) instead of training them again.
+#
 #   bench-suite plan experiments/smoothness_methods.yaml --results reports/results/methods
-#   bench-suite run experiments/smoothness_methods.yaml --results reports/results/methods --jobs 2
+#   bench-suite run experiments/smoothness_methods.yaml --results reports/results/methods --jobs 2 \
+#     --reuse-from reports/results/grid100k --reuse-from reports/results/short --reuse-from reports/results/full
 experiment: smoothness_methods
 title: "Smoothness methods side by side (SAC)"
 description: >

@@ -62,6 +62,26 @@ fn a_reused_result_is_the_file_a_fresh_run_of_its_group_writes() {
         assert!(bytes == &fresh[name], "{name}: the reused file differs from a fresh run's");
     }
     assert!(dir.path().join("reused/reuse/second-wave_cosine-sac-grad_caps-s0.timing.json").exists());
+
+    // Another experiment's file holding the same computations takes them too, from the first
+    // source that has one; a source result made with MKL's products (its sidecar without a
+    // machine fingerprint) is not taken, and that run is trained.
+    let other = head.replace("experiment: reuse", "experiment: other");
+    std::fs::write(dir.path().join("c.yaml"), format!("{other}{}", group("fourth", ""))).unwrap();
+    let timing = dir.path().join("src/reuse/first-wave_cosine-sac-vanilla-s0.timing.json");
+    let mut sidecar: serde_json::Value = serde_json::from_slice(&std::fs::read(&timing).unwrap()).unwrap();
+    assert!(sidecar.as_object_mut().unwrap().remove("machine").is_some());
+    std::fs::write(&timing, serde_json::to_vec(&sidecar).unwrap()).unwrap();
+    std::fs::create_dir(dir.path().join("empty")).unwrap();
+    let out = run_ok(&["run", "c.yaml", "--results", "reused", "--reuse-from", "empty", "--reuse-from", "src", "--quiet"], dir.path());
+    assert!(out.contains("1 runs reused from empty, src") && out.contains("1 runs not reused") && out.contains("fourth-wave_cosine-sac-vanilla-s0"), "{out}");
+    assert!(out.contains("1 runs completed, 1 already complete"), "{out}");
+    run_ok(&["run", "c.yaml", "--results", "fresh", "--quiet"], dir.path());
+    let (reused, fresh) = (result_files(&dir.path().join("reused/other")), result_files(&dir.path().join("fresh/other")));
+    assert_eq!(reused.len(), 2);
+    for (name, bytes) in &reused {
+        assert!(bytes == &fresh[name], "{name}: the file reused across experiments differs from a fresh run's");
+    }
 }
 
 /// `scripts/rerun-unportable.sh`: a result whose sidecar has no machine

@@ -100,10 +100,12 @@ pub struct RunArgs {
     /// Run only the run with this id (repeatable); what each Slurm array task does.
     #[arg(long, value_name = "RUN_ID")]
     pub only: Vec<String>,
-    /// Before training, take a run's result from this results folder where it holds the same
-    /// computation under another group (a spec equal but for group and id), with this run's group and id.
+    /// Before training, take a run's result from this results folder (repeatable; the first that
+    /// holds one gives it) where it holds the same computation under another group or experiment (a
+    /// spec equal but for experiment, group and id) made with the portable kernels, with this run's
+    /// experiment, group and id.
     #[arg(long, value_name = "DIR")]
-    pub reuse_from: Option<PathBuf>,
+    pub reuse_from: Vec<PathBuf>,
     /// Write each run's checkpoint (`<id>.checkpoint` beside its result) after this many minutes of
     /// wall time since the last, and on SIGTERM or SIGINT; a run resumes from its checkpoint to the
     /// result it would have had uninterrupted. 0 turns checkpoints off.

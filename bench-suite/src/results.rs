@@ -522,37 +522,64 @@ pub fn conflicting_result(results: &Path, spec: &RunSpec) -> Option<String> {
     ))
 }
 
-/// Whether `a` and `b` are one computation: equal specs but for the group and
-/// the id, which nothing a run draws or computes depends on (its random
-/// streams and evaluation seeds come from its seed alone: `nn::run_rng`,
-/// `runner::eval_seed`).
+/// Whether `a` and `b` are one computation: equal specs but for the
+/// experiment, the group and the id, which nothing a run draws or computes
+/// depends on (its random streams and evaluation seeds come from its seed
+/// alone: `nn::run_rng`, `runner::eval_seed`).
 pub fn same_computation(a: &RunSpec, b: &RunSpec) -> bool {
-    let bare = |s: &RunSpec| RunSpec { group: String::new(), id: String::new(), ..s.clone() };
+    let bare = |s: &RunSpec| RunSpec { experiment: String::new(), group: String::new(), id: String::new(), ..s.clone() };
     bare(a) == bare(b)
 }
 
-/// Takes into `results` a result for each of `specs` that has none, where
-/// `source` holds one of the same computation ([`same_computation`]) under
-/// another group: a copy with this run's group and id, its timing copied
-/// beside it (timing first, as [`save`] writes them). Returns the ids taken.
-pub fn reuse(results: &Path, source: &Path, specs: &[RunSpec]) -> anyhow::Result<Vec<String>> {
-    let mut by_experiment: BTreeMap<&str, Vec<(PathBuf, RunResult)>> = BTreeMap::new();
-    let mut taken = Vec::new();
-    for spec in specs.iter().filter(|s| !is_complete(results, s)) {
-        let folder = source.join(&spec.experiment);
-        if !by_experiment.contains_key(spec.experiment.as_str()) {
-            let found = if folder.is_dir() { load_all_located(&folder)? } else { Vec::new() };
-            by_experiment.insert(&spec.experiment, found);
-        }
-        let candidates = &by_experiment[spec.experiment.as_str()];
-        let Some((path, found)) = candidates.iter().find(|(_, r)| r.format == RESULT_FORMAT && same_computation(&r.spec, spec)) else { continue };
-        let timing_path = path.with_extension("timing.json");
-        let timing: RunTiming = serde_json::from_slice(&std::fs::read(&timing_path).with_context(|| format!("reading {}", timing_path.display()))?)
-            .with_context(|| format!("parsing {}", timing_path.display()))?;
-        save(results, &RunResult { spec: spec.clone(), ..found.clone() }, &timing)?;
-        taken.push(spec.id.clone());
+/// What [`reuse`] did: the ids it took, and the ids whose only match was
+/// made with MKL's products (no machine fingerprint), which it leaves to be
+/// trained, since this build would not compute the same bits.
+#[derive(Debug, Default, PartialEq)]
+pub struct Reused {
+    /// The runs whose result was taken.
+    pub taken: Vec<String>,
+    /// The runs whose only match was made with MKL's products.
+    pub unportable: Vec<String>,
+}
+
+/// Takes into `results` a result for each of `specs` that has none, where a
+/// folder of `sources` holds one of the same computation
+/// ([`same_computation`]) under another group or experiment, made with the
+/// portable kernels: a copy with this run's experiment, group and id, its
+/// timing copied beside it (timing first, as [`save`] writes them). The
+/// first source that holds one gives it.
+pub fn reuse(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::Result<Reused> {
+    let pending: Vec<&RunSpec> = specs.iter().filter(|s| !is_complete(results, s)).collect();
+    let mut out = Reused::default();
+    if pending.is_empty() {
+        return Ok(out);
     }
-    Ok(taken)
+    // Every result of every experiment below each source, with its timing.
+    let mut candidates = Vec::new();
+    for source in sources {
+        anyhow::ensure!(source.is_dir(), "--reuse-from {}: no such results folder", source.display());
+        for (path, found) in load_all_located(source)? {
+            if found.format != RESULT_FORMAT {
+                continue;
+            }
+            let timing_path = path.with_extension("timing.json");
+            let timing: RunTiming = serde_json::from_slice(&std::fs::read(&timing_path).with_context(|| format!("reading {}", timing_path.display()))?)
+                .with_context(|| format!("parsing {}", timing_path.display()))?;
+            candidates.push((found, timing));
+        }
+    }
+    for spec in pending {
+        let mut matches = candidates.iter().filter(|(r, _)| same_computation(&r.spec, spec));
+        match matches.clone().find(|(_, t)| t.machine.is_some()) {
+            Some((found, timing)) => {
+                save(results, &RunResult { spec: spec.clone(), ..found.clone() }, timing)?;
+                out.taken.push(spec.id.clone());
+            }
+            None if matches.next().is_some() => out.unportable.push(spec.id.clone()),
+            None => {}
+        }
+    }
+    Ok(out)
 }
 
 /// Every result file below `dir` (sorted by path), skipping timing files,

@@ -91,9 +91,18 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     cost::check_ceiling(&cost::plan(&runs, &cost::Rates::load(&rates, &step_costs)), max_run_hours)?;
     let dir = results_dir(&profile, results);
     bench_suite::results::claim_namespace(&dir, &exp.file.experiment, &file)?;
-    if let Some(source) = &reuse_from {
-        let taken = bench_suite::results::reuse(&dir, source, &runs)?;
-        outln!("{}: {} runs reused from {} (the same computation under another group)", file.display(), taken.len(), source.display());
+    if !reuse_from.is_empty() {
+        let reused = bench_suite::results::reuse(&dir, &reuse_from, &runs)?;
+        let sources: Vec<String> = reuse_from.iter().map(|s| s.display().to_string()).collect();
+        outln!("{}: {} runs reused from {} (the same computation under another group or experiment)", file.display(), reused.taken.len(), sources.join(", "));
+        if !reused.unportable.is_empty() {
+            outln!(
+                "{}: {} runs not reused, since their only match there was made with MKL's products (no machine fingerprint), which this build does not compute: {}",
+                file.display(),
+                reused.unportable.len(),
+                reused.unportable.join(", ")
+            );
+        }
     }
     let start = std::time::Instant::now();
     let summary = harness::run_sweep(&runs, &dir, jobs, !quiet, checkpoints)?;
