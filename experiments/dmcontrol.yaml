@@ -205,6 +205,9 @@ profiles:
     eval_every: 10000
   # The walker question at 500k steps (the groups above), into its own folder:
   #   bench-suite run experiments/dmcontrol.yaml --profile walker500k --results reports/results/walker500k --jobs 2
+  # Its norm-form runs are the grid's walker-run SAC runs trained on: where those were run
+  # with `--keep-end-checkpoint`, `--continue-from <their results folder>` starts each
+  # 500k-step run at their step 100000, to the same result as from the first step.
   walker500k:
     groups: [walker500k_norm, walker500k_squared]
     steps: 500000

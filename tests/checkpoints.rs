@@ -5,7 +5,8 @@
 //! starts over). SAC, TD3, DDPG with Ornstein–Uhlenbeck noise and D4PG with
 //! three actor threads and priorities, SAC with ASAP's Polyak copy of its
 //! actor and with spectral normalisation, on the wave task and on
-//! cartpole-swingup (1000-step episodes, so every stop falls mid-episode).
+//! cartpole-swingup (1000-step episodes, so every stop falls mid-episode);
+//! and a longer run continued from a shorter one's end state.
 mod common;
 
 use std::collections::BTreeMap;
@@ -197,4 +198,48 @@ fn sigterm_checkpoints_and_exits_and_bad_checkpoints_are_refused() {
     let timing: serde_json::Value = serde_json::from_slice(&std::fs::read(folder.join(mine.replace(".checkpoint", ".timing.json"))).unwrap()).unwrap();
     let phases: f64 = ["acting", "environment", "updates", "evaluation"].iter().map(|k| timing["phases"][k].as_f64().unwrap()).sum();
     assert!(phases <= timing["wall_seconds"].as_f64().unwrap(), "{timing}");
+}
+
+/// A run kept at its end (`--keep-end-checkpoint`) is taken up by a longer
+/// run of the same computation under another experiment and group
+/// (`--continue-from`), which writes the result a run from the first step
+/// writes: SAC on cartpole-swingup (stopped mid-episode) and on the wave task
+/// with Grad-CAPS. A budget that is not a multiple of `eval_every`, whose run
+/// ends on an evaluation the longer run does not make, is not taken up.
+#[test]
+fn a_longer_run_continues_from_a_shorter_runs_end_to_the_result_of_a_run_from_the_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |experiment: &str, group: &str, steps: u64| {
+        format!(
+            "experiment: {experiment}\ndefaults: {{steps: {steps}, learning_starts: 200, eval_every: 300, eval_episodes: 2, sac: {{hidden: [16, 16], batch_size: 32}}}}\n\
+             groups:\n  {group}: {{tasks: [cartpole_swingup, wave_cosine], algorithms: [sac], regularisers: [grad_caps], seeds: [3]}}\n"
+        )
+    };
+    std::fs::write(dir.path().join("short.yaml"), file("short", "first", 600)).unwrap();
+    std::fs::write(dir.path().join("odd.yaml"), file("odd", "first", 700)).unwrap();
+    std::fs::write(dir.path().join("long.yaml"), file("long", "second", 1500)).unwrap();
+    let run = |args: &[&str]| {
+        let out = common::run(args, dir.path());
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    run(&["run", "short.yaml", "--results", "src", "--quiet", "--keep-end-checkpoint"]);
+    run(&["run", "odd.yaml", "--results", "src", "--quiet", "--keep-end-checkpoint"]);
+    assert_eq!(
+        checkpoints(&dir.path().join("src/short")),
+        ["first-cartpole_swingup-sac-grad_caps-s3.end.checkpoint", "first-wave_cosine-sac-grad_caps-s3.end.checkpoint"]
+    );
+    assert_eq!(checkpoints(&dir.path().join("src/odd")).len(), 2);
+    let out = run(&["run", "long.yaml", "--results", "continued", "--quiet", "--continue-from", "src"]);
+    assert!(out.contains("2 runs continue from the end of a shorter run"), "{out}");
+    assert!(
+        out.contains("second-cartpole_swingup-sac-grad_caps-s3: from step 600 of src/short/first-cartpole_swingup-sac-grad_caps-s3.end.checkpoint"),
+        "{out}"
+    );
+    assert!(!out.contains("src/odd"), "a 700-step run ends on an evaluation the longer run does not make: {out}");
+    run(&["run", "long.yaml", "--results", "fresh", "--quiet"]);
+    let (continued, fresh) = (results(&dir.path().join("continued/long")), results(&dir.path().join("fresh/long")));
+    assert_eq!(continued.len(), 2);
+    assert_same(&continued, &fresh, "continued from a shorter run's end");
+    assert!(checkpoints(&dir.path().join("continued/long")).is_empty(), "a completed run leaves no checkpoint");
 }

@@ -76,6 +76,15 @@ pub fn checkpoint_path(results: &Path, spec: &RunSpec) -> PathBuf {
     results.join(&spec.experiment).join(format!("{}.checkpoint", spec.id))
 }
 
+/// How an end checkpoint's name ends.
+pub const END_CHECKPOINT_SUFFIX: &str = ".end.checkpoint";
+
+/// Where `spec`'s state after its last step is kept under `results`
+/// (`run --keep-end-checkpoint`), beside its result, which does not replace it.
+pub fn end_checkpoint_path(results: &Path, spec: &RunSpec) -> PathBuf {
+    results.join(&spec.experiment).join(format!("{}{END_CHECKPOINT_SUFFIX}", spec.id))
+}
+
 /// The bytes of a checkpoint: magic, CBOR of `body`, CRC-32 of the CBOR.
 pub fn encode<T: Serialize>(body: &T) -> anyhow::Result<Vec<u8>> {
     let mut bytes = MAGIC.to_vec();

@@ -106,6 +106,16 @@ pub struct RunArgs {
     /// experiment, group and id.
     #[arg(long, value_name = "DIR")]
     pub reuse_from: Vec<PathBuf>,
+    /// Keep each run's state after its last step (`<id>.end.checkpoint` beside its result), from
+    /// which a longer run of the same computation continues (`--continue-from`).
+    #[arg(long)]
+    pub keep_end_checkpoint: bool,
+    /// Before training, start each run that has no checkpoint of its own from the end checkpoint
+    /// (`--keep-end-checkpoint`) of a shorter run of the same computation below this folder
+    /// (repeatable): a spec equal but for experiment, group, id and a budget of fewer steps, a
+    /// multiple of its `eval_every`. The result is the one a run from the first step writes.
+    #[arg(long, value_name = "DIR")]
+    pub continue_from: Vec<PathBuf>,
     /// Write each run's checkpoint (`<id>.checkpoint` beside its result) after this many minutes of
     /// wall time since the last, and on SIGTERM or SIGINT; a run resumes from its checkpoint to the
     /// result it would have had uninterrupted. 0 turns checkpoints off.

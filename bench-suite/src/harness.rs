@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::checkpoint::checkpoint_path;
+use crate::checkpoint::{checkpoint_path, end_checkpoint_path};
 use crate::config::RunSpec;
 use crate::nn::isa::Fingerprint;
 use crate::results::{self, RunTiming};
@@ -74,8 +74,17 @@ enum Outcome {
 /// claimed ([`results::try_claim`]) before it trains, so concurrent sweeps on
 /// one results folder share the work instead of repeating it. With
 /// `checkpoints`, each run writes its checkpoint that often and on SIGTERM or
-/// SIGINT, and resumes from it ([`runner::train_checkpointed`]).
-pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progress: bool, checkpoints: Option<Every>) -> anyhow::Result<SweepSummary> {
+/// SIGINT, and resumes from it ([`runner::train_checkpointed`]); with
+/// `keep_end` too, each keeps its state after its last step
+/// ([`runner::Checkpointing::end`]).
+pub fn run_sweep(
+    specs: &[RunSpec],
+    results_dir: &Path,
+    jobs: usize,
+    show_progress: bool,
+    checkpoints: Option<Every>,
+    keep_end: bool,
+) -> anyhow::Result<SweepSummary> {
     crate::nn::use_one_compute_thread();
     let stop: &AtomicBool = match checkpoints {
         Some(_) => &STOP,
@@ -107,7 +116,7 @@ pub fn run_sweep(specs: &[RunSpec], results_dir: &Path, jobs: usize, show_progre
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).start_handler(|_| crate::nn::use_one_compute_thread()).build()?;
     let outcomes: Vec<(String, Outcome)> = {
         in_order(&pool, &pending, |spec| {
-            let outcome = if stop.load(Ordering::Relaxed) { Outcome::Interrupted } else { run_claimed(spec, results_dir, &bar, checkpoints, stop) };
+            let outcome = if stop.load(Ordering::Relaxed) { Outcome::Interrupted } else { run_claimed(spec, results_dir, &bar, checkpoints, keep_end, stop) };
             let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
             bar.set_message(format!("{n}/{n_pending} runs"));
             if !matches!(outcome, Outcome::Completed(..) | Outcome::Failed(_)) {
@@ -175,7 +184,7 @@ fn in_order<T: Sync, R: Send>(pool: &rayon::ThreadPool, items: &[T], f: impl Fn(
 
 /// Claims, trains and saves one run; a failure is recorded beside where its
 /// result would be.
-fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar, every: Option<Every>, stop: &AtomicBool) -> Outcome {
+fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar, every: Option<Every>, keep_end: bool, stop: &AtomicBool) -> Outcome {
     let _claim = match results::try_claim(results_dir, spec) {
         Ok(results::ClaimOutcome::Claimed(c)) => c,
         Ok(results::ClaimOutcome::HeldElsewhere) => return Outcome::ClaimedElsewhere,
@@ -191,7 +200,8 @@ fn run_claimed(spec: &RunSpec, results_dir: &Path, bar: &ProgressBar, every: Opt
         bar.inc(steps.saturating_sub(before));
     };
     let start = Instant::now();
-    let checkpointing = every.map(|every| runner::Checkpointing { path: checkpoint_path(results_dir, spec), every, stop });
+    let end = keep_end.then(|| end_checkpoint_path(results_dir, spec));
+    let checkpointing = every.map(|every| runner::Checkpointing { path: checkpoint_path(results_dir, spec), every, stop, end });
     let trained = std::panic::catch_unwind(AssertUnwindSafe(|| runner::train_checkpointed(spec, &progress, checkpointing.as_ref())));
     if let Ok(Err(e)) = &trained
         && e.is::<runner::Interrupted>()

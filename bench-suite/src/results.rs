@@ -596,7 +596,8 @@ pub fn load_all_located(dir: &Path) -> anyhow::Result<Vec<(PathBuf, RunResult)>>
     files.into_iter().map(|p| load(&p).map(|r| (p, r))).collect()
 }
 
-fn collect_with(dir: &Path, out: &mut Vec<PathBuf>, wanted: &dyn Fn(&str) -> bool) -> anyhow::Result<()> {
+/// Every file below `dir` whose name is `wanted`, hidden entries skipped.
+pub(crate) fn collect_with(dir: &Path, out: &mut Vec<PathBuf>, wanted: &dyn Fn(&str) -> bool) -> anyhow::Result<()> {
     for entry in std::fs::read_dir(dir).with_context(|| format!("reading results folder {}", dir.display()))? {
         let p = entry?.path();
         let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();

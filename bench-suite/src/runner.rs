@@ -21,7 +21,7 @@ mod distributed;
 mod resume;
 
 use resume::{Acting, ActorState, EpisodeSoFar, RunCheckpoint as Checkpoint, Schedule};
-pub use resume::{Checkpointing, Every, Interrupted, RunCheckpoint, load as load_checkpoint};
+pub use resume::{Checkpointing, Every, Interrupted, RunCheckpoint, continue_from, continues, load as load_checkpoint};
 
 // The streams of a run's generator ([`run_rng`]), one per consumer.
 const STREAM_ENV: u64 = 1;
@@ -327,9 +327,11 @@ pub fn train_checkpointed(spec: &RunSpec, progress: Progress<'_>, checkpoints: O
             timed(&mut phases.evaluation, || log.evaluate(spec, agent.as_ref(), eval_env.as_mut(), step + 1))?;
             progress(step + 1, &phases);
         }
-        if let Some(stop) = schedule.due(step, step + 1, spec.steps) {
+        let due = schedule.due(step, step + 1, spec.steps);
+        let end = step + 1 == spec.steps && schedule.keeps_end();
+        if due.is_some() || end {
             let wall_seconds = schedule.wall_seconds();
-            schedule.take(step + 1, stop, || {
+            let build = || {
                 actor.episode.obs.clone_from(&obs);
                 Ok(Checkpoint {
                     format: crate::checkpoint::CHECKPOINT_FORMAT,
@@ -345,7 +347,11 @@ pub fn train_checkpointed(spec: &RunSpec, progress: Progress<'_>, checkpoints: O
                     phases,
                     wall_seconds,
                 })
-            })?;
+            };
+            match due {
+                Some(stop) => schedule.take(step + 1, stop, build)?,
+                None => schedule.keep_end(build)?,
+            }
         }
     }
     let result = timed(&mut phases.evaluation, || log.finish(spec, agent.as_ref(), eval_env.as_mut(), train_returns));

@@ -45,7 +45,7 @@ pub fn sweep(specs: &[RunSpec], jobs: usize, repeats: usize) -> anyhow::Result<S
         for (n, times) in [(1, &mut scaling.one_job), (jobs, &mut scaling.many_jobs)] {
             let dir = tempfile::tempdir().context("a temporary results folder")?;
             let start = Instant::now();
-            let summary = bench_suite::harness::run_sweep(specs, dir.path(), n, false, None)?;
+            let summary = bench_suite::harness::run_sweep(specs, dir.path(), n, false, None, false)?;
             anyhow::ensure!(summary.failed.is_empty(), "{} runs failed, e.g. {:?}", summary.failed.len(), summary.failed[0]);
             times.push(start.elapsed().as_secs_f64());
         }

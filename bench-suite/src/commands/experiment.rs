@@ -66,6 +66,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         quiet,
         only,
         reuse_from,
+        keep_end_checkpoint,
+        continue_from,
         checkpoint_minutes,
         checkpoint_steps,
         cost: CostArgs { rates, step_costs, max_run_hours },
@@ -80,6 +82,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         None if checkpoint_minutes == 0.0 => None,
         None => Some(runner::Every::Wall(std::time::Duration::from_secs_f64(checkpoint_minutes * 60.0))),
     };
+    anyhow::ensure!(
+        checkpoints.is_some() || !keep_end_checkpoint && continue_from.is_empty(),
+        "--keep-end-checkpoint and --continue-from work through checkpoints, which --checkpoint-minutes 0 turns off"
+    );
     let exp = Experiment::load(&file)?;
     let mut runs = exp.expand(profile.as_deref())?;
     if !only.is_empty() {
@@ -104,8 +110,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
+    if !continue_from.is_empty() {
+        let continued = bench_suite::runner::continue_from(&dir, &continue_from, &runs)?;
+        outln!("{}: {} runs continue from the end of a shorter run of the same computation", file.display(), continued.len());
+        for (id, from, steps) in &continued {
+            outln!("  {id}: from step {steps} of {}", from.display());
+        }
+    }
     let start = std::time::Instant::now();
-    let summary = harness::run_sweep(&runs, &dir, jobs, !quiet, checkpoints)?;
+    let summary = harness::run_sweep(&runs, &dir, jobs, !quiet, checkpoints, keep_end_checkpoint)?;
     outln!(
         "{}: {} runs completed, {} already complete, {} failed, {} being trained by another process, in {:.1} s; results in {}",
         file.display(),

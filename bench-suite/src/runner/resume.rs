@@ -25,6 +25,11 @@ pub struct Checkpointing<'a> {
     /// Set when the process is asked to stop (SIGTERM, SIGINT): the run
     /// writes its checkpoint at the next step boundary and stops.
     pub stop: &'a AtomicBool,
+    /// Where to keep the run's state after its last step, which the result
+    /// does not replace ([`checkpoint::end_checkpoint_path`]): a longer run of
+    /// the same computation continues from it ([`continue_from`]). The one
+    /// environment loop only; D4PG's actor threads keep none.
+    pub end: Option<PathBuf>,
 }
 
 /// How often a checkpoint is written.
@@ -112,6 +117,20 @@ impl<'a> Schedule<'a> {
         Ok(())
     }
 
+    /// Whether the run keeps its state after its last step.
+    pub(super) fn keeps_end(&self) -> bool {
+        self.writes && self.config.is_some_and(|c| c.end.is_some())
+    }
+
+    /// Writes the state `build` makes after the last step to the end checkpoint.
+    pub(super) fn keep_end(&mut self, build: impl FnOnce() -> anyhow::Result<RunCheckpoint>) -> anyhow::Result<()> {
+        let Some(path) = self.config.and_then(|c| c.end.as_ref()).filter(|_| self.writes) else { return Ok(()) };
+        let ck = build()?;
+        crate::results::write_atomic(path, &checkpoint::encode(&ck)?)?;
+        tracing::info!("{}: its state after step {} is kept in {}", ck.spec.id, ck.steps_done, path.display());
+        Ok(())
+    }
+
     /// The run's checkpoint, if it has one that fits `spec`; one that does
     /// not is reported, removed, and the run starts over.
     pub(super) fn resume(&mut self, spec: &RunSpec) -> Option<RunCheckpoint> {
@@ -144,15 +163,73 @@ impl<'a> Schedule<'a> {
 
 /// Reads a checkpoint and holds it to `spec`.
 pub fn load(path: &Path, spec: &RunSpec) -> Result<RunCheckpoint, CheckpointError> {
-    let ck: RunCheckpoint = checkpoint::decode(path)?;
-    if ck.format != CHECKPOINT_FORMAT {
-        return Err(CheckpointError::Corrupt { path: path.to_owned(), reason: format!("it has format {}, this build reads {CHECKPOINT_FORMAT}", ck.format) });
-    }
+    let ck = decode_checked(path)?;
     if &ck.spec != spec {
         return Err(CheckpointError::OtherSpec {
             path: path.to_owned(),
             fields: crate::results::spec_differences(&ck.spec, spec).into_iter().map(|(k, ..)| k).collect::<Vec<_>>().join(", "),
         });
+    }
+    Ok(ck)
+}
+
+/// Whether a run of `long` continues one of `short` from its last step: the
+/// same computation ([`crate::results::same_computation`]) with a budget of
+/// more steps, where the shorter run's last evaluation is one the longer run
+/// makes too (its steps a multiple of `eval_every`). Nothing the one
+/// environment loop draws or computes before its last step depends on its
+/// budget but that last evaluation, so the longer run's state at that step
+/// is the shorter run's end state, bit for bit.
+pub fn continues(short: &RunSpec, long: &RunSpec) -> bool {
+    short.steps < long.steps
+        && short.steps.is_multiple_of(short.eval_every.max(1))
+        && crate::results::same_computation(&RunSpec { steps: long.steps, ..short.clone() }, long)
+}
+
+/// For each of `specs` with neither a complete result nor a checkpoint of
+/// its own in `results`, finds below `sources` the end checkpoint
+/// ([`Checkpointing::end`]) of the longest shorter run it continues
+/// ([`continues`]) and puts it in place as the run's checkpoint, its spec
+/// made the run's: the run then resumes at that step instead of training the
+/// shared steps again, to the result it would have had from its first step
+/// (`tests/checkpoints.rs`). Returns each run taken up, with the end
+/// checkpoint and its step.
+pub fn continue_from(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::Result<Vec<(String, PathBuf, u64)>> {
+    let pending: Vec<&RunSpec> =
+        specs.iter().filter(|s| !crate::results::is_complete(results, s) && !checkpoint::checkpoint_path(results, s).exists()).collect();
+    if pending.is_empty() {
+        return Ok(Vec::new());
+    }
+    // Every end checkpoint below the sources, by its spec (the arrays are read again for the one taken).
+    let mut ends = Vec::new();
+    for source in sources {
+        anyhow::ensure!(source.is_dir(), "--continue-from {}: no such results folder", source.display());
+        let mut files = Vec::new();
+        crate::results::collect_with(source, &mut files, &|name| name.ends_with(checkpoint::END_CHECKPOINT_SUFFIX))?;
+        files.sort();
+        for path in files {
+            match decode_checked(&path) {
+                Ok(ck) => ends.push((path, ck.spec)),
+                Err(e) => tracing::warn!("not continuing from {}: {e}", path.display()),
+            }
+        }
+    }
+    let mut taken = Vec::new();
+    for spec in pending {
+        let Some((path, short)) = ends.iter().filter(|(_, short)| continues(short, spec)).max_by_key(|(_, short)| short.steps) else { continue };
+        let mut ck = decode_checked(path)?;
+        ck.spec = spec.clone();
+        crate::results::write_atomic(&checkpoint::checkpoint_path(results, spec), &checkpoint::encode(&ck)?)?;
+        taken.push((spec.id.clone(), path.clone(), short.steps));
+    }
+    Ok(taken)
+}
+
+/// A checkpoint of this build's format, whatever its spec.
+fn decode_checked(path: &Path) -> Result<RunCheckpoint, CheckpointError> {
+    let ck: RunCheckpoint = checkpoint::decode(path)?;
+    if ck.format != CHECKPOINT_FORMAT {
+        return Err(CheckpointError::Corrupt { path: path.to_owned(), reason: format!("it has format {}, this build reads {CHECKPOINT_FORMAT}", ck.format) });
     }
     Ok(ck)
 }
@@ -380,7 +457,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.checkpoint");
         let stop = AtomicBool::new(false);
-        let stopping = Checkpointing { path: path.clone(), every: Every::Steps(1_000_000), stop: &stop };
+        let stopping = Checkpointing { path: path.clone(), every: Every::Steps(1_000_000), stop: &stop, end: None };
         stop.store(true, Ordering::Relaxed);
         let e = super::super::train_checkpointed(&spec, &|_, _| {}, Some(&stopping)).err().unwrap();
         assert!(e.is::<Interrupted>(), "{e}");
