@@ -4,7 +4,7 @@
 # reproduce only on a machine like the one that made them), and puts each new result
 # over the old one once it is complete:
 #
-#   scripts/rerun-unportable.sh RESULTS EXPERIMENT_FILE [PROFILE] [--seeds 0,1,2] [--after CMD] [--keep-end-checkpoint]
+#   scripts/rerun-unportable.sh RESULTS EXPERIMENT_FILE [PROFILE] [--seeds 0,1,2] [--after CMD] [--keep-end-checkpoint] [--continue-from DIR]
 #   e.g. scripts/rerun-unportable.sh reports/results/grid100k experiments/dmcontrol.yaml grid100k
 #
 # Each run trains in the ignored staging folder results/rerun/<RESULTS>/ (so that the old
@@ -14,10 +14,11 @@
 # rename, so no reader sees half a file. `--after CMD` runs CMD after each swap with the
 # run id as its argument (a commit, a report). `--keep-end-checkpoint` keeps each rerun's
 # state after its last step in the staging folder, for a longer run to continue from
-# (`bench-suite run --continue-from results/rerun/…`). BIN (default target/release/bench-suite)
+# (`--continue-from results/rerun/…` in a later rerun: a longer run of the same
+# computation starts there, `bench-suite run --continue-from`). BIN (default target/release/bench-suite)
 # is the build that reruns; `bench-suite verify RESULTS` afterwards reproduces them.
 set -euo pipefail
-usage() { echo "usage: $0 RESULTS EXPERIMENT_FILE [PROFILE] [--seeds 0,1,2] [--after CMD] [--keep-end-checkpoint]" >&2; exit 2; }
+usage() { echo "usage: $0 RESULTS EXPERIMENT_FILE [PROFILE] [--seeds 0,1,2] [--after CMD] [--keep-end-checkpoint] [--continue-from DIR]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 results=${1%/}
 file=$2
@@ -26,12 +27,13 @@ profile=""
 if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then profile=$1; shift; fi
 seeds=""
 after=""
-keep=()
+run_flags=()
 while [ $# -gt 0 ]; do
   case $1 in
     --seeds) seeds=${2//,/ }; shift 2 ;;
     --after) after=$2; shift 2 ;;
-    --keep-end-checkpoint) keep=(--keep-end-checkpoint); shift ;;
+    --keep-end-checkpoint) run_flags+=(--keep-end-checkpoint); shift ;;
+    --continue-from) run_flags+=(--continue-from "$2"); shift 2 ;;
     *) usage ;;
   esac
 done
@@ -64,7 +66,7 @@ for s in $order; do
     old=$folder/$id.json
     if [ -f "${old%.json}.timing.json" ] && grep -q '"cpu"' "${old%.json}.timing.json"; then continue; fi
     echo "$0: rerunning $id"
-    "$bin" run "$file" "${profile_flag[@]}" --results "$staging" --jobs 1 --quiet "${keep[@]}" --only "$id" || true
+    "$bin" run "$file" "${profile_flag[@]}" --results "$staging" --jobs 1 --quiet "${run_flags[@]}" --only "$id" || true
     new=$staging/$experiment/$id.json
     if [ ! -f "$new" ] || [ ! -f "${new%.json}.timing.json" ]; then
       echo "$0: $id left no complete result in $staging (failed or stopped); the old one stays" >&2

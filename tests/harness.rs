@@ -112,7 +112,7 @@ fn rerun_unportable_replaces_a_result_without_a_fingerprint_by_a_fresh_run_of_it
     let rerun = || {
         let out = std::process::Command::new("bash")
             .arg(&script)
-            .args([results, "tiny.yaml", "--after", "echo swapped $1"])
+            .args([results, "tiny.yaml", "--after", "echo swapped $1", "--keep-end-checkpoint"])
             .env("BIN", common::bin())
             .current_dir(dir.path())
             .output()
@@ -127,6 +127,7 @@ fn rerun_unportable_replaces_a_result_without_a_fingerprint_by_a_fresh_run_of_it
     );
     assert!(std::fs::read(stripped.with_extension("json")).unwrap() == fresh, "the rerun is the run's own bytes");
     assert!(std::fs::read_to_string(&sidecar).unwrap().contains("\"machine\""), "its sidecar has the fingerprint");
+    assert!(dir.path().join("results/rerun/t/tiny/main-wave_cosine-sac-vanilla-s0.end.checkpoint").exists(), "the rerun's end state is kept in staging");
     assert!(std::fs::read(kept.with_extension("json")).unwrap() == kept_bytes);
     assert!(!std::fs::read_dir(&folder).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".part")));
     assert!(rerun().contains("0 results in reports/results/t/tiny without a machine fingerprint"));
