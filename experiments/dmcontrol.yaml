@@ -52,6 +52,8 @@ defaults:
   # 452.8, seeds 0–1) and on reacher-easy (414.0: 815.9 and 12.1), and no
   # Vanilla run collapses (‡); otherwise the default goes back to the ReLU
   # networks. Either way every run is reported, with the head's saturation.
+  # Outcome: kept (Vanilla means 843.4 and 904.0 over seeds 0–2, none collapsed;
+  # reports/FINDINGS.md).
   d4pg: {v_min: -150.0, v_max: 150.0, actors: 4}
 
 groups:
