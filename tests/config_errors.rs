@@ -335,3 +335,42 @@ fn check_bad_input(file: &Path, dir: &Path) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// The committed files' shared computations, which `run --reuse-from` and
+/// `--continue-from` take instead of training them again, stay shared: a
+/// setting changed in one file and not the other would make them train anew.
+#[test]
+fn the_experiment_files_share_the_runs_they_are_meant_to() {
+    let load = |file: &str, profile: Option<&str>| Experiment::load(&common::repo_root().join(file)).unwrap().expand(profile).unwrap();
+    let methods = load("experiments/smoothness_methods.yaml", None);
+    let by_id = |runs: &[bench_suite::config::RunSpec], id: &str| runs.iter().find(|r| r.id == id).cloned().unwrap_or_else(|| panic!("no run {id}"));
+    let (grid, forms) = (load("experiments/dmcontrol.yaml", Some("grid100k")), load("experiments/dmcontrol.yaml", Some("forms")));
+    let (wave, wave_long) = (load("experiments/wave_tracking.yaml", None), load("experiments/wave_tracking.yaml", Some("long")));
+    let walker500k = load("experiments/dmcontrol.yaml", Some("walker500k"));
+    let same = bench_suite::results::same_computation;
+    for task in ["reacher_easy", "cartpole_swingup", "walker_run", "ball_in_cup_catch"] {
+        for reg in ["vanilla", "caps", "grad_caps"] {
+            let id = format!("{task}-sac-{reg}-s2");
+            assert!(same(&by_id(&grid, &format!("main-{id}")), &by_id(&methods, &format!("dmc_main-{id}"))), "{id}: grid100k and the methods' dmc_main");
+        }
+        for reg in ["caps", "grad_caps"] {
+            let id = format!("{task}-sac-{reg}-s1");
+            assert!(same(&by_id(&forms, &format!("forms_squared-{id}")), &by_id(&methods, &format!("dmc_squared-{id}"))), "{id}: forms and dmc_squared");
+        }
+    }
+    for wave_task in ["wave_square", "wave_cosine"] {
+        for reg in ["vanilla", "caps", "grad_caps"] {
+            let id = format!("{wave_task}-sac-{reg}-s7");
+            let full = by_id(&wave, &format!("main-{id}"));
+            assert!(same(&full, &by_id(&methods, &format!("wave_main-{id}"))), "{id}: the wave experiment and the methods' wave_main");
+            assert!(bench_suite::runner::continues(&full, &by_id(&wave_long, &format!("main_100k-{id}"))), "{id}: the long wave runs continue the 20k ones");
+        }
+    }
+    for reg in ["vanilla", "caps", "grad_caps"] {
+        let id = format!("walker_run-sac-{reg}-s1");
+        assert!(
+            bench_suite::runner::continues(&by_id(&grid, &format!("main-{id}")), &by_id(&walker500k, &format!("walker500k_norm-{id}"))),
+            "{id}: walker500k continues the grid"
+        );
+    }
+}
