@@ -40,7 +40,8 @@
 # experiment (`short`) and of the wave experiment (`full`): `--reuse-from` takes
 # those results (made with the portable kernels) instead of training them again.
 #
-#   bench-suite plan experiments/smoothness_methods.yaml --results reports/results/methods
+#   bench-suite plan experiments/smoothness_methods.yaml --results reports/results/methods \
+#     --reuse-from reports/results/grid100k --reuse-from reports/results/short --reuse-from reports/results/full
 #   bench-suite run experiments/smoothness_methods.yaml --results reports/results/methods --jobs 2 \
 #     --reuse-from reports/results/grid100k --reuse-from reports/results/short --reuse-from reports/results/full
 experiment: smoothness_methods

@@ -230,6 +230,9 @@ fn a_longer_run_continues_from_a_shorter_runs_end_to_the_result_of_a_run_from_th
         ["first-cartpole_swingup-sac-grad_caps-s3.end.checkpoint", "first-wave_cosine-sac-grad_caps-s3.end.checkpoint"]
     );
     assert_eq!(checkpoints(&dir.path().join("src/odd")).len(), 2);
+    let plan = run(&["plan", "long.yaml", "--results", "continued", "--continue-from", "src"]);
+    assert!(plan.contains("second-wave_cosine-sac-grad_caps-s3") && plan.contains("(from step 600)"), "{plan}");
+    assert!(plan.contains("2 runs costed from the step --continue-from starts them at"), "{plan}");
     let out = run(&["run", "long.yaml", "--results", "continued", "--quiet", "--continue-from", "src"]);
     assert!(out.contains("2 runs continue from the end of a shorter run"), "{out}");
     assert!(

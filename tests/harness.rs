@@ -52,6 +52,8 @@ fn a_reused_result_is_the_file_a_fresh_run_of_its_group_writes() {
     // `second` is `first` under another name; `third` evaluates on one more episode.
     std::fs::write(dir.path().join("b.yaml"), format!("{head}{}{}", group("second", ""), group("third", ", settings: {eval_episodes: 3}"))).unwrap();
     run_ok(&["run", "a.yaml", "--results", "src", "--quiet"], dir.path());
+    let plan = run_ok(&["plan", "b.yaml", "--results", "reused", "--reuse-from", "src"], dir.path());
+    assert!(plan.contains("2 of 4 runs without a complete result in reused (besides 2 runs that --reuse-from takes)"), "{plan}");
     let out = run_ok(&["run", "b.yaml", "--results", "reused", "--reuse-from", "src", "--quiet"], dir.path());
     assert!(out.contains("2 runs reused from src") && out.contains("2 runs completed, 2 already complete"), "{out}");
     run_ok(&["run", "b.yaml", "--results", "fresh", "--quiet"], dir.path());

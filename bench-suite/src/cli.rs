@@ -76,6 +76,13 @@ pub struct PlanArgs {
     /// Plan only the runs without a complete result in this folder (what `run` with it would still train).
     #[arg(long)]
     pub results: Option<PathBuf>,
+    /// Leave out the runs that `run --reuse-from DIR` would take instead of training (repeatable).
+    #[arg(long, value_name = "DIR")]
+    pub reuse_from: Vec<PathBuf>,
+    /// Cost the runs that `run --continue-from DIR` would start from a shorter run's end at the
+    /// steps after it (repeatable).
+    #[arg(long, value_name = "DIR")]
+    pub continue_from: Vec<PathBuf>,
     #[command(flatten)]
     pub cost: CostArgs,
 }

@@ -542,15 +542,19 @@ pub struct Reused {
     pub unportable: Vec<String>,
 }
 
-/// Takes into `results` a result for each of `specs` that has none, where a
-/// folder of `sources` holds one of the same computation
-/// ([`same_computation`]) under another group or experiment, made with the
-/// portable kernels: a copy with this run's experiment, group and id, its
-/// timing copied beside it (timing first, as [`save`] writes them). The
-/// first source that holds one gives it.
-pub fn reuse(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::Result<Reused> {
-    let pending: Vec<&RunSpec> = specs.iter().filter(|s| !is_complete(results, s)).collect();
-    let mut out = Reused::default();
+/// What [`find_reusable`] found for the pending runs.
+pub struct Reusable<'a> {
+    /// Each run with the result (another spec's) and timing it would take.
+    pub found: Vec<(&'a RunSpec, RunResult, RunTiming)>,
+    /// The runs whose only match was made with MKL's products.
+    pub unportable: Vec<String>,
+}
+
+/// For each of `pending`, a result below one of `sources` of the same
+/// computation ([`same_computation`]) under another group or experiment,
+/// made with the portable kernels; the first source that holds one gives it.
+pub fn find_reusable<'a>(sources: &[PathBuf], pending: &[&'a RunSpec]) -> anyhow::Result<Reusable<'a>> {
+    let mut out = Reusable { found: Vec::new(), unportable: Vec::new() };
     if pending.is_empty() {
         return Ok(out);
     }
@@ -568,18 +572,30 @@ pub fn reuse(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::
             candidates.push((found, timing));
         }
     }
-    for spec in pending {
+    for &spec in pending {
         let mut matches = candidates.iter().filter(|(r, _)| same_computation(&r.spec, spec));
         match matches.clone().find(|(_, t)| t.machine.is_some()) {
-            Some((found, timing)) => {
-                save(results, &RunResult { spec: spec.clone(), ..found.clone() }, timing)?;
-                out.taken.push(spec.id.clone());
-            }
+            Some((found, timing)) => out.found.push((spec, found.clone(), timing.clone())),
             None if matches.next().is_some() => out.unportable.push(spec.id.clone()),
             None => {}
         }
     }
     Ok(out)
+}
+
+/// Takes into `results` a result for each of `specs` that has none, where a
+/// folder of `sources` holds one of the same computation ([`find_reusable`]):
+/// a copy with this run's experiment, group and id, its timing copied beside
+/// it (timing first, as [`save`] writes them).
+pub fn reuse(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::Result<Reused> {
+    let pending: Vec<&RunSpec> = specs.iter().filter(|s| !is_complete(results, s)).collect();
+    let Reusable { found, unportable } = find_reusable(sources, &pending)?;
+    let mut taken = Vec::new();
+    for (spec, result, timing) in found {
+        save(results, &RunResult { spec: spec.clone(), ..result }, &timing)?;
+        taken.push(spec.id.clone());
+    }
+    Ok(Reused { taken, unportable })
 }
 
 /// Every result file below `dir` (sorted by path), skipping timing files,

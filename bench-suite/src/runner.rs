@@ -21,7 +21,7 @@ mod distributed;
 mod resume;
 
 use resume::{Acting, ActorState, EpisodeSoFar, RunCheckpoint as Checkpoint, Schedule};
-pub use resume::{Checkpointing, Every, Interrupted, RunCheckpoint, continue_from, continues, load as load_checkpoint};
+pub use resume::{Checkpointing, Every, Interrupted, RunCheckpoint, continue_from, continues, find_continuations, load as load_checkpoint};
 
 // The streams of a run's generator ([`run_rng`]), one per consumer.
 const STREAM_ENV: u64 = 1;

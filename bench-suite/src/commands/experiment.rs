@@ -10,21 +10,45 @@ use crate::cli::{CostArgs, PlanArgs, RunArgs, StatusArgs, SubmitArgs};
 
 /// Lists the runs with their estimated cost.
 pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
-    let PlanArgs { file, profile, jobs, results, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
+    let PlanArgs { file, profile, jobs, results, reuse_from, continue_from, cost: CostArgs { rates, step_costs, max_run_hours } } = args;
     let exp = Experiment::load(&file)?;
     let mut runs = exp.expand(profile.as_deref())?;
     let expanded = runs.len();
     if let Some(dir) = &results {
         runs.retain(|spec| !bench_suite::results::is_complete(dir, spec));
     }
+    let mut notes = Vec::new();
+    if !reuse_from.is_empty() {
+        let pending: Vec<_> = runs.iter().collect();
+        let reusable = bench_suite::results::find_reusable(&reuse_from, &pending)?;
+        let taken: std::collections::BTreeSet<String> = reusable.found.iter().map(|(s, ..)| s.id.clone()).collect();
+        notes.push(format!("besides {} runs that --reuse-from takes", taken.len()));
+        runs.retain(|s| !taken.contains(&s.id));
+    }
+    let continued: std::collections::BTreeMap<String, u64> = if continue_from.is_empty() {
+        Default::default()
+    } else {
+        let pending: Vec<_> = runs.iter().collect();
+        runner::find_continuations(&continue_from, &pending)?.into_iter().map(|(s, _, steps)| (s.id.clone(), steps)).collect()
+    };
+    if !continue_from.is_empty() {
+        notes.push(format!("{} runs costed from the step --continue-from starts them at", continued.len()));
+    }
     let measured = cost::Rates::load(&rates, &step_costs);
-    let planned = cost::plan(&runs, &measured);
+    let mut planned = cost::plan(&runs, &measured);
+    // A continued run costs what its steps after the shorter run's end cost.
+    for p in &mut planned {
+        if let Some(&from) = continued.get(&p.spec.id) {
+            p.seconds -= cost::plan(&[bench_suite::config::RunSpec { steps: from, ..p.spec.clone() }], &measured)[0].seconds;
+        }
+    }
     cost::check_ceiling(&planned, max_run_hours)?;
     outln!("{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9}", "id", "task", "algo", "regulariser", "seed", "steps", "est. s");
     for p in &planned {
         let s = &p.spec;
+        let from = continued.get(&s.id).map_or(String::new(), |k| format!("  (from step {k})"));
         outln!(
-            "{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9.0}",
+            "{:<58} {:<12} {:<5} {:<10} {:>5} {:>9} {:>9.0}{from}",
             s.id,
             s.task.name(),
             s.algorithm.kind().name(),
@@ -52,7 +76,8 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
         Some(dir) => format!("{} of {expanded} runs without a complete result in {}", planned.len(), dir.display()),
         None => format!("{} runs", planned.len()),
     };
-    outln!("{counted}; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", total / 3600.0);
+    let notes = if notes.is_empty() { String::new() } else { format!(" ({})", notes.join("; ")) };
+    outln!("{counted}{notes}; estimated {:.2} core-hours, about {wall_text} of wall time with {jobs} parallel runs ({source})", total / 3600.0);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -186,17 +186,10 @@ pub fn continues(short: &RunSpec, long: &RunSpec) -> bool {
         && crate::results::same_computation(&RunSpec { steps: long.steps, ..short.clone() }, long)
 }
 
-/// For each of `specs` with neither a complete result nor a checkpoint of
-/// its own in `results`, finds below `sources` the end checkpoint
-/// ([`Checkpointing::end`]) of the longest shorter run it continues
-/// ([`continues`]) and puts it in place as the run's checkpoint, its spec
-/// made the run's: the run then resumes at that step instead of training the
-/// shared steps again, to the result it would have had from its first step
-/// (`tests/checkpoints.rs`). Returns each run taken up, with the end
-/// checkpoint and its step.
-pub fn continue_from(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::Result<Vec<(String, PathBuf, u64)>> {
-    let pending: Vec<&RunSpec> =
-        specs.iter().filter(|s| !crate::results::is_complete(results, s) && !checkpoint::checkpoint_path(results, s).exists()).collect();
+/// For each of `pending`, the end checkpoint ([`Checkpointing::end`]) below
+/// `sources` of the longest shorter run it continues ([`continues`]), with
+/// that run's steps.
+pub fn find_continuations<'a>(sources: &[PathBuf], pending: &[&'a RunSpec]) -> anyhow::Result<Vec<(&'a RunSpec, PathBuf, u64)>> {
     if pending.is_empty() {
         return Ok(Vec::new());
     }
@@ -214,13 +207,30 @@ pub fn continue_from(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> 
             }
         }
     }
+    Ok(pending
+        .iter()
+        .filter_map(|&spec| {
+            let (path, short) = ends.iter().filter(|(_, short)| continues(short, spec)).max_by_key(|(_, short)| short.steps)?;
+            Some((spec, path.clone(), short.steps))
+        })
+        .collect())
+}
+
+/// For each of `specs` with neither a complete result nor a checkpoint of
+/// its own in `results`, puts the end checkpoint [`find_continuations`]
+/// finds in place as the run's checkpoint, its spec made the run's: the run
+/// then resumes at that step instead of training the shared steps again, to
+/// the result it would have had from its first step (`tests/checkpoints.rs`).
+/// Returns each run taken up, with the end checkpoint and its step.
+pub fn continue_from(results: &Path, sources: &[PathBuf], specs: &[RunSpec]) -> anyhow::Result<Vec<(String, PathBuf, u64)>> {
+    let pending: Vec<&RunSpec> =
+        specs.iter().filter(|s| !crate::results::is_complete(results, s) && !checkpoint::checkpoint_path(results, s).exists()).collect();
     let mut taken = Vec::new();
-    for spec in pending {
-        let Some((path, short)) = ends.iter().filter(|(_, short)| continues(short, spec)).max_by_key(|(_, short)| short.steps) else { continue };
-        let mut ck = decode_checked(path)?;
+    for (spec, path, steps) in find_continuations(sources, &pending)? {
+        let mut ck = decode_checked(&path)?;
         ck.spec = spec.clone();
         crate::results::write_atomic(&checkpoint::checkpoint_path(results, spec), &checkpoint::encode(&ck)?)?;
-        taken.push((spec.id.clone(), path.clone(), short.steps));
+        taken.push((spec.id.clone(), path, steps));
     }
     Ok(taken)
 }
