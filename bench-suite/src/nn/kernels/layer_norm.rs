@@ -54,27 +54,32 @@ fn layer_norm_tanh_block<const R: usize>(x: Mat, r0: usize, scale: &[f32], offse
     let means = row_sums(&rows, |_, v| f64::from(v)).map(|s| s / n);
     let vars = row_sums(&rows, |i, v| (f64::from(v) - means[i]).powi(2)).map(|s| s / n);
     for i in 0..R {
-        let inv = 1.0 / (vars[i] + LAYER_NORM_EPS).sqrt();
-        let (mean, inv) = (means[i] as f32, inv as f32);
-        let r = r0 + i;
-        // SAFETY: rows in bounds; `norm` and `rstd` are other tensors'.
-        let row = unsafe { x.row_mut(r) };
-        let norm_row = saved.map(|(norm, rstd)| {
-            // SAFETY: as above.
-            unsafe { rstd.row_mut(r)[0] = inv };
-            unsafe { norm.row_mut(r) }
-        });
-        match norm_row {
-            Some(norm_row) => {
-                for (((v, xh), g), b) in row.iter_mut().zip(norm_row.iter_mut()).zip(scale).zip(offset) {
-                    *xh = (*v - mean) * inv;
-                    *v = tanh(*g * *xh + *b);
-                }
+        normalise_tanh_row(x, r0 + i, means[i], vars[i], scale, offset, saved);
+    }
+}
+
+/// Row `r` of [`layer_norm_tanh`] from its mean and variance (in `f64`).
+#[inline(always)]
+fn normalise_tanh_row(x: Mat, r: usize, mean: f64, var: f64, scale: &[f32], offset: &[f32], saved: Option<(Mat, Mat)>) {
+    let inv = 1.0 / (var + LAYER_NORM_EPS).sqrt();
+    let (mean, inv) = (mean as f32, inv as f32);
+    // SAFETY: rows in bounds; `norm` and `rstd` are other tensors'.
+    let row = unsafe { x.row_mut(r) };
+    let norm_row = saved.map(|(norm, rstd)| {
+        // SAFETY: as above.
+        unsafe { rstd.row_mut(r)[0] = inv };
+        unsafe { norm.row_mut(r) }
+    });
+    match norm_row {
+        Some(norm_row) => {
+            for (((v, xh), g), b) in row.iter_mut().zip(norm_row.iter_mut()).zip(scale).zip(offset) {
+                *xh = (*v - mean) * inv;
+                *v = tanh(*g * *xh + *b);
             }
-            None => {
-                for ((v, g), b) in row.iter_mut().zip(scale).zip(offset) {
-                    *v = tanh(*g * ((*v - mean) * inv) + *b);
-                }
+        }
+        None => {
+            for ((v, g), b) in row.iter_mut().zip(scale).zip(offset) {
+                *v = tanh(*g * ((*v - mean) * inv) + *b);
             }
         }
     }
@@ -252,36 +257,19 @@ pub fn tanh_backward(delta: Mat, h: Mat) {
 mod tests {
     use super::*;
 
-    // The row-at-a-time loops: each row's sums one chain after another.
+    // The row-at-a-time loops: each row's sums one chain after another (the
+    // forward pass's elementwise part is the kernel's own).
     fn reference_forward(x: Mat, scale: &[f32], offset: &[f32], saved: Option<(Mat, Mat)>) {
         let n = x.cols as f64;
         for r in 0..x.rows {
-            // SAFETY: rows in bounds; `norm` and `rstd` are other tensors'.
-            let row = unsafe { x.row_mut(r) };
+            // SAFETY: rows in bounds.
+            let row = unsafe { x.row(r) };
             let mean = row.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
             let var = row.iter().map(|&v| (f64::from(v) - mean).powi(2)).sum::<f64>() / n;
-            let inv = 1.0 / (var + LAYER_NORM_EPS).sqrt();
-            let (mean, inv) = (mean as f32, inv as f32);
-            let norm_row = saved.map(|(norm, rstd)| {
-                // SAFETY: as above.
-                unsafe { rstd.row_mut(r)[0] = inv };
-                unsafe { norm.row_mut(r) }
-            });
-            match norm_row {
-                Some(norm_row) => {
-                    for (((v, xh), g), b) in row.iter_mut().zip(norm_row.iter_mut()).zip(scale).zip(offset) {
-                        *xh = (*v - mean) * inv;
-                        *v = tanh(*g * *xh + *b);
-                    }
-                }
-                None => {
-                    for ((v, g), b) in row.iter_mut().zip(scale).zip(offset) {
-                        *v = tanh(*g * ((*v - mean) * inv) + *b);
-                    }
-                }
-            }
+            normalise_tanh_row(x, r, mean, var, scale, offset, saved);
         }
     }
+
     fn reference_backward(delta: Mat, h: Mat, norm: Mat, rstd: Mat, scale: &[f32], sums: Option<(&mut [f32], &mut [f32])>) {
         let n = delta.cols as f64;
         let mut sums = sums;
