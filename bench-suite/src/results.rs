@@ -558,26 +558,32 @@ pub fn find_reusable<'a>(sources: &[PathBuf], pending: &[&'a RunSpec]) -> anyhow
     if pending.is_empty() {
         return Ok(out);
     }
-    // Every result of every experiment below each source, with its timing.
+    // Every result of every experiment below each source.
     let mut candidates = Vec::new();
     for source in sources {
         anyhow::ensure!(source.is_dir(), "--reuse-from {}: no such results folder", source.display());
-        for (path, found) in load_all_located(source)? {
-            if found.format != RESULT_FORMAT {
-                continue;
-            }
-            let timing_path = path.with_extension("timing.json");
-            let timing: RunTiming = serde_json::from_slice(&std::fs::read(&timing_path).with_context(|| format!("reading {}", timing_path.display()))?)
-                .with_context(|| format!("parsing {}", timing_path.display()))?;
-            candidates.push((found, timing));
-        }
+        candidates.extend(load_all_located(source)?.into_iter().filter(|(_, r)| r.format == RESULT_FORMAT));
     }
-    for &spec in pending {
-        let mut matches = candidates.iter().filter(|(r, _)| same_computation(&r.spec, spec));
-        match matches.clone().find(|(_, t)| t.machine.is_some()) {
-            Some((found, timing)) => out.found.push((spec, found.clone(), timing.clone())),
-            None if matches.next().is_some() => out.unportable.push(spec.id.clone()),
-            None => {}
+    // A match's timing, read when it matches; one without a sidecar has no fingerprint.
+    let timing = |path: &Path| -> anyhow::Result<Option<RunTiming>> {
+        let timing_path = path.with_extension("timing.json");
+        if !timing_path.exists() {
+            return Ok(None);
+        }
+        let bytes = std::fs::read(&timing_path).with_context(|| format!("reading {}", timing_path.display()))?;
+        Ok(Some(serde_json::from_slice(&bytes).with_context(|| format!("parsing {}", timing_path.display()))?))
+    };
+    'runs: for &spec in pending {
+        let mut matched = false;
+        for (path, found) in candidates.iter().filter(|(_, r)| same_computation(&r.spec, spec)) {
+            matched = true;
+            if let Some(t) = timing(path)?.filter(|t| t.machine.is_some()) {
+                out.found.push((spec, found.clone(), t));
+                continue 'runs;
+            }
+        }
+        if matched {
+            out.unportable.push(spec.id.clone());
         }
     }
     Ok(out)
