@@ -644,22 +644,27 @@ pub fn audit(
         }
         let sm_outcome = by_sm.as_ref().map_or("–".to_owned(), |v| v.outcome.to_owned());
         let (budget, form) = describe(exp, spec, c.regularised_group.as_deref());
-        summary_rows.push(vec![
-            c.section.clone(),
-            statement(c, spec),
-            budget,
-            form,
-            p.outcome.to_owned(),
-            o.outcome.to_owned(),
-            sm_outcome.clone(),
-            o.effect.clone().unwrap_or_else(|| "–".to_owned()),
-        ]);
+        let check = (c.table.clone(), c.regularised_group.clone());
+        summary_rows.push((
+            check,
+            vec![
+                c.section.clone(),
+                statement(c, spec),
+                budget,
+                form,
+                p.outcome.to_owned(),
+                o.outcome.to_owned(),
+                sm_outcome.clone(),
+                o.effect.clone().unwrap_or_else(|| "–".to_owned()),
+            ],
+        ));
         rows.push(vec![c.section.clone(), c.sentence.clone(), paper_text, o.outcome.to_owned(), sm_outcome, o.evidence]);
     }
     let summary = TextTable {
         title: "Summary".into(),
         intro: format!(
-            "Every claim of the paper's §IV in a line: at our budget and loss form, the verdict on the paper's own numbers, on ours and, \
+            "Every claim of the paper's §IV in a line (sentences that make the same check on the same cells share one): at our budget and \
+             loss form, the verdict on the paper's own numbers, on ours and, \
              for a smoothness claim, on ours read by the CAPS paper's Sm; then the effect in the cell that decides our verdict (the one the \
              audit below names): the difference of means the claim is about, in the table's units (reward: higher is better; fluctuation \
              and Sm: lower is smoother), with Welch's 95 % interval where each side has {} seeds or more. The four verdicts: *holds* (every \
@@ -672,7 +677,7 @@ pub fn audit(
             .to_vec(),
         widths_cm: vec![1.6, 4.6, 1.2, 1.6, 1.7, 1.7, 1.7, 6.7],
         bold_column: Some(5),
-        rows: summary_rows,
+        rows: one_line_per_check(summary_rows),
     };
     let appendix = TextTable {
         title: "Claims audit, every cell".into(),
@@ -696,6 +701,32 @@ pub fn audit(
         rows,
     };
     Ok((summary, table, appendix))
+}
+
+/// The summary's lines with each repeated line kept once: some of the
+/// paper's sentences make the same claim (§IV-B says in two paragraphs that
+/// Grad-CAPS has the best reward), and a reader should see a check once,
+/// with how many sentences it stands for, not two lines alike. A line is
+/// the same check when its claim reads the same table and the same
+/// regularised group: two lines alike without runs (both *no numbers*) can
+/// be two checks.
+fn one_line_per_check<K: PartialEq>(rows: Vec<(K, Vec<String>)>) -> Vec<Vec<String>> {
+    let mut merged: Vec<(K, Vec<String>, usize)> = Vec::new();
+    for (check, row) in rows {
+        match merged.iter_mut().find(|(k, kept, _)| *k == check && *kept == row) {
+            Some((_, _, sentences)) => *sentences += 1,
+            None => merged.push((check, row, 1)),
+        }
+    }
+    merged
+        .into_iter()
+        .map(|(_, mut row, sentences)| {
+            if sentences > 1 {
+                row[1] = format!("{} ({sentences} of the paper's sentences)", row[1]);
+            }
+            row
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -930,5 +961,27 @@ mod tests {
         assert_eq!((table.rows[0][3].as_str(), table.rows[0][4].as_str()), ("holds", "does not hold"));
         assert_eq!(table.rows[1][4], "–", "a claim on Sm itself has no second reading");
         assert!(appendix.rows.iter().any(|r| r[1] == "s [by Sm]"), "the Sm cells are in the appendix");
+    }
+
+    #[test]
+    fn two_sentences_that_make_the_same_check_share_one_summary_line() {
+        let exp = experiment(false);
+        let specs: Vec<(&Experiment, &TableSpec)> = exp.file.tables.iter().map(|t| (&exp, t)).collect();
+        let s = samples(&[
+            ("grad_caps", "wave_square", Some(1.0), &[5.0, 5.1, 5.2]),
+            ("caps", "wave_square", Some(1.0), &[1.0, 1.1, 1.2]),
+            ("vanilla", "wave_square", None, &[2.0, 2.1, 2.2]),
+        ]);
+        let best = |sentence: &str| claim(&format!("{{sentence: {sentence}, section: x, table: t, kind: best, regulariser: grad_caps}}"));
+        let worst = claim("{sentence: w, section: x, table: t, kind: worst, regulariser: caps}");
+        // The same words on another group's regularised runs are another check, even where the lines read alike.
+        let in_group = claim("{sentence: third, section: x, table: t, kind: best, regulariser: grad_caps, regularised_group: g}");
+        let (summary, table, _) = audit(&[best("first"), worst, best("second"), in_group], &specs, &[], &s, &no_description).unwrap();
+        let claims: Vec<&str> = summary.rows.iter().map(|r| r[1].as_str()).collect();
+        assert_eq!(
+            claims,
+            ["Grad-CAPS best in reward, every cell (2 of the paper's sentences)", "CAPS worst in reward, every cell", "Grad-CAPS best in reward, every cell"]
+        );
+        assert_eq!(table.rows.len(), 4, "the audit keeps every sentence");
     }
 }
