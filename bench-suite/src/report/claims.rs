@@ -38,7 +38,8 @@ pub enum ClaimKind {
     LessSensitiveToLambda,
     /// `regulariser` is not worse than `than`: on the paper's numbers, the
     /// means lie within the larger printed spread; on ours, the interval of
-    /// the difference does not exclude 0 against it.
+    /// the difference lies within the larger spread over seeds (a
+    /// non-inferiority test with the paper's rule as its margin).
     Comparable,
     /// `algorithm` is better than each other algorithm of the table, in every
     /// column and for every regulariser (or the one named).
@@ -361,6 +362,28 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
             "not told apart"
         }
     };
+    // `x` not worse than `y`, by the rule the paper's numbers are read by: worse by no
+    // more than the larger of the two spreads (here the seeds' population std, as the
+    // tables print it). Ours hold it only where Welch's interval of the difference lies
+    // inside that margin, and fail it only where the interval lies wholly beyond it; an
+    // interval across it is not told apart. At three seeds a side the interval is
+    // about 2.8 of those spreads wide each way, so equal means are not told apart:
+    // three seeds cannot show two methods comparable, only one clearly not worse.
+    let not_worse = |x: &[f64], y: &[f64]| -> &'static str {
+        if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE {
+            return TOO_FEW_SEEDS;
+        }
+        let margin = stats::population_std(x).max(stats::population_std(y));
+        let d = stats::difference_of_means(x, y);
+        let (lo, hi) = if sign > 0.0 { (d.low, d.high) } else { (-d.high, -d.low) };
+        if lo > -margin {
+            "holds"
+        } else if hi < -margin {
+            "does not hold"
+        } else {
+            "not told apart"
+        }
+    };
     let d = spec.decimals;
     let fmt = |v: &[f64]| format!("{:.d$}", stats::mean(v) * spec.scale);
     // "Grad-CAPS − Vanilla: −0.80 [−1.41, −0.19]": Welch's interval where each side has the seeds.
@@ -391,13 +414,7 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
                 ClaimKind::Better | ClaimKind::Comparable => {
                     let (Some(x), Some(y)) = (cell(task, alg, regulariser), cell(task, alg, than)) else { continue };
                     let few = x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE;
-                    outcomes.push(match (claim.kind, compare(&x, &y)) {
-                        (ClaimKind::Better, o) => o,
-                        // Comparable is "not worse": only an interval that excludes 0 against it fails it.
-                        _ if few => TOO_FEW_SEEDS,
-                        (_, "does not hold") => "does not hold",
-                        _ => "holds",
-                    });
+                    outcomes.push(if claim.kind == ClaimKind::Better { compare(&x, &y) } else { not_worse(&x, &y) });
                     // A probability of improvement only where each side has the seeds for one.
                     let p = if few { String::new() } else { format!(" (P = {:.2})", poi(&x, &y, sign)) };
                     evidence.push(format!("{} vs {} {}{p}", cell_text(task, regulariser, &x), labels::short_label(than), fmt(&y)));
@@ -669,7 +686,10 @@ pub fn audit(
              audit below names): the difference of means the claim is about, in the table's units (reward: higher is better; fluctuation \
              and Sm: lower is smoother), with Welch's 95 % interval where each side has {} seeds or more. The four verdicts: *holds* (every \
              interval the claim needs excludes 0 its way), *does not hold* (one excludes 0 the other way), *not told apart* (an interval \
-             includes 0), *too few seeds*. The claims' sentences and every cell are in the audit below and its appendix.",
+             includes 0), *too few seeds*. A claim that one is *not worse than* another (the paper's \"comparable\") takes as its margin the \
+             larger spread, as the paper's numbers are read: on ours it *holds* where the interval lies within that spread over seeds, \
+             *does not hold* where it lies wholly beyond it, and is *not told apart* across it, which is where equal means at three seeds \
+             fall (the interval is nearly three spreads wide each way). The claims' sentences and every cell are in the audit below and its appendix.",
             stats::MIN_SEEDS_TO_SEPARATE
         ),
         header: ["§", "claim, as checked", "budget", "loss form", "paper's numbers", "ours", "ours, by Sm", "effect in the deciding cell (ours)"]
@@ -691,7 +711,8 @@ pub fn audit(
         title: "Claims audit".into(),
         intro: format!(
             "Each of the paper's claims, checked against the numbers it prints (means) and against ours \
-             (Welch's 95 % intervals of the differences: *not told apart* where an interval includes 0, *too few seeds* where a side has fewer than {} seeds). \
+             (Welch's 95 % intervals of the differences: *not told apart* where an interval includes 0, or for *not worse than* where it \
+             crosses the margin of the larger spread over seeds; *too few seeds* where a side has fewer than {} seeds). \
              A claim on the action fluctuation is also read by the CAPS paper's Sm on the same runs (*ours, by Sm*; its cells in the appendix).",
             stats::MIN_SEEDS_TO_SEPARATE
         ),
@@ -866,12 +887,19 @@ mod tests {
             ("caps", "wave_square", Some(1.0), &[5.0, 5.2, 5.1]),
             ("vanilla", "wave_square", None, &[1.0, 1.1, 1.2]),
         ]);
+        // Not worse, with the larger spread over seeds as the margin. Equal means at three seeds:
+        // the margin is the population std 0.0816, Welch's half-width 2.776·√(2·0.01/3) = 0.227.
         let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: grad_caps, than: caps}");
-        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "holds");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "not told apart", "three seeds cannot show equal means comparable");
         let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: vanilla, than: caps}");
-        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "does not hold");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "does not hold", "4 worse, the interval wholly beyond the margin");
         let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: caps, than: vanilla}");
         assert_eq!(check_ours(&c, &exp, spec, &tasks, &s).outcome, "holds", "better is comparable");
+        // Ten equal seeds a side: margin √0.0825 = 0.2872, half-width t(18) 2.101·√(2·0.09167/10) = 0.2845, inside it.
+        let ten: Vec<f64> = (0..10).map(|i| f64::from(i) / 10.0).collect();
+        let s10 = samples(&[("grad_caps", "wave_square", Some(1.0), &ten), ("caps", "wave_square", Some(1.0), &ten)]);
+        let c = claim("{sentence: s, section: x, table: t, kind: comparable, regulariser: grad_caps, than: caps}");
+        assert_eq!(check_ours(&c, &exp, spec, &tasks, &s10).outcome, "holds", "ten seeds can show it");
         // λ_T trend: the smallest λ_T against the largest.
         let exp = experiment(true);
         let spec = &exp.file.tables[0];

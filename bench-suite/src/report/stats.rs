@@ -37,6 +37,12 @@ pub fn mean(xs: &[f64]) -> f64 {
     xs.iter().sum::<f64>() / xs.len() as f64
 }
 
+/// Population standard deviation (ddof 0), the spread the tables print.
+pub fn population_std(xs: &[f64]) -> f64 {
+    let m = mean(xs);
+    (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / xs.len() as f64).sqrt()
+}
+
 /// scipy's `trim_mean(x, 0.25)` of all values: `⌊n/4⌋` cut from each end.
 pub fn iqm(xs: &[f64]) -> f64 {
     let mut v = xs.to_vec();
