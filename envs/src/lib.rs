@@ -215,6 +215,17 @@ impl TaskId {
         }
     }
 
+    /// The returns an episode can have, where the task bounds them:
+    /// dm_control's rewards lie in [0, 1] per step (`rewards.tolerance` and
+    /// its products), so an episode's return lies in [0, its length]. The
+    /// wave and gymnasium tasks have no bound on both sides.
+    pub fn return_range(self) -> Option<(f64, f64)> {
+        match self {
+            TaskId::CartpoleSwingup | TaskId::ReacherEasy | TaskId::BallInCupCatch | TaskId::WalkerRun => Some((0.0, self.shape().episode_length as f64)),
+            TaskId::WaveSquare | TaskId::WaveCosine | TaskId::HalfCheetah | TaskId::Humanoid | TaskId::CarRacing => None,
+        }
+    }
+
     /// Shape.
     pub fn shape(self) -> TaskShape {
         let s = |obs_dim, act_dim, episode_length| TaskShape { obs_dim, act_dim, episode_length };

@@ -52,7 +52,7 @@ pub(super) fn figure_caption(exp: &Experiment, fig: &crate::config::FigureSpec, 
             .to_string(),
         FigureKind::LambdaSweep => "Average reward and action fluctuation against λ_T (mean and 95 % bootstrap interval over seeds)".to_string(),
         FigureKind::LearningCurves => "Evaluation return against environment steps: per method the mean over the runs that did not collapse, with its 95 % \
-             Student-t band where 3 or more give one, and each collapsed run (the tables' ‡) dashed on its own; the lower row zooms into \
+             Student-t band where 3 or more give one (cut to the returns the task can have: dm_control's 0 to 1000), and each collapsed run (the tables' ‡) dashed on its own; the lower row zooms into \
              the last half of training; each legend line gives the seeds its curve is made of"
             .to_string(),
         FigureKind::PerformanceProfile => format!(

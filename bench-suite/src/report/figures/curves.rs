@@ -77,13 +77,7 @@ where
                         by_step.entry(p.step).or_default().push(p.return_mean);
                     }
                 }
-                let band = by_step
-                    .iter()
-                    .map(|(s, v)| {
-                        let e = stats::mean_estimate(v);
-                        if v.len() < stats::MIN_SEEDS_TO_SEPARATE { (*s as f64, e.point, e.point, e.point) } else { (*s as f64, e.point, e.low, e.high) }
-                    })
-                    .collect();
+                let band = by_step.iter().map(|(s, v)| band_point(*s, v, task.return_range())).collect();
                 let collapsed = down.iter().map(|r| r.curve.iter().map(|p| (p.step as f64, p.return_mean)).collect()).collect();
                 Some(Cell { reg: *reg, band, seeds: up.len(), collapsed })
             })
@@ -282,3 +276,36 @@ where
 
 /// One point of a learning curve with its band: (step, mean, band low, band high).
 type BandPoint = (f64, f64, f64, f64);
+
+/// The mean of `returns` at `step` with its 95 % Student-t band (none under
+/// [`stats::MIN_SEEDS_TO_SEPARATE`] seeds), the band cut to the returns the
+/// task can have: at three seeds the interval is the mean ± 2.48 sample
+/// standard deviations, which on dm_control's tasks reaches past 0 and 1000,
+/// returns no run can have, and would stretch the axis over them.
+fn band_point(step: u64, returns: &[f64], range: Option<(f64, f64)>) -> BandPoint {
+    let e = stats::mean_estimate(returns);
+    if returns.len() < stats::MIN_SEEDS_TO_SEPARATE {
+        return (step as f64, e.point, e.point, e.point);
+    }
+    let (low, high) = range.map_or((e.low, e.high), |(min, max)| (e.low.max(min), e.high.min(max)));
+    (step as f64, e.point, low, high)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_band_is_cut_to_the_returns_the_task_can_have() {
+        // Mean 500, sample std 500: t(2) 4.303 · 500/√3 = 1242.1 each way.
+        let returns = [0.0, 500.0, 1000.0];
+        let (step, mean, low, high) = band_point(10_000, &returns, envs::TaskId::CartpoleSwingup.return_range());
+        assert_eq!((step, mean, low, high), (10_000.0, 500.0, 0.0, 1000.0));
+        let (_, _, low, high) = band_point(10_000, &returns, envs::TaskId::HalfCheetah.return_range());
+        assert!((low + 742.1).abs() < 0.1 && (high - 1742.1).abs() < 0.1, "{low} {high}");
+        // Inside the range, the band is the interval itself; under three seeds there is none.
+        let (_, _, low, high) = band_point(0, &[600.0, 610.0, 620.0], Some((0.0, 1000.0)));
+        assert!((low - 585.2).abs() < 0.1 && (high - 634.8).abs() < 0.1, "{low} {high}");
+        assert_eq!(band_point(0, &[0.0, 1000.0], Some((0.0, 1000.0))), (0.0, 500.0, 500.0, 500.0));
+    }
+}
