@@ -4,7 +4,8 @@
 # of reports/README.md. Every claim sentence of §IV, in the paper's order,
 # with its words. Kinds: best, worst (a regulariser in every column of every
 # algorithm), better (one regulariser than another), comparable (not worse
-# than another), algorithm_better (one algorithm than the others, row by
+# than another by more than the larger spread: the printed one on the
+# paper's numbers, over seeds on ours), algorithm_better (one algorithm than the others, row by
 # row), less_sensitive_to_lambda (the spread of means over λ_T), and
 # lower_lambda_better / lower_lambda_worse (the smallest λ_T against the
 # largest). `quantifier: most` for the paper's "generally" (more than half
