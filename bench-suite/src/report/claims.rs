@@ -345,45 +345,33 @@ pub fn check_ours(claim: &Claim, exp: &Experiment, spec: &TableSpec, tasks: &[St
     let mut evidence = Vec::new();
     // Per cell, the difference the claim is about (`x − y`, in the table's units).
     let mut effects: Vec<String> = Vec::new();
-    // `x` better than `y`, by the interval of the difference of means.
-    // As the tables bold: with fewer than `MIN_SEEDS_TO_SEPARATE` seeds on
-    // a side, seeds that merely do not overlap decide nothing.
-    let compare = |x: &[f64], y: &[f64]| -> &'static str {
+    // Where Welch's interval of `x − y`, turned the claim's way (above 0: `x`
+    // better), lies against `threshold`: wholly above it holds, wholly below
+    // does not, across it is not told apart. As the tables bold: with fewer
+    // than `MIN_SEEDS_TO_SEPARATE` seeds on a side, seeds that merely do not
+    // overlap decide nothing.
+    let against = |x: &[f64], y: &[f64], threshold: f64| -> &'static str {
         if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE {
             return TOO_FEW_SEEDS;
         }
         let d = stats::difference_of_means(x, y);
         let (lo, hi) = if sign > 0.0 { (d.low, d.high) } else { (-d.high, -d.low) };
-        if lo > 0.0 {
+        if lo > threshold {
             "holds"
-        } else if hi < 0.0 {
+        } else if hi < threshold {
             "does not hold"
         } else {
             "not told apart"
         }
     };
+    // `x` better than `y`.
+    let compare = |x: &[f64], y: &[f64]| against(x, y, 0.0);
     // `x` not worse than `y`, by the rule the paper's numbers are read by: worse by no
     // more than the larger of the two spreads (here the seeds' population std, as the
-    // tables print it). Ours hold it only where Welch's interval of the difference lies
-    // inside that margin, and fail it only where the interval lies wholly beyond it; an
-    // interval across it is not told apart. At three seeds a side the interval is
-    // about 2.8 of those spreads wide each way, so equal means are not told apart:
-    // three seeds cannot show two methods comparable, only one clearly not worse.
-    let not_worse = |x: &[f64], y: &[f64]| -> &'static str {
-        if x.len() < stats::MIN_SEEDS_TO_SEPARATE || y.len() < stats::MIN_SEEDS_TO_SEPARATE {
-            return TOO_FEW_SEEDS;
-        }
-        let margin = stats::population_std(x).max(stats::population_std(y));
-        let d = stats::difference_of_means(x, y);
-        let (lo, hi) = if sign > 0.0 { (d.low, d.high) } else { (-d.high, -d.low) };
-        if lo > -margin {
-            "holds"
-        } else if hi < -margin {
-            "does not hold"
-        } else {
-            "not told apart"
-        }
-    };
+    // tables print it). At three seeds a side the interval is about 2.8 of those
+    // spreads wide each way, so equal means are not told apart: three seeds cannot
+    // show two methods comparable, only one clearly not worse.
+    let not_worse = |x: &[f64], y: &[f64]| against(x, y, -stats::population_std(x).max(stats::population_std(y)));
     let d = spec.decimals;
     let fmt = |v: &[f64]| format!("{:.d$}", stats::mean(v) * spec.scale);
     // "Grad-CAPS − Vanilla: −0.80 [−1.41, −0.19]": Welch's interval where each side has the seeds.
