@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
-use crate::config::{Experiment, TableSpec};
+use crate::config::{Experiment, RunSpec, TableSpec};
 use crate::results::{self, RunResult};
 pub use labels::{short_label, task_label};
 pub use paper::{CLAIMS_FILE, PaperFile, PaperValue, load_paper};
@@ -66,37 +66,53 @@ pub fn load_experiments(dir: &Path) -> anyhow::Result<Vec<Experiment>> {
     paths.iter().map(|p| Experiment::load(p).map_err(anyhow::Error::from)).collect()
 }
 
-/// The budget and loss form of a claim's cells, from their runs: the steps
-/// of the table's runs, and the reductions of the CAPS and Grad-CAPS runs
-/// of the claim's `regularised_group` (else of the table's group).
+/// The training budget and the loss form of a claim's cells (the table's
+/// groups and the claim's `regularised_group`), read from each group's runs,
+/// or, for a group with none yet, from the runs the experiment plans for it
+/// under the profiles that name it (a dedicated budget such as walker-run's
+/// 500k steps), so that a line with no numbers still says at which budget
+/// and in which form it will be read.
 fn claim_cells(exp: &Experiment, spec: &TableSpec, regularised: Option<&str>, runs: &[&RunResult]) -> (String, String) {
-    use crate::regularisers::RegulariserConfig;
-    let name = &exp.file.experiment;
     let groups: Vec<&str> = std::iter::once(spec.group.as_str()).chain(spec.more_groups.iter().map(String::as_str)).chain(regularised).collect();
-    let distinct = |mut v: Vec<String>| {
-        v.sort();
-        v.dedup();
-        v
-    };
-    let here = |r: &&&RunResult| r.spec.experiment == *name;
-    let mut steps: Vec<u64> = runs.iter().filter(here).filter(|r| groups.contains(&r.spec.group.as_str())).map(|r| r.spec.steps).collect();
+    let in_group = |s: &RunSpec, g: &str| s.experiment == exp.file.experiment && s.group == g;
+    let planned: Vec<RunSpec> = groups.iter().filter(|g| !runs.iter().any(|r| in_group(&r.spec, g))).flat_map(|g| planned_runs(exp, g)).collect();
+    let specs: Vec<&RunSpec> = runs.iter().map(|r| &r.spec).filter(|s| groups.iter().any(|g| in_group(s, g))).chain(&planned).collect();
+    budget_and_form(&specs, regularised.unwrap_or(&spec.group))
+}
+
+/// The runs of `group` under the profiles that name it.
+fn planned_runs(exp: &Experiment, group: &str) -> Vec<RunSpec> {
+    exp.file
+        .profiles
+        .iter()
+        .filter(|(_, p)| p.groups.as_ref().is_some_and(|names| names.iter().any(|n| n.value == group)))
+        .filter_map(|(name, _)| exp.expand(Some(name)).ok())
+        .flatten()
+        .filter(|s| s.group == group)
+        .collect()
+}
+
+/// The budgets of `specs` in words, and the loss forms of those in `form_group`.
+fn budget_and_form(specs: &[&RunSpec], form_group: &str) -> (String, String) {
+    use crate::regularisers::RegulariserConfig;
+    let mut steps: Vec<u64> = specs.iter().map(|s| s.steps).collect();
     steps.sort_unstable();
     steps.dedup();
     let budget = tables::in_words(&steps.into_iter().map(tables::steps_text).collect::<Vec<_>>());
-    let form_group = regularised.unwrap_or(&spec.group);
     let word = |v: serde_json::Value| v.as_str().unwrap_or_default().to_owned();
     let forms = |caps: bool| -> Vec<String> {
-        distinct(
-            runs.iter()
-                .filter(here)
-                .filter(|r| r.spec.group == form_group)
-                .filter_map(|r| match &r.spec.regulariser {
-                    RegulariserConfig::Caps(c) if caps => Some(word(serde_json::json!(c.reduction))),
-                    RegulariserConfig::GradCaps(g) if !caps => Some(word(serde_json::json!(g.reduction))),
-                    _ => None,
-                })
-                .collect(),
-        )
+        let mut v: Vec<String> = specs
+            .iter()
+            .filter(|s| s.group == form_group)
+            .filter_map(|s| match &s.regulariser {
+                RegulariserConfig::Caps(c) if caps => Some(word(serde_json::json!(c.reduction))),
+                RegulariserConfig::GradCaps(g) if !caps => Some(word(serde_json::json!(g.reduction))),
+                _ => None,
+            })
+            .collect();
+        v.sort();
+        v.dedup();
+        v
     };
     let (caps, grad_caps) = (forms(true).join(" and "), forms(false).join(" and "));
     let form = match (caps.as_str(), grad_caps.as_str()) {
@@ -310,6 +326,34 @@ mod tests {
             samples.insert(key, Samples { seeds: (0..runs.len() as u64).collect(), score, fluctuation, ..Default::default() });
         }
         (aggs, samples)
+    }
+
+    /// A claim's line names the budget and loss form of its cells' runs; for a
+    /// group with none yet, those its profile plans (here 500k steps, the
+    /// squared form), not a blank.
+    #[test]
+    fn a_claim_line_reads_its_budget_and_form_from_its_runs_or_else_from_its_profile() {
+        let yaml = "experiment: e\ndefaults: {steps: 20000}\ngroups:\n  g:\n    tasks: [wave_square]\n    algorithms: [sac]\n    regularisers: [vanilla, grad_caps]\n    seeds: [0]\n  \
+                    long:\n    only_in: [long]\n    tasks: [wave_square]\n    algorithms: [sac]\n    regularisers: [vanilla, grad_caps]\n    seeds: [0]\n    \
+                    settings: {grad_caps: {lambda_t: 1.0, reduction: squared}}\nprofiles:\n  long: {groups: [long], steps: 500000}\n\
+                    tables:\n  - {name: t, caption: c, group: g, metric: score, higher_is_better: true}\n  - {name: u, caption: c, group: long, metric: score, higher_is_better: true}\n";
+        let exp = Experiment::parse(Path::new("e.yaml"), yaml).unwrap();
+        let table = |name: &str| exp.file.tables.iter().find(|t| t.name == name).unwrap().clone();
+        let result = |spec: RunSpec| RunResult {
+            format: results::RESULT_FORMAT,
+            spec,
+            curve: Vec::new(),
+            best: results::EvalPoint { step: 0, return_mean: 0.0, return_std: 0.0, fluctuation: 0.0, smoothness: 0.0, returns: Vec::new() },
+            best_on_fresh_seeds: None,
+            trajectories: Vec::new(),
+            train_returns: Vec::new(),
+            learner: Vec::new(),
+        };
+        let done: Vec<RunResult> = exp.expand(None).unwrap().into_iter().map(result).collect();
+        let runs: Vec<&RunResult> = done.iter().collect();
+        assert_eq!(claim_cells(&exp, &table("t"), None, &runs), ("20k".to_owned(), "norm".to_owned()));
+        assert_eq!(claim_cells(&exp, &table("u"), None, &runs), ("500k".to_owned(), "squared".to_owned()));
+        assert_eq!(claim_cells(&exp, &table("t"), Some("long"), &runs), ("20k and 500k".to_owned(), "squared".to_owned()));
     }
 
     #[test]
